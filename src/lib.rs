@@ -1,0 +1,3 @@
+pub mod exciters;
+pub mod rig;
+pub mod structure;

@@ -1,0 +1,2 @@
+pub mod modal_model;
+pub mod ritz_plate;
