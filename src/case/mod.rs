@@ -1,0 +1,234 @@
+//! Case files: TOML read with serde, one struct per section, unknown keys rejected, `--set`
+//! overrides, and errors that name the file, line, key and value on one line.
+
+pub mod builtin;
+pub mod error;
+pub mod locate;
+pub mod overrides;
+pub mod sections;
+
+pub use error::CaseError;
+pub use sections::*;
+
+use std::path::{Path, PathBuf};
+
+/// Where a case came from: relative paths in it are resolved against `base_dir`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CaseSource {
+    Builtin(&'static str),
+    File(PathBuf),
+}
+
+/// A parsed, overridden and checked case, with the text it was read from.
+#[derive(Debug, Clone)]
+pub struct LoadedCase {
+    pub case: Case,
+    pub source: CaseSource,
+    /// The case text after `--set` overrides (what `case` was read from).
+    pub effective_text: String,
+    original_text: String,
+    overridden: Vec<(String, String)>,
+}
+
+impl LoadedCase {
+    /// Name used in messages: the file path or `builtin:NAME`.
+    pub fn origin(&self) -> String {
+        match &self.source {
+            CaseSource::Builtin(n) => format!("builtin:{n}"),
+            CaseSource::File(p) => p.display().to_string(),
+        }
+    }
+
+    pub fn base_dir(&self) -> Option<&Path> {
+        match &self.source {
+            CaseSource::Builtin(_) => None,
+            CaseSource::File(p) => p.parent(),
+        }
+    }
+
+    /// An error about the value at `key`, pointing at its line (or at the `--set` that made it).
+    pub fn invalid(&self, key: &str, value: impl ToString, reason: impl Into<String>) -> CaseError {
+        if let Some((_, arg)) = self.overridden.iter().find(|(p, _)| key == p || key.starts_with(&format!("{p}."))) {
+            return CaseError::Override {
+                arg: arg.clone(),
+                message: format!("{key} = {}: {}", value.to_string(), reason.into()),
+            };
+        }
+        CaseError::Invalid {
+            origin: self.origin(),
+            line: locate::line_of(&self.original_text, key),
+            key: key.to_string(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Load a case by path or built-in name, apply `--set` overrides and check every value.
+pub fn load(spec: &str, sets: &[String]) -> Result<LoadedCase, CaseError> {
+    let path = Path::new(spec);
+    let (source, text) = if path.is_file() {
+        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io {
+            path: spec.to_string(),
+            source,
+        })?;
+        (CaseSource::File(path.to_path_buf()), text)
+    } else if let Some(b) = builtin::case(spec) {
+        (CaseSource::Builtin(b.name), b.text.to_string())
+    } else if spec.ends_with(".toml") || spec.contains('/') {
+        return Err(CaseError::Io {
+            path: spec.to_string(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+        });
+    } else {
+        return Err(CaseError::UnknownCase {
+            name: spec.to_string(),
+            available: builtin::case_names(),
+        });
+    };
+    load_text(source, text, sets)
+}
+
+/// Parse case text from a known source.
+pub fn load_text(source: CaseSource, text: String, sets: &[String]) -> Result<LoadedCase, CaseError> {
+    let origin = match &source {
+        CaseSource::Builtin(n) => format!("builtin:{n}"),
+        CaseSource::File(p) => p.display().to_string(),
+    };
+    // Read the file as written first, so syntax and unknown-key errors point at its own lines.
+    let _: Case = toml::from_str(&text).map_err(|e| error::from_toml(&origin, &text, &e))?;
+    let mut doc: toml_edit::DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| CaseError::Syntax {
+        origin: origin.clone(),
+        line: 0,
+        column: 0,
+        snippet: String::new(),
+        message: e.message().to_string(),
+    })?;
+    let mut overridden = Vec::new();
+    for arg in sets {
+        let path = overrides::apply(&mut doc, arg)?;
+        overridden.push((path, arg.clone()));
+    }
+    let effective_text = doc.to_string();
+    let case: Case = toml::from_str(&effective_text).map_err(|e| {
+        let msg = e.message().lines().next().unwrap_or("invalid value").to_string();
+        CaseError::Override {
+            arg: sets.join(" --set "),
+            message: msg,
+        }
+    })?;
+    let loaded = LoadedCase {
+        case,
+        source,
+        effective_text,
+        original_text: text,
+        overridden,
+    };
+    validate(&loaded)?;
+    Ok(loaded)
+}
+
+fn finite_positive(lc: &LoadedCase, key: &str, v: f64) -> Result<(), CaseError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(lc.invalid(key, v, "must be finite and > 0"))
+    }
+}
+
+/// Whether `t` is a whole multiple of `step` (to a relative 1e-9).
+pub fn is_whole_multiple(t: f64, step: f64) -> Option<u64> {
+    let n = (t / step).round();
+    if n >= 1.0 && ((t - n * step).abs() <= 1e-9 * t.abs().max(step)) {
+        Some(n as u64)
+    } else {
+        None
+    }
+}
+
+/// Checks that need no other stage's data (node ids are checked against the modal model later).
+fn validate(lc: &LoadedCase) -> Result<(), CaseError> {
+    let c = &lc.case;
+    if c.case.name.trim().is_empty() {
+        return Err(lc.invalid("case.name", "\"\"", "must not be empty"));
+    }
+    if c.structure.modal_model.trim().is_empty() {
+        return Err(lc.invalid("structure.modal_model", "\"\"", "name a built-in modal model or a file"));
+    }
+    if let Some(n) = c.structure.n_modes {
+        if n == 0 {
+            return Err(lc.invalid("structure.n_modes", n, "must be >= 1"));
+        }
+    }
+    if let Some(z) = c.structure.damping_ratio {
+        if !(z.is_finite() && (0.0..1.0).contains(&z)) {
+            return Err(lc.invalid("structure.damping_ratio", z, "must be in [0, 1)"));
+        }
+    }
+    let d = c.exciter_defaults.params();
+    for p in crate::exciters::ExciterParam::ALL {
+        if let Err(msg) = p.check(p.get(&d)) {
+            return Err(lc.invalid(&format!("exciter_defaults.{}", p.field_name()), p.get(&d), rule(&msg)));
+        }
+    }
+    if c.exciters.is_empty() {
+        return Err(lc.invalid("exciters", "[]", "add at least one [[exciters]] entry with a node"));
+    }
+    for (i, e) in c.exciters.iter().enumerate() {
+        for p in crate::exciters::ExciterParam::ALL {
+            if let Some(v) = e.override_for(p) {
+                if let Err(msg) = p.check(v) {
+                    return Err(lc.invalid(&format!("exciters[{}].{}", i + 1, p.field_name()), v, rule(&msg)));
+                }
+            }
+        }
+    }
+    finite_positive(lc, "rig.internal_step_s", c.rig.internal_step_s)?;
+    let demo = &c.demo;
+    if demo.drive_exciter == 0 || demo.drive_exciter > c.exciters.len() {
+        return Err(lc.invalid(
+            "demo.drive_exciter",
+            demo.drive_exciter,
+            format!("must be in 1..={} (the number of exciters)", c.exciters.len()),
+        ));
+    }
+    if !demo.amplitude_v.is_finite() {
+        return Err(lc.invalid("demo.amplitude_v", demo.amplitude_v, "must be finite"));
+    }
+    finite_positive(lc, "demo.sweep_start_hz", demo.sweep_start_hz)?;
+    finite_positive(lc, "demo.sweep_duration_s", demo.sweep_duration_s)?;
+    finite_positive(lc, "demo.communication_step_s", demo.communication_step_s)?;
+    if !(demo.tail_s.is_finite() && demo.tail_s >= 0.0) {
+        return Err(lc.invalid("demo.tail_s", demo.tail_s, "must be finite and >= 0"));
+    }
+    if !(demo.sweep_end_hz.is_finite() && demo.sweep_end_hz > demo.sweep_start_hz) {
+        return Err(lc.invalid(
+            "demo.sweep_end_hz",
+            demo.sweep_end_hz,
+            format!("must be above demo.sweep_start_hz = {}", demo.sweep_start_hz),
+        ));
+    }
+    if demo.sweep_end_hz >= 0.5 / demo.communication_step_s {
+        return Err(lc.invalid(
+            "demo.sweep_end_hz",
+            demo.sweep_end_hz,
+            format!("must be below the Nyquist frequency {} Hz of the communication step", 0.5 / demo.communication_step_s),
+        ));
+    }
+    if is_whole_multiple(demo.communication_step_s, c.rig.internal_step_s).is_none() {
+        return Err(lc.invalid(
+            "demo.communication_step_s",
+            demo.communication_step_s,
+            format!("must be a whole multiple of rig.internal_step_s = {}", c.rig.internal_step_s),
+        ));
+    }
+    Ok(())
+}
+
+/// "resistance_ohm = -0.5 must be > 0" → "must be > 0" (the key and value are printed already).
+fn rule(msg: &str) -> String {
+    msg.find("must").map(|i| msg[i..].to_string()).unwrap_or_else(|| msg.to_string())
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,98 @@
+//! Glue from a case to each stage's input data. Stages never read the case themselves.
+
+use crate::case::{builtin, CaseError, LoadedCase};
+use crate::rig::{ExciterPlacement, RigDesign};
+use crate::structure::modal_model::ModalModel;
+
+/// The modal model a case names, truncated to `n_modes` and with its damping override.
+pub fn modal_model(lc: &LoadedCase) -> Result<ModalModel, CaseError> {
+    let s = &lc.case.structure;
+    let spec = s.modal_model.as_str();
+    let looks_like_path = spec.ends_with(".json") || spec.contains('/');
+    let model = if looks_like_path {
+        let path = match lc.base_dir() {
+            Some(dir) if std::path::Path::new(spec).is_relative() => dir.join(spec),
+            _ => std::path::PathBuf::from(spec),
+        };
+        ModalModel::from_json_file(&path).map_err(|e| lc.invalid("structure.modal_model", spec, e.to_string()))?
+    } else {
+        let b = builtin::modal_model(spec).ok_or_else(|| {
+            lc.invalid(
+                "structure.modal_model",
+                spec,
+                format!("no such built-in modal model (built-in: {}); a file path must end in .json", builtin::modal_model_names()),
+            )
+        })?;
+        ModalModel::from_json_str(b.text, &format!("builtin:{spec}"))
+            .map_err(|e| lc.invalid("structure.modal_model", spec, e.to_string()))?
+    };
+    let mut model = match s.n_modes {
+        Some(n) if n > model.n_modes() => {
+            return Err(lc.invalid(
+                "structure.n_modes",
+                n,
+                format!("the modal model '{}' has only {} modes", model.name, model.n_modes()),
+            ))
+        }
+        Some(n) => model.truncated(n).map_err(|e| lc.invalid("structure.n_modes", n, e.to_string()))?,
+        None => model,
+    };
+    if let Some(z) = s.damping_ratio {
+        for m in &mut model.modes {
+            m.damping_ratio = z;
+        }
+    }
+    Ok(model)
+}
+
+/// The rig design: modes, exciter placements and parameters, internal step.
+pub fn rig_design(lc: &LoadedCase) -> Result<RigDesign, CaseError> {
+    let modal = modal_model(lc)?;
+    let c = &lc.case;
+    let mut exciters = Vec::new();
+    for (i, e) in c.exciters.iter().enumerate() {
+        let Some(node) = modal.node_index(e.node) else {
+            return Err(lc.invalid(
+                &format!("exciters[{}].node", i + 1),
+                e.node,
+                format!("modal model '{}' has no such node (ids {}..={})", modal.name, min_id(&modal), max_id(&modal)),
+            ));
+        };
+        if modal.component_index(e.component).is_none() {
+            return Err(lc.invalid(
+                &format!("exciters[{}].component", i + 1),
+                e.component.name(),
+                format!("modal model '{}' holds no such component", modal.name),
+            ));
+        }
+        let _ = node;
+        exciters.push(ExciterPlacement {
+            node_id: e.node,
+            component: e.component,
+            params: e.params(&c.exciter_defaults),
+        });
+    }
+    let design = RigDesign {
+        name: c.case.name.clone(),
+        modal,
+        exciters,
+        internal_step_s: c.rig.internal_step_s,
+    };
+    design
+        .validate()
+        .map_err(|e| lc.invalid(&design_key(&e.field), &e.value, e.reason.clone()))?;
+    Ok(design)
+}
+
+/// Rig-design field names map onto case keys ("exciters[2].node" is the same in both).
+fn design_key(field: &str) -> String {
+    field.replace(".params", "")
+}
+
+fn min_id(m: &ModalModel) -> u32 {
+    m.nodes.iter().map(|n| n.id).min().unwrap_or(0)
+}
+
+fn max_id(m: &ModalModel) -> u32 {
+    m.nodes.iter().map(|n| n.id).max().unwrap_or(0)
+}
