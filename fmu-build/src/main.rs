@@ -1,1 +1,86 @@
-fn main(){}
+//! fmu-build: build the dwt cdylib, run the design steps of a case, write resources/ and zip the
+//! FMUs. `cargo fmu [CASE] -o DIR`; `--write-model-description` refreshes the checked-in
+//! modelDescription/ files of the default case.
+
+use anyhow::{bail, Context, Result};
+use clap::Parser;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+#[derive(Parser)]
+#[command(about = "Build the dwt FMUs for a case")]
+struct Args {
+    /// Case file or built-in case name.
+    #[arg(default_value = dwt::case::builtin::DEFAULT_CASE)]
+    case: String,
+    /// Output directory for the .fmu files.
+    #[arg(short, long, default_value = "target/fmu")]
+    out: PathBuf,
+    /// Override a case value: section.key=value (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+    /// Use the already built target/release/libdwt.so instead of running cargo.
+    #[arg(long)]
+    no_build: bool,
+    /// Also write modelDescription/<id>.xml in the repository (default case only).
+    #[arg(long)]
+    write_model_description: bool,
+}
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("fmu-build sits in the workspace").to_path_buf()
+}
+
+fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"))
+}
+
+fn build_cdylib(root: &Path) -> Result<PathBuf> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = Command::new(cargo)
+        .args(["build", "--release", "--quiet", "-p", "dwt", "--lib"])
+        .current_dir(root)
+        .status()
+        .context("running cargo build for the dwt cdylib")?;
+    if !status.success() {
+        bail!("cargo build of the dwt cdylib failed ({status})");
+    }
+    Ok(target_dir(root).join("release/libdwt.so"))
+}
+
+fn run(args: Args) -> Result<()> {
+    let root = workspace_root();
+    let so = if args.no_build {
+        target_dir(&root).join("release/libdwt.so")
+    } else {
+        build_cdylib(&root)?
+    };
+    if !so.is_file() {
+        bail!("shared library {} not found (build it with cargo build --release --lib)", so.display());
+    }
+    let lc = dwt::case::load(&args.case, &args.sets)?;
+    let design = dwt::pipeline::rig_design(&lc)?;
+    let resources = dwt::fmi::FmuResources::rig(design);
+    let packaged = dwt::fmu_package::package(&resources, &so, &args.out)?;
+    eprintln!("wrote {} ({} variables, GUID {})", packaged.fmu_path, packaged.n_variables, packaged.guid);
+    if args.write_model_description {
+        if args.case != dwt::case::builtin::DEFAULT_CASE || !args.sets.is_empty() {
+            bail!("--write-model-description is for the default case without --set only");
+        }
+        let path = root.join("modelDescription").join(format!("{}.xml", packaged.model_identifier));
+        std::fs::write(&path, dwt::fmu_package::model_description_xml(&resources)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run(Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("fmu-build: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

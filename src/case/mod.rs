@@ -136,15 +136,7 @@ fn finite_positive(lc: &LoadedCase, key: &str, v: f64) -> Result<(), CaseError> 
     }
 }
 
-/// Whether `t` is a whole multiple of `step` (to a relative 1e-9).
-pub fn is_whole_multiple(t: f64, step: f64) -> Option<u64> {
-    let n = (t / step).round();
-    if n >= 1.0 && ((t - n * step).abs() <= 1e-9 * t.abs().max(step)) {
-        Some(n as u64)
-    } else {
-        None
-    }
-}
+pub use crate::rig::discrete::whole_steps as is_whole_multiple;
 
 /// Checks that need no other stage's data (node ids are checked against the modal model later).
 fn validate(lc: &LoadedCase) -> Result<(), CaseError> {

@@ -43,6 +43,19 @@ pub fn zoh(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, step_s: f64) ->
     })
 }
 
+/// How many steps of `step` make `t`, if `t` is a whole multiple of it (to a relative 1e-9).
+pub fn whole_steps(t: f64, step: f64) -> Option<u64> {
+    if !(t.is_finite() && step.is_finite() && step > 0.0) {
+        return None;
+    }
+    let n = (t / step).round();
+    if n >= 1.0 && n < 9.0e15 && (t - n * step).abs() <= 1e-9 * t.abs().max(step) {
+        Some(n as u64)
+    } else {
+        None
+    }
+}
+
 /// The map of `n` steps with the input held: (A_d^n, Σ_{i<n} A_d^i B_d), by binary powering
 /// so a long communication step costs log₂ n matrix products once.
 pub fn lift(ad: &DMatrix<f64>, bd: &DMatrix<f64>, n: u64) -> (DMatrix<f64>, DMatrix<f64>) {

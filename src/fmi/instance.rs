@@ -1,0 +1,321 @@
+//! One FMU instance: the state machine, the clock and FMU-state snapshots around a model. Safe
+//! Rust only; `ffi.rs` turns C arguments into calls on this type.
+
+use super::model::{fmi_error, FmiError, FmuModel, Phase};
+use super::resources::FmuResources;
+use super::state::{is_allowed, FmiState};
+use super::types::Status;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Sent to the importer's logger: (status, category, message).
+pub type LogFn = Box<dyn Fn(Status, &str, &str)>;
+
+/// Written at the head of every live instance, checked on every call.
+pub const INSTANCE_MAGIC: u64 = 0x4457_545f_464d_5532; // "DWT_FMU2"
+
+/// Why a call failed: an illegal call sequence leaves the state as it was; any other failure
+/// puts the instance into the Error state (FMI 2.0 §2.1.3: reset or restore a state to go on).
+#[derive(Debug)]
+pub enum CallError {
+    IllegalCall(String),
+    Failed(FmiError),
+}
+
+impl From<FmiError> for CallError {
+    fn from(e: FmiError) -> Self {
+        CallError::Failed(e)
+    }
+}
+
+fn failed(msg: impl Into<String>) -> CallError {
+    CallError::Failed(fmi_error(msg))
+}
+
+#[derive(Serialize, Deserialize)]
+struct StateFile {
+    format: String,
+    guid: String,
+    time: f64,
+    model: serde_json::Value,
+}
+
+const STATE_FORMAT: &str = "dwt-fmu-state/1";
+
+pub struct Instance {
+    pub magic: u64,
+    pub name: String,
+    pub guid: String,
+    pub model_identifier: &'static str,
+    log: LogFn,
+    pub logging_on: bool,
+    pub state: FmiState,
+    pub time: f64,
+    model: Box<dyn FmuModel>,
+    /// FMU states handed out by fmi2GetFMUstate; the handle is the slot index + 1.
+    saved: Vec<Option<Vec<u8>>>,
+}
+
+impl Instance {
+    /// fmi2Instantiate after the C arguments are read: check the type and GUID, load resources.
+    pub fn new(
+        name: String,
+        fmu_type_is_cs: bool,
+        guid: String,
+        resource_dir: &Path,
+        log: LogFn,
+        logging_on: bool,
+    ) -> Result<Instance, (LogFn, String)> {
+        if name.is_empty() {
+            return Err((log, "fmi2Instantiate: instanceName must not be empty".into()));
+        }
+        if !fmu_type_is_cs {
+            return Err((log, "fmi2Instantiate: this FMU supports co-simulation only (fmuType must be fmi2CoSimulation)".into()));
+        }
+        let resources = match FmuResources::load_dir(resource_dir) {
+            Ok(r) => r,
+            Err(e) => return Err((log, format!("fmi2Instantiate: {e}"))),
+        };
+        let interface = match resources.interface() {
+            Ok(i) => i,
+            Err(e) => return Err((log, format!("fmi2Instantiate: resources do not describe a valid model: {e}"))),
+        };
+        if interface.guid != guid {
+            return Err((
+                log,
+                format!(
+                    "fmi2Instantiate: GUID mismatch: the model description says {guid} but resources/ hold {} (FMU rebuilt or files mixed?)",
+                    interface.guid
+                ),
+            ));
+        }
+        let model = match resources.instantiate_model() {
+            Ok(m) => m,
+            Err(e) => return Err((log, format!("fmi2Instantiate: {e}"))),
+        };
+        Ok(Instance {
+            magic: INSTANCE_MAGIC,
+            name,
+            guid,
+            model_identifier: resources.model_identifier(),
+            log,
+            logging_on,
+            state: FmiState::Instantiated,
+            time: 0.0,
+            model,
+            saved: Vec::new(),
+        })
+    }
+
+    pub fn log(&self, status: Status, message: &str) {
+        (self.log)(status, status.label(), message);
+    }
+
+    pub fn log_call(&self, message: &str) {
+        if self.logging_on {
+            (self.log)(Status::Ok, "logCalls", message);
+        }
+    }
+
+    pub fn check_allowed(&self, function: &str) -> Result<(), CallError> {
+        if is_allowed(function, self.state) {
+            Ok(())
+        } else {
+            Err(CallError::IllegalCall(format!(
+                "{function}: Illegal call sequence (the instance is in state {:?})",
+                self.state
+            )))
+        }
+    }
+
+    fn phase(&self) -> Phase {
+        match self.state {
+            FmiState::Instantiated | FmiState::InitializationMode => Phase::BeforeInitialization,
+            _ => Phase::Running,
+        }
+    }
+
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<Status, CallError> {
+        if !start_time.is_finite() {
+            return Err(failed(format!("fmi2SetupExperiment: startTime = {start_time} must be finite")));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return Err(failed(format!("fmi2SetupExperiment: stopTime = {stop} must be finite and >= startTime = {start_time}")));
+            }
+        }
+        self.time = start_time;
+        Ok(Status::Ok)
+    }
+
+    pub fn enter_initialization(&mut self) -> Result<Status, CallError> {
+        self.state = FmiState::InitializationMode;
+        Ok(Status::Ok)
+    }
+
+    pub fn exit_initialization(&mut self) -> Result<Status, CallError> {
+        self.model.exit_initialization()?;
+        self.state = FmiState::StepComplete;
+        Ok(Status::Ok)
+    }
+
+    pub fn terminate(&mut self) -> Result<Status, CallError> {
+        self.state = FmiState::Terminated;
+        Ok(Status::Ok)
+    }
+
+    pub fn reset(&mut self) -> Result<Status, CallError> {
+        self.model.reset()?;
+        self.time = 0.0;
+        self.state = FmiState::Instantiated;
+        Ok(Status::Ok)
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<Status, CallError> {
+        for (vr, v) in vrs.iter().zip(values.iter_mut()) {
+            *v = self.model.get_real(*vr)?;
+        }
+        Ok(Status::Ok)
+    }
+
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<Status, CallError> {
+        let phase = self.phase();
+        for (vr, v) in vrs.iter().zip(values.iter()) {
+            self.model.set_real(*vr, *v, phase)?;
+        }
+        Ok(Status::Ok)
+    }
+
+    /// Integer, Boolean and String: this FMU has no such variables, so any reference is unknown.
+    pub fn no_such_variables(&self, kind: &str, vrs: &[u32]) -> Result<Status, CallError> {
+        match vrs.first() {
+            None => Ok(Status::Ok),
+            Some(vr) => Err(failed(format!("unknown value reference {vr}: {} has no {kind} variables", self.model_identifier))),
+        }
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, CallError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(failed(format!("fmi2DoStep: communication step size must be > 0 but was {h}")));
+        }
+        let tol = 1e-9 * self.time.abs().max(1.0);
+        if !t.is_finite() || (t - self.time).abs() > tol {
+            return Err(failed(format!(
+                "fmi2DoStep: currentCommunicationPoint must be the current time {} but was {t}",
+                self.time
+            )));
+        }
+        self.model.do_step(h)?;
+        self.time = t + h;
+        Ok(Status::Ok)
+    }
+
+    pub fn real_status_last_successful_time(&self) -> f64 {
+        self.time
+    }
+
+    fn state_bytes(&self) -> Vec<u8> {
+        serde_json::to_vec(&StateFile {
+            format: STATE_FORMAT.into(),
+            guid: self.guid.clone(),
+            time: self.time,
+            model: self.model.snapshot(),
+        })
+        .expect("state serialises")
+    }
+
+    fn restore_bytes(&mut self, bytes: &[u8]) -> Result<(), CallError> {
+        let s: StateFile = serde_json::from_slice(bytes).map_err(|e| failed(format!("not a serialized FMU state of this FMU: {e}")))?;
+        if s.format != STATE_FORMAT || s.guid != self.guid {
+            return Err(failed(format!("FMU state was taken from another FMU (GUID {})", s.guid)));
+        }
+        if !s.time.is_finite() {
+            return Err(failed("FMU state holds a non-finite time"));
+        }
+        self.model.restore(&s.model)?;
+        self.time = s.time;
+        Ok(())
+    }
+
+    fn slot(&self, handle: usize) -> Result<&Vec<u8>, CallError> {
+        handle
+            .checked_sub(1)
+            .and_then(|i| self.saved.get(i))
+            .and_then(|s| s.as_ref())
+            .ok_or_else(|| failed(format!("FMU state handle {handle:#x} was not made by this instance or was freed")))
+    }
+
+    /// fmi2GetFMUstate: fill `handle` (0 = new) and return it.
+    pub fn get_fmu_state(&mut self, handle: usize) -> Result<usize, CallError> {
+        let bytes = self.state_bytes();
+        if handle != 0 {
+            self.slot(handle)?;
+            self.saved[handle - 1] = Some(bytes);
+            return Ok(handle);
+        }
+        self.store(bytes)
+    }
+
+    fn store(&mut self, bytes: Vec<u8>) -> Result<usize, CallError> {
+        if let Some(i) = self.saved.iter().position(|s| s.is_none()) {
+            self.saved[i] = Some(bytes);
+            return Ok(i + 1);
+        }
+        self.saved.push(Some(bytes));
+        Ok(self.saved.len())
+    }
+
+    pub fn set_fmu_state(&mut self, handle: usize) -> Result<Status, CallError> {
+        let bytes = self.slot(handle)?.clone();
+        self.restore_bytes(&bytes)?;
+        // A restored state is a consistent point to go on from (FMI 2.0 §2.1.8).
+        if matches!(self.state, FmiState::Error | FmiState::StepFailed | FmiState::StepCanceled) {
+            self.state = FmiState::StepComplete;
+        }
+        Ok(Status::Ok)
+    }
+
+    pub fn free_fmu_state(&mut self, handle: usize) -> Result<Status, CallError> {
+        if handle == 0 {
+            return Ok(Status::Ok); // freeing NULL is a no-op, as free(NULL)
+        }
+        self.slot(handle)?;
+        self.saved[handle - 1] = None;
+        Ok(Status::Ok)
+    }
+
+    pub fn serialized_size(&self, handle: usize) -> Result<usize, CallError> {
+        Ok(self.slot(handle)?.len())
+    }
+
+    pub fn serialize(&self, handle: usize, out: &mut [u8]) -> Result<Status, CallError> {
+        let bytes = self.slot(handle)?;
+        if out.len() < bytes.len() {
+            return Err(failed(format!(
+                "fmi2SerializeFMUstate: buffer of {} bytes is smaller than fmi2SerializedFMUstateSize = {}",
+                out.len(),
+                bytes.len()
+            )));
+        }
+        out[..bytes.len()].copy_from_slice(bytes);
+        Ok(Status::Ok)
+    }
+
+    pub fn deserialize(&mut self, bytes: &[u8], handle: usize) -> Result<usize, CallError> {
+        // Check it parses and belongs here before handing out a handle.
+        let s: StateFile = serde_json::from_slice(bytes).map_err(|e| failed(format!("fmi2DeSerializeFMUstate: not a serialized state of this FMU: {e}")))?;
+        if s.guid != self.guid {
+            return Err(failed(format!("fmi2DeSerializeFMUstate: state was serialized by another FMU (GUID {})", s.guid)));
+        }
+        if handle != 0 && self.slot(handle).is_ok() {
+            self.saved[handle - 1] = Some(bytes.to_vec());
+            return Ok(handle);
+        }
+        self.store(bytes.to_vec())
+    }
+
+    /// Leaves the instance after a failed call.
+    pub fn mark_error(&mut self) {
+        self.state = FmiState::Error;
+    }
+}

@@ -1,0 +1,42 @@
+//! What the FMI layer asks of a model: FMI-shaped calls on plain Rust types, every failure a
+//! `Result`. The ABI in `ffi.rs` knows no model; `instance.rs` drives one through this trait.
+
+use super::variables::VariableTable;
+
+/// A failed call, with the message the importer's logger receives.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct FmiError(pub String);
+
+pub fn fmi_error(msg: impl Into<String>) -> FmiError {
+    FmiError(msg.into())
+}
+
+/// In which phase a value is being set: fixed parameters may change only before initialization ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    BeforeInitialization,
+    Running,
+}
+
+pub trait FmuModel {
+    fn variables(&self) -> &VariableTable;
+
+    fn get_real(&mut self, vr: u32) -> Result<f64, FmiError>;
+
+    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), FmiError>;
+
+    /// End of initialization: check the parameters together and build what stepping needs.
+    fn exit_initialization(&mut self) -> Result<(), FmiError>;
+
+    /// Advance from the current time by `step_s` with the inputs held.
+    fn do_step(&mut self, step_s: f64) -> Result<(), FmiError>;
+
+    /// Back to the state right after instantiation (start values, zero state).
+    fn reset(&mut self) -> Result<(), FmiError>;
+
+    /// Everything that changes while running, as JSON (FMU state snapshots and serialization).
+    fn snapshot(&self) -> serde_json::Value;
+
+    fn restore(&mut self, snapshot: &serde_json::Value) -> Result<(), FmiError>;
+}

@@ -1,0 +1,297 @@
+//! modelDescription.xml generated from the variable table (serde + quick-xml), in the XSD's
+//! child order: CoSimulation, UnitDefinitions, LogCategories, DefaultExperiment, ModelVariables,
+//! ModelStructure. No generation date, so the checked-in file is reproducible.
+
+use super::units::base_exponents;
+use super::variables::{Causality, VariableTable};
+use serde::Serialize;
+
+/// Everything the XML says about one FMU.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FmuInterface {
+    pub model_identifier: String,
+    pub description: String,
+    pub guid: String,
+    pub variables: VariableTable,
+    pub default_step_s: f64,
+    pub default_stop_s: f64,
+}
+
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logStatusError", "Errors: a call failed; the message says which value and why"),
+    ("logStatusWarning", "Warnings"),
+    ("logCalls", "Each FMI call (debug logging)"),
+];
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct Md {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: String,
+    #[serde(rename = "@guid")]
+    guid: String,
+    #[serde(rename = "@description")]
+    description: String,
+    #[serde(rename = "@generationTool")]
+    generation_tool: String,
+    #[serde(rename = "@variableNamingConvention")]
+    naming: &'static str,
+    #[serde(rename = "@numberOfEventIndicators")]
+    event_indicators: u32,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSim,
+    #[serde(rename = "UnitDefinitions")]
+    unit_definitions: UnitDefs,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCats,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperiment,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructure,
+}
+
+#[derive(Serialize)]
+struct CoSim {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: String,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    variable_step: bool,
+    #[serde(rename = "@canInterpolateInputs")]
+    interpolate_inputs: bool,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    max_output_derivative_order: u32,
+    #[serde(rename = "@canRunAsynchronuously")]
+    asynchronous: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    no_memory_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    get_set_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    serialize_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct UnitDefs {
+    #[serde(rename = "Unit")]
+    units: Vec<Unit>,
+}
+
+#[derive(Serialize)]
+struct Unit {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "BaseUnit")]
+    base: BaseUnit,
+}
+
+#[derive(Serialize)]
+struct BaseUnit {
+    #[serde(rename = "@kg", skip_serializing_if = "Option::is_none")]
+    kg: Option<i32>,
+    #[serde(rename = "@m", skip_serializing_if = "Option::is_none")]
+    m: Option<i32>,
+    #[serde(rename = "@s", skip_serializing_if = "Option::is_none")]
+    s: Option<i32>,
+    #[serde(rename = "@A", skip_serializing_if = "Option::is_none")]
+    a: Option<i32>,
+}
+
+#[derive(Serialize)]
+struct LogCats {
+    #[serde(rename = "Category")]
+    categories: Vec<Category>,
+}
+
+#[derive(Serialize)]
+struct Category {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@description")]
+    description: String,
+}
+
+#[derive(Serialize)]
+struct DefaultExperiment {
+    #[serde(rename = "@startTime")]
+    start: f64,
+    #[serde(rename = "@stopTime")]
+    stop: f64,
+    #[serde(rename = "@stepSize")]
+    step: f64,
+}
+
+#[derive(Serialize)]
+struct ModelVariables {
+    #[serde(rename = "ScalarVariable")]
+    variables: Vec<ScalarVariable>,
+}
+
+#[derive(Serialize)]
+struct ScalarVariable {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description")]
+    description: String,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "Real")]
+    real: Real,
+}
+
+#[derive(Serialize)]
+struct Real {
+    #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+    unit: Option<String>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<f64>,
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct ModelStructure {
+    #[serde(rename = "Outputs")]
+    outputs: Unknowns,
+    #[serde(rename = "InitialUnknowns")]
+    initial_unknowns: Unknowns,
+}
+
+#[derive(Serialize)]
+struct Unknowns {
+    #[serde(rename = "Unknown")]
+    unknowns: Vec<Unknown>,
+}
+
+#[derive(Serialize)]
+struct Unknown {
+    #[serde(rename = "@index")]
+    index: u32,
+    /// Empty: no output depends directly on an input (the rig has no feed-through, D = 0).
+    #[serde(rename = "@dependencies")]
+    dependencies: String,
+}
+
+fn nz(v: i32) -> Option<i32> {
+    (v != 0).then_some(v)
+}
+
+/// The XML text of an interface.
+pub fn to_xml(fi: &FmuInterface) -> String {
+    let units = fi
+        .variables
+        .units()
+        .into_iter()
+        .map(|u| {
+            let e = base_exponents(u).unwrap_or([0; 4]);
+            Unit {
+                name: u.to_string(),
+                base: BaseUnit {
+                    kg: nz(e[0]),
+                    m: nz(e[1]),
+                    s: nz(e[2]),
+                    a: nz(e[3]),
+                },
+            }
+        })
+        .collect();
+    let variables = fi
+        .variables
+        .variables
+        .iter()
+        .map(|v| ScalarVariable {
+            name: v.name.clone(),
+            value_reference: v.value_reference,
+            description: v.description.clone(),
+            causality: v.causality.as_str(),
+            variability: v.variability.as_str(),
+            initial: match v.causality {
+                Causality::Parameter => Some("exact"),
+                _ => None,
+            },
+            real: Real {
+                unit: (!v.unit.is_empty()).then(|| v.unit.to_string()),
+                start: v.start,
+                min: v.min,
+            },
+        })
+        .collect();
+    let outputs: Vec<Unknown> = fi
+        .variables
+        .outputs()
+        .map(|v| Unknown {
+            index: v.value_reference,
+            dependencies: String::new(),
+        })
+        .collect();
+    let initial: Vec<Unknown> = fi
+        .variables
+        .outputs()
+        .map(|v| Unknown {
+            index: v.value_reference,
+            dependencies: String::new(),
+        })
+        .collect();
+    let md = Md {
+        fmi_version: "2.0",
+        model_name: fi.model_identifier.clone(),
+        guid: fi.guid.clone(),
+        description: fi.description.clone(),
+        generation_tool: format!("dwt-flutter {}", env!("CARGO_PKG_VERSION")),
+        naming: "structured",
+        event_indicators: 0,
+        co_simulation: CoSim {
+            model_identifier: fi.model_identifier.clone(),
+            needs_execution_tool: false,
+            variable_step: true,
+            interpolate_inputs: false,
+            max_output_derivative_order: 0,
+            asynchronous: false,
+            once_per_process: false,
+            no_memory_functions: true,
+            get_set_state: true,
+            serialize_state: true,
+            directional_derivative: false,
+        },
+        unit_definitions: UnitDefs { units },
+        log_categories: LogCats {
+            categories: LOG_CATEGORIES
+                .iter()
+                .map(|(n, d)| Category {
+                    name: n.to_string(),
+                    description: d.to_string(),
+                })
+                .collect(),
+        },
+        default_experiment: DefaultExperiment {
+            start: 0.0,
+            stop: fi.default_stop_s,
+            step: fi.default_step_s,
+        },
+        model_variables: ModelVariables { variables },
+        model_structure: ModelStructure {
+            outputs: Unknowns { unknowns: outputs },
+            initial_unknowns: Unknowns { unknowns: initial },
+        },
+    };
+    let mut body = String::new();
+    let mut ser = quick_xml::se::Serializer::new(&mut body);
+    ser.indent(' ', 2);
+    md.serialize(ser).expect("the model description always serialises");
+    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
+}

@@ -1,0 +1,236 @@
+//! DwtRig: the coupled plate-exciter rig behind the FMI interface. Inputs are amplifier
+//! voltages, outputs point motions, exciter forces and coil currents; the internal step and
+//! every exciter parameter are fixed parameters that may be set before initialization ends.
+
+use super::model::{fmi_error, FmiError, FmuModel, Phase};
+use super::variables::{Causality, Variability, VariableTable};
+use crate::exciters::ExciterParam;
+use crate::rig::{discrete::whole_steps, simulator::SimState, OutputKind, RigDesign, Simulator};
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Role {
+    InternalStep,
+    Input(usize),
+    Output(usize),
+    Param(usize, ExciterParam),
+}
+
+fn output_name(kind: OutputKind) -> (&'static str, &'static str, &'static str) {
+    match kind {
+        OutputKind::PointDisplacement => ("point_displacement", "m", "displacement of the structure at exciter point"),
+        OutputKind::PointVelocity => ("point_velocity", "m/s", "velocity of the structure at exciter point"),
+        OutputKind::PointAcceleration => ("point_acceleration", "m/s2", "acceleration of the structure at exciter point"),
+        OutputKind::ExciterForce => ("exciter_force", "N", "force exciter applies to the structure (force transducer) at point"),
+        OutputKind::CoilCurrent => ("coil_current", "A", "coil current of exciter"),
+    }
+}
+
+/// The variable table of a rig design and the role of each value reference.
+fn rig_variables(design: &RigDesign) -> (VariableTable, Vec<Role>) {
+    let j = design.n_exciters();
+    let mut t = VariableTable::default();
+    let mut roles = Vec::new();
+    t.push(
+        "internal_step_s",
+        Causality::Parameter,
+        Variability::Fixed,
+        "s",
+        "fixed internal step of the exact zero-order-hold discretisation; communication steps must be whole multiples of it",
+        Some(design.internal_step_s),
+        Some(0.0),
+    );
+    roles.push(Role::InternalStep);
+    for i in 0..j {
+        t.push(
+            format!("amplifier_voltage[{}]", i + 1),
+            Causality::Input,
+            Variability::Continuous,
+            "V",
+            format!("input voltage of power amplifier {} (held over a communication step)", i + 1),
+            Some(0.0),
+            None,
+        );
+        roles.push(Role::Input(i));
+    }
+    for kind in OutputKind::ALL {
+        let (name, unit, what) = output_name(kind);
+        for i in 0..j {
+            let e = &design.exciters[i];
+            t.push(
+                format!("{name}[{}]", i + 1),
+                Causality::Output,
+                Variability::Continuous,
+                unit,
+                format!("{what} {} (node {}, {})", i + 1, e.node_id, e.component.name()),
+                None,
+                None,
+            );
+            roles.push(Role::Output(kind.block() * j + i));
+        }
+    }
+    for (i, e) in design.exciters.iter().enumerate() {
+        for p in ExciterParam::ALL {
+            t.push(
+                format!("exciter[{}].{}", i + 1, p.field_name()),
+                Causality::Parameter,
+                Variability::Fixed,
+                p.unit(),
+                format!("exciter {}: {}", i + 1, p.description()),
+                Some(p.get(&e.params)),
+                Some(0.0),
+            );
+            roles.push(Role::Param(i, p));
+        }
+    }
+    (t, roles)
+}
+
+#[derive(Serialize, Deserialize)]
+struct RigSnapshot {
+    design: RigDesign,
+    sim: SimState,
+}
+
+pub struct RigFmu {
+    nominal: RigDesign,
+    current: RigDesign,
+    table: VariableTable,
+    roles: Vec<Role>,
+    sim: Simulator,
+    /// Parameters changed since the simulator was built.
+    dirty: bool,
+}
+
+impl RigFmu {
+    pub fn new(design: RigDesign) -> Result<Self, String> {
+        let (table, roles) = rig_variables(&design);
+        let (_, sim) = crate::rig::simulator_for(&design)?;
+        Ok(RigFmu {
+            current: design.clone(),
+            nominal: design,
+            table,
+            roles,
+            sim,
+            dirty: false,
+        })
+    }
+
+    fn role(&self, vr: u32) -> Result<(Role, &str), FmiError> {
+        let v = self.table.get(vr).ok_or_else(|| {
+            fmi_error(format!(
+                "unknown value reference {vr} (DwtRig has 1..={} for this design)",
+                self.table.len()
+            ))
+        })?;
+        Ok((self.roles[vr as usize - 1], v.name.as_str()))
+    }
+
+    fn rebuild(&mut self) -> Result<(), FmiError> {
+        let (_, mut sim) = crate::rig::simulator_for(&self.current).map_err(fmi_error)?;
+        for i in 0..sim.n_inputs() {
+            sim.set_input(i, self.sim.input(i));
+        }
+        self.sim = sim;
+        self.dirty = false;
+        Ok(())
+    }
+}
+
+impl FmuModel for RigFmu {
+    fn variables(&self) -> &VariableTable {
+        &self.table
+    }
+
+    fn get_real(&mut self, vr: u32) -> Result<f64, FmiError> {
+        let (role, _) = self.role(vr)?;
+        Ok(match role {
+            Role::InternalStep => self.current.internal_step_s,
+            Role::Input(i) => self.sim.input(i),
+            Role::Output(row) => {
+                if self.dirty {
+                    self.rebuild()?;
+                }
+                self.sim.outputs()[row]
+            }
+            Role::Param(i, p) => p.get(&self.current.exciters[i].params),
+        })
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), FmiError> {
+        let (role, name) = self.role(vr)?;
+        let name = name.to_string();
+        match role {
+            Role::Output(_) => Err(fmi_error(format!("{name} is an output and cannot be set"))),
+            Role::Input(i) => {
+                if !value.is_finite() {
+                    return Err(fmi_error(format!("{name} = {value}: inputs must be finite")));
+                }
+                self.sim.set_input(i, value);
+                Ok(())
+            }
+            Role::InternalStep | Role::Param(..) if phase == Phase::Running => Err(fmi_error(format!(
+                "{name} is a fixed parameter: set it before fmi2ExitInitializationMode (tried {value})"
+            ))),
+            Role::InternalStep => {
+                if !(value.is_finite() && value > 0.0) {
+                    return Err(fmi_error(format!("{name} = {value}: must be finite and > 0")));
+                }
+                self.current.internal_step_s = value;
+                self.dirty = true;
+                Ok(())
+            }
+            Role::Param(i, p) => {
+                p.check(value).map_err(|msg| fmi_error(format!("exciter[{}].{msg}", i + 1)))?;
+                p.set(&mut self.current.exciters[i].params, value);
+                self.dirty = true;
+                Ok(())
+            }
+        }
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), FmiError> {
+        if self.dirty {
+            self.rebuild()?;
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, step_s: f64) -> Result<(), FmiError> {
+        let dt = self.current.internal_step_s;
+        let n = whole_steps(step_s, dt).ok_or_else(|| {
+            fmi_error(format!(
+                "communication step {step_s} s is not a whole multiple of internal_step_s = {dt} s; use n * {dt} s or set internal_step_s to divide it"
+            ))
+        })?;
+        self.sim.advance(n);
+        Ok(())
+    }
+
+    fn reset(&mut self) -> Result<(), FmiError> {
+        self.current = self.nominal.clone();
+        self.sim.reset();
+        self.rebuild()
+    }
+
+    fn snapshot(&self) -> serde_json::Value {
+        serde_json::to_value(RigSnapshot {
+            design: self.current.clone(),
+            sim: self.sim.snapshot(),
+        })
+        .expect("snapshot serialises")
+    }
+
+    fn restore(&mut self, snapshot: &serde_json::Value) -> Result<(), FmiError> {
+        let s: RigSnapshot = serde_json::from_value(snapshot.clone())
+            .map_err(|e| fmi_error(format!("FMU state is not a DwtRig state: {e}")))?;
+        if s.design.n_exciters() != self.nominal.n_exciters() || s.design.n_modes() != self.nominal.n_modes() {
+            return Err(fmi_error("FMU state belongs to a rig of another size"));
+        }
+        if s.design != self.current || self.dirty {
+            self.current = s.design;
+            self.rebuild()?;
+        }
+        self.sim.restore(&s.sim).map_err(fmi_error)
+    }
+}

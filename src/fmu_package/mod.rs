@@ -1,0 +1,89 @@
+//! Zip an FMU: modelDescription.xml from the variable table, the cdylib as
+//! binaries/linux64/<modelIdentifier>.so, and the designed data in resources/.
+
+use crate::fmi::{to_xml, FmuResources};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, thiserror::Error)]
+pub enum PackageError {
+    #[error("{0}")]
+    Design(String),
+    #[error("cannot {what} {path}: {source}")]
+    Io {
+        what: &'static str,
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("zip {path}: {source}")]
+    Zip { path: String, source: zip::result::ZipError },
+}
+
+fn io<'a>(what: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> PackageError + 'a {
+    move |source| PackageError::Io {
+        what,
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+/// The shared library next to the running executable (cargo puts `libdwt.so` beside `dwt` and
+/// `fmu-build` in target/<profile>/).
+pub fn find_cdylib() -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    let dir = exe.parent()?;
+    for cand in [dir.join("libdwt.so"), dir.join("../libdwt.so")] {
+        if cand.is_file() {
+            return Some(cand);
+        }
+    }
+    None
+}
+
+/// What a packaged FMU holds, for the caller to report.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Packaged {
+    pub fmu_path: String,
+    pub model_identifier: String,
+    pub guid: String,
+    pub n_variables: usize,
+}
+
+/// Write `<out_dir>/<modelIdentifier>.fmu`.
+pub fn package(resources: &FmuResources, cdylib: &Path, out_dir: &Path) -> Result<Packaged, PackageError> {
+    let interface = resources.interface().map_err(PackageError::Design)?;
+    let id = &interface.model_identifier;
+    let xml = to_xml(&interface);
+    let so = std::fs::read(cdylib).map_err(io("read the shared library", cdylib))?;
+    std::fs::create_dir_all(out_dir).map_err(io("create", out_dir))?;
+    let fmu_path = out_dir.join(format!("{id}.fmu"));
+    let file = std::fs::File::create(&fmu_path).map_err(io("create", &fmu_path))?;
+    let zerr = |source| PackageError::Zip {
+        path: fmu_path.display().to_string(),
+        source,
+    };
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let resources_json = resources.to_json();
+    let entries: [(String, &[u8]); 3] = [
+        ("modelDescription.xml".into(), xml.as_bytes()),
+        (format!("binaries/linux64/{id}.so"), &so),
+        (format!("resources/{}", crate::fmi::resources::RESOURCE_FILE), resources_json.as_bytes()),
+    ];
+    for (name, bytes) in entries.iter() {
+        zip.start_file(name.as_str(), opts).map_err(zerr)?;
+        zip.write_all(bytes).map_err(io("write into", &fmu_path))?;
+    }
+    zip.finish().map_err(zerr)?;
+    Ok(Packaged {
+        fmu_path: fmu_path.display().to_string(),
+        model_identifier: id.clone(),
+        guid: interface.guid,
+        n_variables: interface.variables.len(),
+    })
+}
+
+/// The model description text of a resources set (what `modelDescription/<id>.xml` holds).
+pub fn model_description_xml(resources: &FmuResources) -> Result<String, PackageError> {
+    Ok(to_xml(&resources.interface().map_err(PackageError::Design)?))
+}
