@@ -20,7 +20,10 @@ pub fn modal_model(lc: &LoadedCase) -> Result<ModalModel, CaseError> {
             lc.invalid(
                 "structure.modal_model",
                 spec,
-                format!("no such built-in modal model (built-in: {}); a file path must end in .json", builtin::modal_model_names()),
+                format!(
+                    "no such built-in modal model (built-in: {}); a file path must end in .json",
+                    builtin::modal_model_names()
+                ),
             )
         })?;
         ModalModel::from_json_str(b.text, &format!("builtin:{spec}"))
@@ -34,7 +37,9 @@ pub fn modal_model(lc: &LoadedCase) -> Result<ModalModel, CaseError> {
                 format!("the modal model '{}' has only {} modes", model.name, model.n_modes()),
             ))
         }
-        Some(n) => model.truncated(n).map_err(|e| lc.invalid("structure.n_modes", n, e.to_string()))?,
+        Some(n) => model
+            .truncated(n)
+            .map_err(|e| lc.invalid("structure.n_modes", n, e.to_string()))?,
         None => model,
     };
     if let Some(z) = s.damping_ratio {
@@ -55,7 +60,12 @@ pub fn rig_design(lc: &LoadedCase) -> Result<RigDesign, CaseError> {
             return Err(lc.invalid(
                 &format!("exciters[{}].node", i + 1),
                 e.node,
-                format!("modal model '{}' has no such node (ids {}..={})", modal.name, min_id(&modal), max_id(&modal)),
+                format!(
+                    "modal model '{}' has no such node (ids {}..={})",
+                    modal.name,
+                    min_id(&modal),
+                    max_id(&modal)
+                ),
             ));
         };
         if modal.component_index(e.component).is_none() {

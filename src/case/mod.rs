@@ -48,7 +48,11 @@ impl LoadedCase {
 
     /// An error about the value at `key`, pointing at its line (or at the `--set` that made it).
     pub fn invalid(&self, key: &str, value: impl ToString, reason: impl Into<String>) -> CaseError {
-        if let Some((_, arg)) = self.overridden.iter().find(|(p, _)| key == p || key.starts_with(&format!("{p}."))) {
+        if let Some((_, arg)) = self
+            .overridden
+            .iter()
+            .find(|(p, _)| key == p || key.starts_with(&format!("{p}.")))
+        {
             return CaseError::Override {
                 arg: arg.clone(),
                 message: format!("{key} = {}: {}", value.to_string(), reason.into()),
@@ -204,14 +208,20 @@ fn validate(lc: &LoadedCase) -> Result<(), CaseError> {
         return Err(lc.invalid(
             "demo.sweep_end_hz",
             demo.sweep_end_hz,
-            format!("must be below the Nyquist frequency {} Hz of the communication step", 0.5 / demo.communication_step_s),
+            format!(
+                "must be below the Nyquist frequency {} Hz of the communication step",
+                0.5 / demo.communication_step_s
+            ),
         ));
     }
     if is_whole_multiple(demo.communication_step_s, c.rig.internal_step_s).is_none() {
         return Err(lc.invalid(
             "demo.communication_step_s",
             demo.communication_step_s,
-            format!("must be a whole multiple of rig.internal_step_s = {}", c.rig.internal_step_s),
+            format!(
+                "must be a whole multiple of rig.internal_step_s = {}",
+                c.rig.internal_step_s
+            ),
         ));
     }
     Ok(())
@@ -219,7 +229,9 @@ fn validate(lc: &LoadedCase) -> Result<(), CaseError> {
 
 /// "resistance_ohm = -0.5 must be > 0" → "must be > 0" (the key and value are printed already).
 fn rule(msg: &str) -> String {
-    msg.find("must").map(|i| msg[i..].to_string()).unwrap_or_else(|| msg.to_string())
+    msg.find("must")
+        .map(|i| msg[i..].to_string())
+        .unwrap_or_else(|| msg.to_string())
 }
 
 #[cfg(test)]

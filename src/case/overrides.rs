@@ -7,7 +7,10 @@ use toml_edit::{DocumentMut, Item, Table, Value};
 
 /// Parse one `--set` argument into its canonical path and value.
 pub fn parse_arg(arg: &str) -> Result<(Vec<Seg>, Value), CaseError> {
-    let err = |message: String| CaseError::Override { arg: arg.to_string(), message };
+    let err = |message: String| CaseError::Override {
+        arg: arg.to_string(),
+        message,
+    };
     let (path, raw) = arg
         .split_once('=')
         .ok_or_else(|| err("expected section.key=value".into()))?;
@@ -59,7 +62,10 @@ pub fn path_text(segs: &[Seg]) -> String {
 /// Apply one `--set` to the document; returns the canonical path it changed.
 pub fn apply(doc: &mut DocumentMut, arg: &str) -> Result<String, CaseError> {
     let (segs, value) = parse_arg(arg)?;
-    let err = |message: String| CaseError::Override { arg: arg.to_string(), message };
+    let err = |message: String| CaseError::Override {
+        arg: arg.to_string(),
+        message,
+    };
     let mut table: &mut Table = doc.as_table_mut();
     let mut i = 0;
     while i + 1 < segs.len() {
@@ -104,8 +110,14 @@ mod tests {
         let mut doc: DocumentMut = "[rig]\ninternal_step_s = 1e-4\n[[exciters]]\nnode = 1\n[[exciters]]\nnode = 2\n"
             .parse()
             .unwrap();
-        assert_eq!(apply(&mut doc, "rig.internal_step_s=2e-4").unwrap(), "rig.internal_step_s");
-        assert_eq!(apply(&mut doc, "exciters.2.resistance_ohm=0.6").unwrap(), "exciters[2].resistance_ohm");
+        assert_eq!(
+            apply(&mut doc, "rig.internal_step_s=2e-4").unwrap(),
+            "rig.internal_step_s"
+        );
+        assert_eq!(
+            apply(&mut doc, "exciters.2.resistance_ohm=0.6").unwrap(),
+            "exciters[2].resistance_ohm"
+        );
         assert_eq!(apply(&mut doc, "case.name=hello").unwrap(), "case.name");
         let t = doc.to_string();
         assert!(t.contains("internal_step_s = 2e-4"), "{t}");

@@ -72,15 +72,22 @@ fn set_overrides_and_its_errors_name_the_argument() {
     let lc = from_text(MINIMAL, &["rig.internal_step_s=5e-5", "exciters.1.inductance_h=1e-3"]).unwrap();
     assert_eq!(lc.case.rig.internal_step_s, 5e-5);
     assert_eq!(lc.case.exciters[0].inductance_h, Some(1e-3));
-    let e = from_text(MINIMAL, &["exciters[1].inductance_h=0"]).unwrap_err().to_string();
-    assert!(e.contains("--set exciters[1].inductance_h=0") && e.contains("must be > 0"), "{e}");
+    let e = from_text(MINIMAL, &["exciters[1].inductance_h=0"])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("--set exciters[1].inductance_h=0") && e.contains("must be > 0"),
+        "{e}"
+    );
     let e = from_text(MINIMAL, &["rig.no_such_key=1"]).unwrap_err().to_string();
     assert!(e.contains("no_such_key"), "{e}");
 }
 
 #[test]
 fn communication_step_must_be_whole_multiple() {
-    let e = from_text(MINIMAL, &["demo.communication_step_s=1.5e-4"]).unwrap_err().to_string();
+    let e = from_text(MINIMAL, &["demo.communication_step_s=1.5e-4"])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("whole multiple"), "{e}");
     assert_eq!(is_whole_multiple(1e-3, 1e-4), Some(10));
     assert_eq!(is_whole_multiple(0.3, 0.1), Some(3));

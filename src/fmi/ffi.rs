@@ -30,7 +30,16 @@ fn make_logger(functions: &fmi2CallbackFunctions, instance_name: String) -> LogF
             let msg = c_string_lossy(message);
             // SAFETY: the importer promised a valid logger for the instance's lifetime; the
             // message goes as the argument of "%s" so a '%' in it is never interpreted.
-            unsafe { f(env, name.as_ptr(), status as fmi2Status, cat.as_ptr(), c"%s".as_ptr(), msg.as_ptr()) };
+            unsafe {
+                f(
+                    env,
+                    name.as_ptr(),
+                    status as fmi2Status,
+                    cat.as_ptr(),
+                    c"%s".as_ptr(),
+                    msg.as_ptr(),
+                )
+            };
         }
     })
 }
@@ -57,7 +66,9 @@ unsafe fn slice<'a, T>(p: *const T, n: size_t, what: &str) -> Result<&'a [T], Ca
         return Ok(&[]);
     }
     if p.is_null() {
-        return Err(CallError::Failed(super::model::fmi_error(format!("{what} is NULL but {n} values were announced"))));
+        return Err(CallError::Failed(super::model::fmi_error(format!(
+            "{what} is NULL but {n} values were announced"
+        ))));
     }
     Ok(std::slice::from_raw_parts(p, n))
 }
@@ -67,7 +78,9 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: size_t, what: &str) -> Result<&'a mut [
         return Ok(&mut []);
     }
     if p.is_null() {
-        return Err(CallError::Failed(super::model::fmi_error(format!("{what} is NULL but {n} values were announced"))));
+        return Err(CallError::Failed(super::model::fmi_error(format!(
+            "{what} is NULL but {n} values were announced"
+        ))));
     }
     Ok(std::slice::from_raw_parts_mut(p, n))
 }
@@ -78,7 +91,11 @@ unsafe fn out<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, CallError> {
 }
 
 /// Run one FMI call on an instance: state check, body under catch_unwind, errors logged.
-fn guard(c: fmi2Component, function: &'static str, body: impl FnOnce(&mut Instance) -> Result<Status, CallError>) -> fmi2Status {
+fn guard(
+    c: fmi2Component,
+    function: &'static str,
+    body: impl FnOnce(&mut Instance) -> Result<Status, CallError>,
+) -> fmi2Status {
     // SAFETY: `instance` checks null, alignment and the magic word of instances we made.
     let Some(inst) = (unsafe { instance(c) }) else {
         return Status::Error as fmi2Status;
@@ -95,7 +112,11 @@ fn guard(c: fmi2Component, function: &'static str, body: impl FnOnce(&mut Instan
             Status::Error as fmi2Status
         }
         Ok(Err(CallError::Failed(e))) => {
-            let msg = if e.0.starts_with("fmi2") { e.0 } else { format!("{function}: {}", e.0) };
+            let msg = if e.0.starts_with("fmi2") {
+                e.0
+            } else {
+                format!("{function}: {}", e.0)
+            };
             inst.log(Status::Error, &msg);
             inst.mark_error();
             Status::Error as fmi2Status
@@ -109,7 +130,10 @@ fn guard(c: fmi2Component, function: &'static str, body: impl FnOnce(&mut Instan
             let inst = AssertUnwindSafe(inst);
             let _ = catch_unwind(move || {
                 let inst = inst;
-                inst.0.log(Status::Fatal, &format!("{function}: internal error ({what}); the instance cannot go on"));
+                inst.0.log(
+                    Status::Fatal,
+                    &format!("{function}: internal error ({what}); the instance cannot go on"),
+                );
             });
             Status::Fatal as fmi2Status
         }
@@ -129,7 +153,12 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, logging_on: fmi2Boolean, _n: size_t, _categories: *const fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    _n: size_t,
+    _categories: *const fmi2String,
+) -> fmi2Status {
     guard(c, "fmi2SetDebugLogging", |i| {
         i.logging_on = logging_on != FMI2_FALSE;
         Ok(Status::Ok)
@@ -168,7 +197,14 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Ok(d) => d,
             Err(e) => return fail(&log, &format!("fmi2Instantiate: {e}")),
         };
-        match Instance::new(name, fmu_type == FMI2_CO_SIMULATION, guid, &dir, log, logging_on != FMI2_FALSE) {
+        match Instance::new(
+            name,
+            fmu_type == FMI2_CO_SIMULATION,
+            guid,
+            &dir,
+            log,
+            logging_on != FMI2_FALSE,
+        ) {
             Ok(inst) => Box::into_raw(Box::new(inst)) as fmi2Component,
             Err((log, msg)) => fail(&log, &msg),
         }
@@ -200,7 +236,9 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
 ) -> fmi2Status {
-    guard(c, "fmi2SetupExperiment", |i| i.setup_experiment(start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time)))
+    guard(c, "fmi2SetupExperiment", |i| {
+        i.setup_experiment(start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time))
+    })
 }
 
 #[no_mangle]
@@ -226,43 +264,99 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 // ---- Getting and setting values ------------------------------------------------------------
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *mut fmi2Real) -> fmi2Status {
-    guard(c, "fmi2GetReal", |i| i.get_real(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    guard(c, "fmi2GetReal", |i| {
+        i.get_real(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, _value: *mut fmi2Integer) -> fmi2Status {
-    guard(c, "fmi2GetInteger", |i| i.no_such_variables("Integer", slice(vr, nvr, "vr")?))
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    _value: *mut fmi2Integer,
+) -> fmi2Status {
+    guard(c, "fmi2GetInteger", |i| {
+        i.no_such_variables("Integer", slice(vr, nvr, "vr")?)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, _value: *mut fmi2Boolean) -> fmi2Status {
-    guard(c, "fmi2GetBoolean", |i| i.no_such_variables("Boolean", slice(vr, nvr, "vr")?))
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    _value: *mut fmi2Boolean,
+) -> fmi2Status {
+    guard(c, "fmi2GetBoolean", |i| {
+        i.no_such_variables("Boolean", slice(vr, nvr, "vr")?)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, _value: *mut fmi2String) -> fmi2Status {
-    guard(c, "fmi2GetString", |i| i.no_such_variables("String", slice(vr, nvr, "vr")?))
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    _value: *mut fmi2String,
+) -> fmi2Status {
+    guard(c, "fmi2GetString", |i| {
+        i.no_such_variables("String", slice(vr, nvr, "vr")?)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2Real) -> fmi2Status {
-    guard(c, "fmi2SetReal", |i| i.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    guard(c, "fmi2SetReal", |i| {
+        i.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, _value: *const fmi2Integer) -> fmi2Status {
-    guard(c, "fmi2SetInteger", |i| i.no_such_variables("Integer", slice(vr, nvr, "vr")?))
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    _value: *const fmi2Integer,
+) -> fmi2Status {
+    guard(c, "fmi2SetInteger", |i| {
+        i.no_such_variables("Integer", slice(vr, nvr, "vr")?)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, _value: *const fmi2Boolean) -> fmi2Status {
-    guard(c, "fmi2SetBoolean", |i| i.no_such_variables("Boolean", slice(vr, nvr, "vr")?))
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    _value: *const fmi2Boolean,
+) -> fmi2Status {
+    guard(c, "fmi2SetBoolean", |i| {
+        i.no_such_variables("Boolean", slice(vr, nvr, "vr")?)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, _value: *const fmi2String) -> fmi2Status {
-    guard(c, "fmi2SetString", |i| i.no_such_variables("String", slice(vr, nvr, "vr")?))
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: size_t,
+    _value: *const fmi2String,
+) -> fmi2Status {
+    guard(c, "fmi2SetString", |i| {
+        i.no_such_variables("String", slice(vr, nvr, "vr")?)
+    })
 }
 
 // ---- FMU state ---------------------------------------------------------------------------
@@ -293,7 +387,11 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUs
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut size_t) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut size_t,
+) -> fmi2Status {
     guard(c, "fmi2SerializedFMUstateSize", |i| {
         *out(size, "size")? = i.serialized_size(state as usize)?;
         Ok(Status::Ok)
@@ -301,12 +399,24 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: size_t) -> fmi2Status {
-    guard(c, "fmi2SerializeFMUstate", |i| i.serialize(state as usize, slice_mut(bytes as *mut u8, size, "serializedState")?))
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: size_t,
+) -> fmi2Status {
+    guard(c, "fmi2SerializeFMUstate", |i| {
+        i.serialize(state as usize, slice_mut(bytes as *mut u8, size, "serializedState")?)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const fmi2Byte, size: size_t, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: size_t,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     guard(c, "fmi2DeSerializeFMUstate", |i| {
         let data = slice(bytes as *const u8, size, "serializedState")?;
         let s = out(state, "FMUstate")?;
@@ -331,7 +441,9 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dvk: *const fmi2Real,
     _dvu: *mut fmi2Real,
 ) -> fmi2Status {
-    guard(c, "fmi2GetDirectionalDerivative", |_| unsupported("directional derivatives are not provided (providesDirectionalDerivative=false)"))
+    guard(c, "fmi2GetDirectionalDerivative", |_| {
+        unsupported("directional derivatives are not provided (providesDirectionalDerivative=false)")
+    })
 }
 
 #[no_mangle]
@@ -342,7 +454,9 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    guard(c, "fmi2SetRealInputDerivatives", |_| unsupported("inputs are held over a step, derivatives cannot be used (canInterpolateInputs=false)"))
+    guard(c, "fmi2SetRealInputDerivatives", |_| {
+        unsupported("inputs are held over a step, derivatives cannot be used (canInterpolateInputs=false)")
+    })
 }
 
 #[no_mangle]
@@ -353,13 +467,20 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    guard(c, "fmi2GetRealOutputDerivatives", |_| unsupported("output derivatives are not provided (maxOutputDerivativeOrder=0)"))
+    guard(c, "fmi2GetRealOutputDerivatives", |_| {
+        unsupported("output derivatives are not provided (maxOutputDerivativeOrder=0)")
+    })
 }
 
 // ---- Stepping ----------------------------------------------------------------------------
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    t: fmi2Real,
+    h: fmi2Real,
+    _no_set_prior: fmi2Boolean,
+) -> fmi2Status {
     guard(c, "fmi2DoStep", |i| i.do_step(t, h))
 }
 
@@ -369,7 +490,10 @@ pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
 }
 
 fn discard(i: &Instance, what: &str) -> Result<Status, CallError> {
-    i.log(Status::Discard, &format!("{what}: steps run synchronously, there is no such status"));
+    i.log(
+        Status::Discard,
+        &format!("{what}: steps run synchronously, there is no such status"),
+    );
     Ok(Status::Discard)
 }
 
@@ -391,12 +515,20 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, kind: fmi2StatusKin
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    _value: *mut fmi2Integer,
+) -> fmi2Status {
     guard(c, "fmi2GetIntegerStatus", |i| discard(i, "fmi2GetIntegerStatus"))
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     guard(c, "fmi2GetBooleanStatus", |i| {
         if kind == FMI2_TERMINATED {
             *out(value, "value")? = FMI2_FALSE;
@@ -408,6 +540,10 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, kind: fmi2Status
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    _value: *mut fmi2String,
+) -> fmi2Status {
     guard(c, "fmi2GetStringStatus", |i| discard(i, "fmi2GetStringStatus"))
 }

@@ -70,7 +70,10 @@ impl Instance {
             return Err((log, "fmi2Instantiate: instanceName must not be empty".into()));
         }
         if !fmu_type_is_cs {
-            return Err((log, "fmi2Instantiate: this FMU supports co-simulation only (fmuType must be fmi2CoSimulation)".into()));
+            return Err((
+                log,
+                "fmi2Instantiate: this FMU supports co-simulation only (fmuType must be fmi2CoSimulation)".into(),
+            ));
         }
         let resources = match FmuResources::load_dir(resource_dir) {
             Ok(r) => r,
@@ -78,7 +81,12 @@ impl Instance {
         };
         let interface = match resources.interface() {
             Ok(i) => i,
-            Err(e) => return Err((log, format!("fmi2Instantiate: resources do not describe a valid model: {e}"))),
+            Err(e) => {
+                return Err((
+                    log,
+                    format!("fmi2Instantiate: resources do not describe a valid model: {e}"),
+                ))
+            }
         };
         if interface.guid != guid {
             return Err((
@@ -137,11 +145,15 @@ impl Instance {
 
     pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<Status, CallError> {
         if !start_time.is_finite() {
-            return Err(failed(format!("fmi2SetupExperiment: startTime = {start_time} must be finite")));
+            return Err(failed(format!(
+                "fmi2SetupExperiment: startTime = {start_time} must be finite"
+            )));
         }
         if let Some(stop) = stop_time {
             if !(stop.is_finite() && stop >= start_time) {
-                return Err(failed(format!("fmi2SetupExperiment: stopTime = {stop} must be finite and >= startTime = {start_time}")));
+                return Err(failed(format!(
+                    "fmi2SetupExperiment: stopTime = {stop} must be finite and >= startTime = {start_time}"
+                )));
             }
         }
         self.time = start_time;
@@ -190,13 +202,18 @@ impl Instance {
     pub fn no_such_variables(&self, kind: &str, vrs: &[u32]) -> Result<Status, CallError> {
         match vrs.first() {
             None => Ok(Status::Ok),
-            Some(vr) => Err(failed(format!("unknown value reference {vr}: {} has no {kind} variables", self.model_identifier))),
+            Some(vr) => Err(failed(format!(
+                "unknown value reference {vr}: {} has no {kind} variables",
+                self.model_identifier
+            ))),
         }
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, CallError> {
         if !(h.is_finite() && h > 0.0) {
-            return Err(failed(format!("fmi2DoStep: communication step size must be > 0 but was {h}")));
+            return Err(failed(format!(
+                "fmi2DoStep: communication step size must be > 0 but was {h}"
+            )));
         }
         let tol = 1e-9 * self.time.abs().max(1.0);
         if !t.is_finite() || (t - self.time).abs() > tol {
@@ -225,9 +242,13 @@ impl Instance {
     }
 
     fn restore_bytes(&mut self, bytes: &[u8]) -> Result<(), CallError> {
-        let s: StateFile = serde_json::from_slice(bytes).map_err(|e| failed(format!("not a serialized FMU state of this FMU: {e}")))?;
+        let s: StateFile = serde_json::from_slice(bytes)
+            .map_err(|e| failed(format!("not a serialized FMU state of this FMU: {e}")))?;
         if s.format != STATE_FORMAT || s.guid != self.guid {
-            return Err(failed(format!("FMU state was taken from another FMU (GUID {})", s.guid)));
+            return Err(failed(format!(
+                "FMU state was taken from another FMU (GUID {})",
+                s.guid
+            )));
         }
         if !s.time.is_finite() {
             return Err(failed("FMU state holds a non-finite time"));
@@ -242,7 +263,11 @@ impl Instance {
             .checked_sub(1)
             .and_then(|i| self.saved.get(i))
             .and_then(|s| s.as_ref())
-            .ok_or_else(|| failed(format!("FMU state handle {handle:#x} was not made by this instance or was freed")))
+            .ok_or_else(|| {
+                failed(format!(
+                    "FMU state handle {handle:#x} was not made by this instance or was freed"
+                ))
+            })
     }
 
     /// fmi2GetFMUstate: fill `handle` (0 = new) and return it.
@@ -269,7 +294,10 @@ impl Instance {
         let bytes = self.slot(handle)?.clone();
         self.restore_bytes(&bytes)?;
         // A restored state is a consistent point to go on from (FMI 2.0 §2.1.8).
-        if matches!(self.state, FmiState::Error | FmiState::StepFailed | FmiState::StepCanceled) {
+        if matches!(
+            self.state,
+            FmiState::Error | FmiState::StepFailed | FmiState::StepCanceled
+        ) {
             self.state = FmiState::StepComplete;
         }
         Ok(Status::Ok)
@@ -303,9 +331,16 @@ impl Instance {
 
     pub fn deserialize(&mut self, bytes: &[u8], handle: usize) -> Result<usize, CallError> {
         // Check it parses and belongs here before handing out a handle.
-        let s: StateFile = serde_json::from_slice(bytes).map_err(|e| failed(format!("fmi2DeSerializeFMUstate: not a serialized state of this FMU: {e}")))?;
+        let s: StateFile = serde_json::from_slice(bytes).map_err(|e| {
+            failed(format!(
+                "fmi2DeSerializeFMUstate: not a serialized state of this FMU: {e}"
+            ))
+        })?;
         if s.guid != self.guid {
-            return Err(failed(format!("fmi2DeSerializeFMUstate: state was serialized by another FMU (GUID {})", s.guid)));
+            return Err(failed(format!(
+                "fmi2DeSerializeFMUstate: state was serialized by another FMU (GUID {})",
+                s.guid
+            )));
         }
         if handle != 0 && self.slot(handle).is_ok() {
             self.saved[handle - 1] = Some(bytes.to_vec());

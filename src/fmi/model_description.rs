@@ -18,7 +18,10 @@ pub struct FmuInterface {
 }
 
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logStatusError", "Errors: a call failed; the message says which value and why"),
+    (
+        "logStatusError",
+        "Errors: a call failed; the message says which value and why",
+    ),
     ("logStatusWarning", "Warnings"),
     ("logCalls", "Each FMI call (debug logging)"),
 ];

@@ -45,7 +45,10 @@ impl FmuResources {
     pub fn from_json(text: &str, origin: &str) -> Result<Self, String> {
         let r: FmuResources = serde_json::from_str(text).map_err(|e| format!("{origin}: {e}"))?;
         if r.format != RESOURCE_FORMAT {
-            return Err(format!("{origin}: format = \"{}\", expected \"{RESOURCE_FORMAT}\"", r.format));
+            return Err(format!(
+                "{origin}: format = \"{}\", expected \"{RESOURCE_FORMAT}\"",
+                r.format
+            ));
         }
         Ok(r)
     }
@@ -72,7 +75,11 @@ impl FmuResources {
         let variables = model.variables().clone();
         let variables_json = serde_json::to_string(&variables).expect("variables serialise");
         let id = self.model_identifier();
-        let guid = guid_for(id, &variables_json, &serde_json::to_string(self).expect("resources serialise"));
+        let guid = guid_for(
+            id,
+            &variables_json,
+            &serde_json::to_string(self).expect("resources serialise"),
+        );
         let (description, step) = match &self.fmu {
             FmuPayload::DwtRig { rig } => (
                 format!(

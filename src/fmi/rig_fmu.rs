@@ -18,10 +18,22 @@ enum Role {
 
 fn output_name(kind: OutputKind) -> (&'static str, &'static str, &'static str) {
     match kind {
-        OutputKind::PointDisplacement => ("point_displacement", "m", "displacement of the structure at exciter point"),
+        OutputKind::PointDisplacement => (
+            "point_displacement",
+            "m",
+            "displacement of the structure at exciter point",
+        ),
         OutputKind::PointVelocity => ("point_velocity", "m/s", "velocity of the structure at exciter point"),
-        OutputKind::PointAcceleration => ("point_acceleration", "m/s2", "acceleration of the structure at exciter point"),
-        OutputKind::ExciterForce => ("exciter_force", "N", "force exciter applies to the structure (force transducer) at point"),
+        OutputKind::PointAcceleration => (
+            "point_acceleration",
+            "m/s2",
+            "acceleration of the structure at exciter point",
+        ),
+        OutputKind::ExciterForce => (
+            "exciter_force",
+            "N",
+            "force exciter applies to the structure (force transducer) at point",
+        ),
         OutputKind::CoilCurrent => ("coil_current", "A", "coil current of exciter"),
     }
 }
@@ -47,7 +59,10 @@ fn rig_variables(design: &RigDesign) -> (VariableTable, Vec<Role>) {
             Causality::Input,
             Variability::Continuous,
             "V",
-            format!("input voltage of power amplifier {} (held over a communication step)", i + 1),
+            format!(
+                "input voltage of power amplifier {} (held over a communication step)",
+                i + 1
+            ),
             Some(0.0),
             None,
         );
@@ -181,7 +196,8 @@ impl FmuModel for RigFmu {
                 Ok(())
             }
             Role::Param(i, p) => {
-                p.check(value).map_err(|msg| fmi_error(format!("exciter[{}].{msg}", i + 1)))?;
+                p.check(value)
+                    .map_err(|msg| fmi_error(format!("exciter[{}].{msg}", i + 1)))?;
                 p.set(&mut self.current.exciters[i].params, value);
                 self.dirty = true;
                 Ok(())

@@ -40,8 +40,23 @@ const ALL: u16 = mask(&[
     Error,
     Fatal,
 ]);
-const FREE: u16 = mask(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
-const GET: u16 = mask(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+const FREE: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+const GET: u16 = mask(&[
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
 const SET: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
 const STATUS: u16 = mask(&[StepComplete, StepInProgress, StepFailed, Terminated]);
 
@@ -67,9 +82,11 @@ pub fn allowed_states(function: &str) -> u16 {
         "fmi2GetRealOutputDerivatives" => mask(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]),
         "fmi2DoStep" => StepComplete as u16,
         "fmi2CancelStep" => StepInProgress as u16,
-        "fmi2GetStatus" | "fmi2GetRealStatus" | "fmi2GetIntegerStatus" | "fmi2GetBooleanStatus" | "fmi2GetStringStatus" => {
-            STATUS
-        }
+        "fmi2GetStatus"
+        | "fmi2GetRealStatus"
+        | "fmi2GetIntegerStatus"
+        | "fmi2GetBooleanStatus"
+        | "fmi2GetStringStatus" => STATUS,
         _ => 0,
     }
 }

@@ -35,7 +35,9 @@ fn percent_decode(s: &str) -> Result<String, String> {
     let mut i = 0;
     while i < bytes.len() {
         if bytes[i] == b'%' {
-            let hex = s.get(i + 1..i + 3).ok_or_else(|| format!("truncated percent escape in '{s}'"))?;
+            let hex = s
+                .get(i + 1..i + 3)
+                .ok_or_else(|| format!("truncated percent escape in '{s}'"))?;
             let v = u8::from_str_radix(hex, 16).map_err(|_| format!("bad percent escape '%{hex}' in '{s}'"))?;
             out.push(v);
             i += 3;
@@ -63,7 +65,11 @@ mod tests {
             "/tmp/a b/resources",
         ] {
             let p = resource_dir(uri).unwrap();
-            assert_eq!(p.components().collect::<Vec<_>>(), PathBuf::from("/tmp/a b/resources").components().collect::<Vec<_>>(), "{uri}");
+            assert_eq!(
+                p.components().collect::<Vec<_>>(),
+                PathBuf::from("/tmp/a b/resources").components().collect::<Vec<_>>(),
+                "{uri}"
+            );
         }
     }
 

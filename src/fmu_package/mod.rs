@@ -16,7 +16,10 @@ pub enum PackageError {
         source: std::io::Error,
     },
     #[error("zip {path}: {source}")]
-    Zip { path: String, source: zip::result::ZipError },
+    Zip {
+        path: String,
+        source: zip::result::ZipError,
+    },
 }
 
 fn io<'a>(what: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> PackageError + 'a {
@@ -68,7 +71,10 @@ pub fn package(resources: &FmuResources, cdylib: &Path, out_dir: &Path) -> Resul
     let entries: [(String, &[u8]); 3] = [
         ("modelDescription.xml".into(), xml.as_bytes()),
         (format!("binaries/linux64/{id}.so"), &so),
-        (format!("resources/{}", crate::fmi::resources::RESOURCE_FILE), resources_json.as_bytes()),
+        (
+            format!("resources/{}", crate::fmi::resources::RESOURCE_FILE),
+            resources_json.as_bytes(),
+        ),
     ];
     for (name, bytes) in entries.iter() {
         zip.start_file(name.as_str(), opts).map_err(zerr)?;

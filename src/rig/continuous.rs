@@ -95,7 +95,11 @@ impl RigStateSpace {
         C_t += phi_m.transpose() * &c * &phi_m;
         K_t += phi_m.transpose() * &k * &phi_m;
         let chol = M_t.clone().cholesky().ok_or_else(|| {
-            super::design::design_error("modal.modes", "modal masses", "coupled mass matrix M̃ is not positive definite")
+            super::design::design_error(
+                "modal.modes",
+                "modal masses",
+                "coupled mass matrix M̃ is not positive definite",
+            )
         })?;
         let Minv_C = chol.solve(&C_t);
         let Minv_K = chol.solve(&K_t);
@@ -122,7 +126,7 @@ impl RigStateSpace {
         cm.view_mut((0, n), (j, n)).copy_from(&phi_m); // displacement Φ_m q
         cm.view_mut((j, 0), (j, n)).copy_from(&phi_m); // velocity Φ_m q̇
         cm.view_mut((2 * j, 0), (j, ns)).copy_from(&acc); // acceleration Φ_m q̈
-        // force f = K_f I − m Φ_m q̈ − c Φ_m q̇ − k Φ_m q (eq 17)
+                                                          // force f = K_f I − m Φ_m q̈ − c Φ_m q̇ − k Φ_m q (eq 17)
         let mut force = -(&m * &acc);
         {
             let mut fv = force.view_mut((0, 0), (j, n));

@@ -34,7 +34,11 @@ pub struct RigDesignError {
     pub reason: String,
 }
 
-pub(crate) fn design_error(field: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> RigDesignError {
+pub(crate) fn design_error(
+    field: impl Into<String>,
+    value: impl ToString,
+    reason: impl Into<String>,
+) -> RigDesignError {
     RigDesignError {
         field: field.into(),
         value: value.to_string(),
@@ -56,7 +60,11 @@ impl RigDesign {
             .validate()
             .map_err(|e| design_error("modal", &self.modal.name, e.to_string()))?;
         if !(self.internal_step_s.is_finite() && self.internal_step_s > 0.0) {
-            return Err(design_error("internal_step_s", self.internal_step_s, "must be finite and > 0"));
+            return Err(design_error(
+                "internal_step_s",
+                self.internal_step_s,
+                "must be finite and > 0",
+            ));
         }
         if self.exciters.is_empty() {
             return Err(design_error("exciters", "[]", "at least one exciter is needed"));

@@ -22,7 +22,12 @@ pub enum DiscretiseError {
 }
 
 /// ZOH discretisation of (A, B, C) at step `step_s`.
-pub fn zoh(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, step_s: f64) -> Result<DiscreteStateSpace, DiscretiseError> {
+pub fn zoh(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    step_s: f64,
+) -> Result<DiscreteStateSpace, DiscretiseError> {
     if !(step_s.is_finite() && step_s > 0.0) {
         return Err(DiscretiseError::BadStep(step_s));
     }
@@ -88,7 +93,13 @@ mod tests {
     fn scalar_zoh_matches_closed_form() {
         // ẋ = −a x + b u: A_d = e^{−ah}, B_d = b (1 − e^{−ah}) / a.
         let (a, b, h) = (3.0, 2.0, 0.1);
-        let d = zoh(&DMatrix::from_element(1, 1, -a), &DMatrix::from_element(1, 1, b), &DMatrix::identity(1, 1), h).unwrap();
+        let d = zoh(
+            &DMatrix::from_element(1, 1, -a),
+            &DMatrix::from_element(1, 1, b),
+            &DMatrix::identity(1, 1),
+            h,
+        )
+        .unwrap();
         assert!((d.ad[(0, 0)] - (-a * h).exp()).abs() < 1e-14);
         assert!((d.bd[(0, 0)] - b * (1.0 - (-a * h).exp()) / a).abs() < 1e-14);
     }

@@ -8,7 +8,12 @@ fn to_complex(m: &DMatrix<f64>) -> DMatrix<Complex<f64>> {
 }
 
 /// H(s) = C (sI − A)⁻¹ B at one complex s; None if sI − A is singular there.
-pub fn transfer_at(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, s: Complex<f64>) -> Option<DMatrix<Complex<f64>>> {
+pub fn transfer_at(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    s: Complex<f64>,
+) -> Option<DMatrix<Complex<f64>>> {
     let n = a.nrows();
     let mut m = -to_complex(a);
     for i in 0..n {
@@ -19,12 +24,23 @@ pub fn transfer_at(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, s: Comp
 }
 
 /// Continuous response at frequency `freq_hz`.
-pub fn continuous_frf(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, freq_hz: f64) -> Option<DMatrix<Complex<f64>>> {
+pub fn continuous_frf(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    freq_hz: f64,
+) -> Option<DMatrix<Complex<f64>>> {
     transfer_at(a, b, c, Complex::new(0.0, 2.0 * std::f64::consts::PI * freq_hz))
 }
 
 /// Sampled response of the ZOH model at `freq_hz`.
-pub fn discrete_frf(ad: &DMatrix<f64>, bd: &DMatrix<f64>, c: &DMatrix<f64>, step_s: f64, freq_hz: f64) -> Option<DMatrix<Complex<f64>>> {
+pub fn discrete_frf(
+    ad: &DMatrix<f64>,
+    bd: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    step_s: f64,
+    freq_hz: f64,
+) -> Option<DMatrix<Complex<f64>>> {
     let z = Complex::from_polar(1.0, 2.0 * std::f64::consts::PI * freq_hz * step_s);
     transfer_at(ad, bd, c, z)
 }

@@ -14,9 +14,19 @@ fn single_mode(f_hz: f64, mass_kg: f64, zeta: f64, phi: f64) -> ModalModel {
         format: MODAL_MODEL_FORMAT.into(),
         name: "sdof".into(),
         description: String::new(),
-        nodes: vec![Node { id: 7, x_m: 0.0, y_m: 0.0, z_m: 0.0 }],
+        nodes: vec![Node {
+            id: 7,
+            x_m: 0.0,
+            y_m: 0.0,
+            z_m: 0.0,
+        }],
         components: vec![Component::Tz],
-        modes: vec![Mode { frequency_hz: f_hz, damping_ratio: zeta, modal_mass_kg: mass_kg, shape: vec![vec![phi]] }],
+        modes: vec![Mode {
+            frequency_hz: f_hz,
+            damping_ratio: zeta,
+            modal_mass_kg: mass_kg,
+            shape: vec![vec![phi]],
+        }],
     }
 }
 
@@ -24,7 +34,11 @@ fn design(modal: ModalModel, params: ExciterParams) -> RigDesign {
     RigDesign {
         name: "t".into(),
         modal,
-        exciters: vec![ExciterPlacement { node_id: 7, component: Component::Tz, params }],
+        exciters: vec![ExciterPlacement {
+            node_id: 7,
+            component: Component::Tz,
+            params,
+        }],
         internal_step_s: 1e-4,
     }
 }
@@ -38,7 +52,12 @@ fn exciter_alone_resonates_at_sqrt_k_over_m() {
     let ss = RigStateSpace::from_design(&design(single_mode(0.0, 1e-12, 0.0, 1.0), p)).unwrap();
     let mech = ss.poles().into_iter().find(|z| z.im > 1.0).unwrap();
     let wn = (p.stiffness_n_m / p.mass_kg).sqrt();
-    assert!((mech.norm() - wn).abs() / wn < 1e-6, "|s| = {} vs √(k/m) = {}", mech.norm(), wn);
+    assert!(
+        (mech.norm() - wn).abs() / wn < 1e-6,
+        "|s| = {} vs √(k/m) = {}",
+        mech.norm(),
+        wn
+    );
     let zeta = -mech.re / mech.norm();
     let zeta_ref = p.damping_n_s_m / (2.0 * (p.stiffness_n_m * p.mass_kg).sqrt());
     assert!((zeta - zeta_ref).abs() < 1e-6);
@@ -49,7 +68,14 @@ fn electromechanical_poles_solve_the_coupled_cubic() {
     // Exciter on a free point: (m s² + c s + k)(L s + R) + K_f² s = 0.
     let p = ExciterParams::default();
     let ss = RigStateSpace::from_design(&design(single_mode(0.0, 1e-12, 0.0, 1.0), p)).unwrap();
-    let (m, c, k, kf, r, l) = (p.mass_kg, p.damping_n_s_m, p.stiffness_n_m, p.force_constant_n_a, p.resistance_ohm, p.inductance_h);
+    let (m, c, k, kf, r, l) = (
+        p.mass_kg,
+        p.damping_n_s_m,
+        p.stiffness_n_m,
+        p.force_constant_n_a,
+        p.resistance_ohm,
+        p.inductance_h,
+    );
     let cubic = |s: Complex<f64>| (s * s * m + s * c + k) * (s * l + r) + s * kf * kf;
     let eig = ss.a.clone().complex_eigenvalues();
     let mut roots = 0;

@@ -71,10 +71,7 @@ pub struct ModalModel {
 #[derive(Debug, thiserror::Error)]
 pub enum ModalModelError {
     #[error("cannot read modal model {path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
+    Io { path: String, source: std::io::Error },
     #[error("modal model {path}: {message}")]
     Json { path: String, message: String },
     #[error("modal model: {field} = {value}: {reason}")]
@@ -136,13 +133,21 @@ impl ModalModel {
     /// Check shapes and signs of every array; errors name the field and the value.
     pub fn validate(&self) -> Result<(), ModalModelError> {
         if self.format != MODAL_MODEL_FORMAT {
-            return Err(invalid("format", &self.format, format!("expected \"{MODAL_MODEL_FORMAT}\"")));
+            return Err(invalid(
+                "format",
+                &self.format,
+                format!("expected \"{MODAL_MODEL_FORMAT}\""),
+            ));
         }
         if self.nodes.is_empty() {
             return Err(invalid("nodes", "[]", "at least one node is needed"));
         }
         if self.components.is_empty() {
-            return Err(invalid("components", "[]", "at least one component (e.g. \"tz\") is needed"));
+            return Err(invalid(
+                "components",
+                "[]",
+                "at least one component (e.g. \"tz\") is needed",
+            ));
         }
         for (i, c) in self.components.iter().enumerate() {
             if self.components[..i].contains(c) {
@@ -166,7 +171,11 @@ impl ModalModel {
         for (k, m) in self.modes.iter().enumerate() {
             let f = format!("modes[{k}]");
             if !(m.frequency_hz.is_finite() && m.frequency_hz >= 0.0) {
-                return Err(invalid(format!("{f}.frequency_hz"), m.frequency_hz, "must be finite and >= 0"));
+                return Err(invalid(
+                    format!("{f}.frequency_hz"),
+                    m.frequency_hz,
+                    "must be finite and >= 0",
+                ));
             }
             if m.frequency_hz < previous_hz {
                 return Err(invalid(
@@ -177,10 +186,18 @@ impl ModalModel {
             }
             previous_hz = m.frequency_hz;
             if !(m.damping_ratio.is_finite() && (0.0..1.0).contains(&m.damping_ratio)) {
-                return Err(invalid(format!("{f}.damping_ratio"), m.damping_ratio, "must be in [0, 1)"));
+                return Err(invalid(
+                    format!("{f}.damping_ratio"),
+                    m.damping_ratio,
+                    "must be in [0, 1)",
+                ));
             }
             if !(m.modal_mass_kg.is_finite() && m.modal_mass_kg > 0.0) {
-                return Err(invalid(format!("{f}.modal_mass_kg"), m.modal_mass_kg, "must be finite and > 0"));
+                return Err(invalid(
+                    format!("{f}.modal_mass_kg"),
+                    m.modal_mass_kg,
+                    "must be finite and > 0",
+                ));
             }
             if m.shape.len() != self.nodes.len() {
                 return Err(invalid(
@@ -206,7 +223,11 @@ impl ModalModel {
                 }
             }
             if norm == 0.0 {
-                return Err(invalid(format!("{f}.shape"), "all zeros", "a mode shape cannot vanish everywhere"));
+                return Err(invalid(
+                    format!("{f}.shape"),
+                    "all zeros",
+                    "a mode shape cannot vanish everywhere",
+                ));
             }
         }
         Ok(())
@@ -215,7 +236,11 @@ impl ModalModel {
     /// Keep only the first `n` modes (the modal truncation a case asks for).
     pub fn truncated(&self, n: usize) -> Result<ModalModel, ModalModelError> {
         if n == 0 || n > self.modes.len() {
-            return Err(invalid("structure.n_modes", n, format!("must be in 1..={}", self.modes.len())));
+            return Err(invalid(
+                "structure.n_modes",
+                n,
+                format!("must be in 1..={}", self.modes.len()),
+            ));
         }
         let mut m = self.clone();
         m.modes.truncate(n);
