@@ -1,1 +1,26 @@
-fn main() {}
+//! `dwt`: command-line front end of dwt-flutter.
+
+mod cli;
+
+use clap::Parser;
+use cli::{Cli, Command};
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Demo(a) => cli::demo::run(a),
+        Command::Rig(a) => cli::rig(a),
+        Command::Fmu(a) => cli::fmu(a),
+        Command::Cases { json } => cli::cases(*json),
+        Command::Check(a) => cli::check(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            // One line: the error chain joined, so a malformed case reads as one message.
+            eprintln!("dwt: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -152,8 +152,8 @@ impl RigStateSpace {
         })
     }
 
-    /// Eigenvalues of A (coupled rig poles), sorted by imaginary part, upper half-plane only
-    /// plus the real ones.
+    /// Eigenvalues of A (coupled rig poles) in the upper half-plane, sorted by natural frequency
+    /// (real poles included).
     pub fn poles(&self) -> Vec<nalgebra::Complex<f64>> {
         let mut p: Vec<_> = self
             .a
@@ -163,7 +163,7 @@ impl RigStateSpace {
             .copied()
             .filter(|z| z.im >= 0.0)
             .collect();
-        p.sort_by(|x, y| x.im.total_cmp(&y.im).then(x.re.total_cmp(&y.re)));
+        p.sort_by(|x, y| x.norm().total_cmp(&y.norm()));
         p
     }
 }

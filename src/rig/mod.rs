@@ -6,6 +6,7 @@ pub mod design;
 pub mod discrete;
 pub mod frf;
 pub mod simulator;
+pub mod sweep;
 
 #[cfg(test)]
 mod tests;

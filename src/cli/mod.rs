@@ -1,0 +1,158 @@
+//! The `dwt` command line: argument parsing and glue; the library does the work.
+
+pub mod demo;
+pub mod output;
+pub mod plot;
+pub mod rig_report;
+
+use anyhow::Result;
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "dwt",
+    version,
+    about = "Design and run dry-wind-tunnel (DWT) ground flutter tests"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// The main job on a case (default: the built-in paper-plate): design the rig, sweep it,
+    /// check the simulated forces against the coupled model (Fig. 16).
+    Demo(CaseArgs),
+    /// The coupled plate-exciter rig: size, poles, DC force gains, force FRFs.
+    Rig(CaseArgs),
+    /// Build the FMUs of a case into a directory.
+    Fmu(FmuArgs),
+    /// List the built-in cases.
+    Cases {
+        #[arg(long)]
+        json: bool,
+    },
+    /// Read and check a case file, printing the effective case (after --set).
+    Check(CaseArgs),
+}
+
+#[derive(Args, Clone)]
+pub struct CaseArgs {
+    /// Case file, or the name of a built-in case.
+    #[arg(default_value = dwt::case::builtin::DEFAULT_CASE)]
+    pub case: String,
+    /// Override a case value: section.key=value, e.g. --set exciters.2.resistance_ohm=0.6
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Print one JSON object on stdout (progress and logs stay on stderr).
+    #[arg(long)]
+    pub json: bool,
+    /// Output directory for CSV, JSON and PNG files (default dwt-out/<case>).
+    #[arg(short, long)]
+    pub out: Option<PathBuf>,
+}
+
+impl CaseArgs {
+    pub fn load(&self) -> Result<dwt::case::LoadedCase> {
+        Ok(dwt::case::load(&self.case, &self.sets)?)
+    }
+}
+
+#[derive(Args)]
+pub struct FmuArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+}
+
+pub fn rig(args: &CaseArgs) -> Result<()> {
+    let lc = args.load()?;
+    let design = dwt::pipeline::rig_design(&lc)?;
+    let ss = dwt::rig::RigStateSpace::from_design(&design)?;
+    let summary = rig_report::summary(&design, &ss)?;
+    let dir = output::out_dir(&args.out, &design.name)?;
+    let mut files = rig_report::write_force_frf(&dir, &design, &ss, 0, &[])?;
+    files.push(rig_report::write_summary(&dir, &summary)?);
+    if args.json {
+        let mut v = summary;
+        v["output_dir"] = dir.display().to_string().into();
+        v["files"] = files.into();
+        output::print_json(&v);
+    } else {
+        rig_report::print_text(&summary);
+        println!("files in {}: {}", dir.display(), files.join(", "));
+    }
+    Ok(())
+}
+
+pub fn fmu(args: &FmuArgs) -> Result<()> {
+    let lc = args.case.load()?;
+    let design = dwt::pipeline::rig_design(&lc)?;
+    let so = dwt::fmu_package::find_cdylib().ok_or_else(|| {
+        anyhow::anyhow!(
+            "libdwt.so not found beside the dwt executable; build it with `cargo build --release` (or use `cargo fmu`)"
+        )
+    })?;
+    let dir = args
+        .case
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("dwt-out").join(&design.name).join("fmu"));
+    let resources = dwt::fmi::FmuResources::rig(design);
+    let packaged = dwt::fmu_package::package(&resources, &so, &dir)?;
+    if args.case.json {
+        output::print_json(&serde_json::json!({ "fmus": [packaged] }));
+    } else {
+        println!(
+            "{} ({} variables, GUID {})",
+            packaged.fmu_path, packaged.n_variables, packaged.guid
+        );
+    }
+    Ok(())
+}
+
+pub fn cases(json: bool) -> Result<()> {
+    let list: Vec<_> = dwt::case::builtin::CASES
+        .iter()
+        .map(|b| {
+            let lc = dwt::case::load(b.name, &[]);
+            let desc = lc.map(|l| l.case.case.description).unwrap_or_default();
+            serde_json::json!({"name": b.name, "description": desc})
+        })
+        .collect();
+    if json {
+        output::print_json(&serde_json::json!({ "cases": list }));
+    } else {
+        for c in list {
+            println!(
+                "{:<20} {}",
+                c["name"].as_str().unwrap_or(""),
+                c["description"].as_str().unwrap_or("")
+            );
+        }
+    }
+    Ok(())
+}
+
+pub fn check(args: &CaseArgs) -> Result<()> {
+    let lc = args.load()?;
+    let design = dwt::pipeline::rig_design(&lc)?;
+    if args.json {
+        output::print_json(&serde_json::json!({
+            "case": lc.case,
+            "origin": lc.origin(),
+            "n_modes": design.n_modes(),
+            "n_exciters": design.n_exciters(),
+        }));
+    } else {
+        print!("{}", lc.effective_text);
+        eprintln!(
+            "{}: ok ({} modes, {} exciters)",
+            lc.origin(),
+            design.n_modes(),
+            design.n_exciters()
+        );
+    }
+    Ok(())
+}
