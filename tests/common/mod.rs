@@ -1,0 +1,83 @@
+//! Helpers for tests that drive the FMI ABI in-process: a resources directory for a case and a
+//! logger that records messages.
+#![allow(dead_code)]
+
+use dwt::fmi::types::*;
+use std::ffi::{CStr, CString};
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+pub struct FmuDir {
+    pub dir: tempfile::TempDir,
+    pub guid: String,
+    pub interface: dwt::fmi::FmuInterface,
+}
+
+impl FmuDir {
+    pub fn resources(&self) -> PathBuf {
+        self.dir.path().join("resources")
+    }
+
+    pub fn resource_uri(&self) -> CString {
+        CString::new(format!("file://{}", self.resources().display())).unwrap()
+    }
+
+    pub fn vr(&self, name: &str) -> u32 {
+        self.interface.variables.by_name(name).unwrap_or_else(|| panic!("no variable {name}")).value_reference
+    }
+}
+
+/// Write resources/ for a built-in case (with overrides) into a temporary directory.
+pub fn fmu_dir(case: &str, sets: &[&str]) -> FmuDir {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let lc = dwt::case::load(case, &sets).unwrap();
+    let design = dwt::pipeline::rig_design(&lc).unwrap();
+    let res = dwt::fmi::FmuResources::rig(design);
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("resources")).unwrap();
+    std::fs::write(dir.path().join("resources").join(dwt::fmi::resources::RESOURCE_FILE), res.to_json()).unwrap();
+    let interface = res.interface().unwrap();
+    FmuDir { guid: interface.guid.clone(), dir, interface }
+}
+
+/// Messages the FMU sent to the logger, collected through componentEnvironment.
+#[derive(Default)]
+pub struct LogSink {
+    pub messages: Mutex<Vec<(i32, String)>>,
+}
+
+impl LogSink {
+    pub fn contains(&self, needle: &str) -> bool {
+        self.messages.lock().unwrap().iter().any(|(_, m)| m.contains(needle))
+    }
+
+    pub fn dump(&self) -> String {
+        self.messages.lock().unwrap().iter().map(|(s, m)| format!("[{s}] {m}")).collect::<Vec<_>>().join("\n")
+    }
+}
+
+/// The logger. Rust cannot define a C-variadic function on stable, so this takes the one
+/// argument the FMU passes after "%s"; on x86-64 System V a variadic call with pointer
+/// arguments passes them exactly like this non-variadic signature (test code, linux64 only).
+unsafe extern "C" fn record(env: fmi2ComponentEnvironment, _name: fmi2String, status: fmi2Status, _cat: fmi2String, fmt: fmi2String, msg: fmi2String) {
+    let sink = &*(env as *const LogSink);
+    let fmt = CStr::from_ptr(fmt).to_string_lossy().into_owned();
+    let text = if fmt == "%s" { CStr::from_ptr(msg).to_string_lossy().into_owned() } else { format!("unexpected format {fmt}") };
+    sink.messages.lock().unwrap().push((status, text));
+}
+
+pub fn callbacks(sink: &LogSink) -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
+        // SAFETY: see `record`.
+        logger: Some(unsafe {
+            std::mem::transmute::<
+                unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, fmi2String),
+                unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
+            >(record)
+        }),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: sink as *const LogSink as *mut libc::c_void,
+    }
+}
