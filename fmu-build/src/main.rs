@@ -28,11 +28,16 @@ struct Args {
 }
 
 fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("fmu-build sits in the workspace").to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("fmu-build sits in the workspace")
+        .to_path_buf()
 }
 
 fn target_dir(root: &Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"))
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"))
 }
 
 fn build_cdylib(root: &Path) -> Result<PathBuf> {
@@ -56,18 +61,26 @@ fn run(args: Args) -> Result<()> {
         build_cdylib(&root)?
     };
     if !so.is_file() {
-        bail!("shared library {} not found (build it with cargo build --release --lib)", so.display());
+        bail!(
+            "shared library {} not found (build it with cargo build --release --lib)",
+            so.display()
+        );
     }
     let lc = dwt::case::load(&args.case, &args.sets)?;
     let design = dwt::pipeline::rig_design(&lc)?;
     let resources = dwt::fmi::FmuResources::rig(design);
     let packaged = dwt::fmu_package::package(&resources, &so, &args.out)?;
-    eprintln!("wrote {} ({} variables, GUID {})", packaged.fmu_path, packaged.n_variables, packaged.guid);
+    eprintln!(
+        "wrote {} ({} variables, GUID {})",
+        packaged.fmu_path, packaged.n_variables, packaged.guid
+    );
     if args.write_model_description {
         if args.case != dwt::case::builtin::DEFAULT_CASE || !args.sets.is_empty() {
             bail!("--write-model-description is for the default case without --set only");
         }
-        let path = root.join("modelDescription").join(format!("{}.xml", packaged.model_identifier));
+        let path = root
+            .join("modelDescription")
+            .join(format!("{}.xml", packaged.model_identifier));
         std::fs::write(&path, dwt::fmu_package::model_description_xml(&resources)?)
             .with_context(|| format!("writing {}", path.display()))?;
         eprintln!("wrote {}", path.display());

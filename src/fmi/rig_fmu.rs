@@ -131,14 +131,19 @@ impl RigFmu {
         })
     }
 
-    fn role(&self, vr: u32) -> Result<(Role, &str), FmiError> {
-        let v = self.table.get(vr).ok_or_else(|| {
-            fmi_error(format!(
+    fn role(&self, vr: u32) -> Result<Role, FmiError> {
+        match (vr as usize).checked_sub(1).and_then(|i| self.roles.get(i)) {
+            Some(r) => Ok(*r),
+            None => Err(fmi_error(format!(
                 "unknown value reference {vr} (DwtRig has 1..={} for this design)",
                 self.table.len()
-            ))
-        })?;
-        Ok((self.roles[vr as usize - 1], v.name.as_str()))
+            ))),
+        }
+    }
+
+    /// Name of a known value reference (for messages only).
+    fn name(&self, vr: u32) -> &str {
+        self.table.get(vr).map(|v| v.name.as_str()).unwrap_or("?")
     }
 
     fn rebuild(&mut self) -> Result<(), FmiError> {
@@ -158,8 +163,7 @@ impl FmuModel for RigFmu {
     }
 
     fn get_real(&mut self, vr: u32) -> Result<f64, FmiError> {
-        let (role, _) = self.role(vr)?;
-        Ok(match role {
+        Ok(match self.role(vr)? {
             Role::InternalStep => self.current.internal_step_s,
             Role::Input(i) => self.sim.input(i),
             Role::Output(row) => {
@@ -173,23 +177,25 @@ impl FmuModel for RigFmu {
     }
 
     fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), FmiError> {
-        let (role, name) = self.role(vr)?;
-        let name = name.to_string();
-        match role {
-            Role::Output(_) => Err(fmi_error(format!("{name} is an output and cannot be set"))),
+        match self.role(vr)? {
+            Role::Output(_) => Err(fmi_error(format!("{} is an output and cannot be set", self.name(vr)))),
             Role::Input(i) => {
                 if !value.is_finite() {
-                    return Err(fmi_error(format!("{name} = {value}: inputs must be finite")));
+                    return Err(fmi_error(format!("{} = {value}: inputs must be finite", self.name(vr))));
                 }
                 self.sim.set_input(i, value);
                 Ok(())
             }
             Role::InternalStep | Role::Param(..) if phase == Phase::Running => Err(fmi_error(format!(
-                "{name} is a fixed parameter: set it before fmi2ExitInitializationMode (tried {value})"
+                "{} is a fixed parameter: set it before fmi2ExitInitializationMode (tried {value})",
+                self.name(vr)
             ))),
             Role::InternalStep => {
                 if !(value.is_finite() && value > 0.0) {
-                    return Err(fmi_error(format!("{name} = {value}: must be finite and > 0")));
+                    return Err(fmi_error(format!(
+                        "{} = {value}: must be finite and > 0",
+                        self.name(vr)
+                    )));
                 }
                 self.current.internal_step_s = value;
                 self.dirty = true;

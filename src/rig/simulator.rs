@@ -1,6 +1,6 @@
 //! Time stepping of the discretised rig. The input is held over a communication step, so a step
-//! of n internal steps is one product with the lifted map (A_d^n, Σ A_d^i B_d), cached per n;
-//! outputs are formed only where they are read.
+//! of n internal steps is one product with the lifted map [A_d^n | Σ A_d^i B_d], cached per n;
+//! outputs are formed only where they are read, block by block over C's nonzero columns.
 
 use super::discrete::{lift, DiscreteStateSpace};
 use nalgebra::{DMatrix, DVector};
@@ -8,11 +8,53 @@ use serde::{Deserialize, Serialize};
 
 const LIFT_CACHE_SIZE: usize = 8;
 
+/// [A | B] of one map, applied to z = [x; u] in a single matrix-vector product.
 #[derive(Debug, Clone)]
-struct Lifted {
+struct StepMap {
     n_steps: u64,
-    a: DMatrix<f64>,
-    b: DMatrix<f64>,
+    ab: DMatrix<f64>,
+}
+
+fn step_map(n_steps: u64, a: &DMatrix<f64>, b: &DMatrix<f64>) -> StepMap {
+    let (n, m) = (a.nrows(), b.ncols());
+    let mut ab = DMatrix::zeros(n, n + m);
+    ab.view_mut((0, 0), (n, n)).copy_from(a);
+    ab.view_mut((0, n), (n, m)).copy_from(b);
+    StepMap { n_steps, ab }
+}
+
+/// Consecutive output rows whose nonzero columns share one range: y[rows] = C_block x[cols].
+#[derive(Debug, Clone)]
+struct OutputBlock {
+    row0: usize,
+    col0: usize,
+    c: DMatrix<f64>,
+}
+
+fn output_blocks(c: &DMatrix<f64>) -> Vec<OutputBlock> {
+    let range = |r: usize| {
+        let nz: Vec<usize> = (0..c.ncols()).filter(|&k| c[(r, k)] != 0.0).collect();
+        match (nz.first(), nz.last()) {
+            (Some(&lo), Some(&hi)) => (lo, hi + 1),
+            _ => (0, 0),
+        }
+    };
+    let mut blocks: Vec<(usize, usize, (usize, usize))> = Vec::new(); // (row0, nrows, cols)
+    for r in 0..c.nrows() {
+        let cols = range(r);
+        match blocks.last_mut() {
+            Some((row0, nrows, last)) if *last == cols && *row0 + *nrows == r => *nrows += 1,
+            _ => blocks.push((r, 1, cols)),
+        }
+    }
+    blocks
+        .into_iter()
+        .map(|(row0, nrows, (lo, hi))| OutputBlock {
+            row0,
+            col0: lo,
+            c: c.view((row0, lo), (nrows, hi - lo)).clone_owned(),
+        })
+        .collect()
 }
 
 /// The part of a simulator that changes while it runs (what an FMU state snapshot holds).
@@ -25,39 +67,49 @@ pub struct SimState {
 
 #[derive(Debug, Clone)]
 pub struct Simulator {
-    ss: DiscreteStateSpace,
-    x: DVector<f64>,
-    u: DVector<f64>,
+    step_s: f64,
+    n_states: usize,
+    n_inputs: usize,
+    one_step: StepMap,
+    lifted: Vec<StepMap>,
+    blocks: Vec<OutputBlock>,
+    /// z = [x; u]: state and held input side by side for the fused product.
+    z: DVector<f64>,
     scratch: DVector<f64>,
     y: DVector<f64>,
     y_valid: bool,
     steps_taken: u64,
-    lifted: Vec<Lifted>,
+    ad: DMatrix<f64>,
+    bd: DMatrix<f64>,
 }
 
 impl Simulator {
     pub fn new(ss: DiscreteStateSpace) -> Self {
         let n = ss.ad.nrows();
         let m = ss.bd.ncols();
-        let p = ss.c.nrows();
         Simulator {
-            x: DVector::zeros(n),
-            u: DVector::zeros(m),
+            step_s: ss.step_s,
+            n_states: n,
+            n_inputs: m,
+            one_step: step_map(1, &ss.ad, &ss.bd),
+            lifted: Vec::new(),
+            blocks: output_blocks(&ss.c),
+            z: DVector::zeros(n + m),
             scratch: DVector::zeros(n),
-            y: DVector::zeros(p),
+            y: DVector::zeros(ss.c.nrows()),
             y_valid: false,
             steps_taken: 0,
-            lifted: Vec::new(),
-            ss,
+            ad: ss.ad,
+            bd: ss.bd,
         }
     }
 
     pub fn step_s(&self) -> f64 {
-        self.ss.step_s
+        self.step_s
     }
 
     pub fn n_inputs(&self) -> usize {
-        self.u.len()
+        self.n_inputs
     }
 
     pub fn n_outputs(&self) -> usize {
@@ -68,20 +120,16 @@ impl Simulator {
         self.steps_taken
     }
 
-    pub fn state(&self) -> &DVector<f64> {
-        &self.x
+    pub fn state(&self) -> &[f64] {
+        &self.z.as_slice()[..self.n_states]
     }
 
     pub fn set_input(&mut self, i: usize, v: f64) {
-        self.u[i] = v;
+        self.z[self.n_states + i] = v;
     }
 
     pub fn input(&self, i: usize) -> f64 {
-        self.u[i]
-    }
-
-    pub fn inputs(&self) -> &DVector<f64> {
-        &self.u
+        self.z[self.n_states + i]
     }
 
     /// Advance by `n_steps` internal steps with the current input held.
@@ -89,16 +137,14 @@ impl Simulator {
         if n_steps == 0 {
             return;
         }
-        if n_steps == 1 {
-            self.scratch.gemv(1.0, &self.ss.ad, &self.x, 0.0);
-            self.scratch.gemv(1.0, &self.ss.bd, &self.u, 1.0);
+        let map = if n_steps == 1 {
+            &self.one_step
         } else {
             let idx = self.lifted_index(n_steps);
-            let l = &self.lifted[idx];
-            self.scratch.gemv(1.0, &l.a, &self.x, 0.0);
-            self.scratch.gemv(1.0, &l.b, &self.u, 1.0);
-        }
-        std::mem::swap(&mut self.x, &mut self.scratch);
+            &self.lifted[idx]
+        };
+        self.scratch.gemv(1.0, &map.ab, &self.z, 0.0);
+        self.z.rows_mut(0, self.n_states).copy_from(&self.scratch);
         self.steps_taken += n_steps;
         self.y_valid = false;
     }
@@ -110,15 +156,18 @@ impl Simulator {
         if self.lifted.len() >= LIFT_CACHE_SIZE {
             self.lifted.remove(0);
         }
-        let (a, b) = lift(&self.ss.ad, &self.ss.bd, n_steps);
-        self.lifted.push(Lifted { n_steps, a, b });
+        let (a, b) = lift(&self.ad, &self.bd, n_steps);
+        self.lifted.push(step_map(n_steps, &a, &b));
         self.lifted.len() - 1
     }
 
     /// All outputs y = C x at the current time.
     pub fn outputs(&mut self) -> &DVector<f64> {
         if !self.y_valid {
-            self.y.gemv(1.0, &self.ss.c, &self.x, 0.0);
+            for b in &self.blocks {
+                let x = self.z.rows(b.col0, b.c.ncols());
+                self.y.rows_mut(b.row0, b.c.nrows()).gemv(1.0, &b.c, &x, 0.0);
+            }
             self.y_valid = true;
         }
         &self.y
@@ -126,34 +175,73 @@ impl Simulator {
 
     pub fn snapshot(&self) -> SimState {
         SimState {
-            x: self.x.as_slice().to_vec(),
-            u: self.u.as_slice().to_vec(),
+            x: self.state().to_vec(),
+            u: self.z.as_slice()[self.n_states..].to_vec(),
             steps_taken: self.steps_taken,
         }
     }
 
     /// Restore a snapshot taken from a simulator of the same sizes.
     pub fn restore(&mut self, s: &SimState) -> Result<(), String> {
-        if s.x.len() != self.x.len() || s.u.len() != self.u.len() {
+        if s.x.len() != self.n_states || s.u.len() != self.n_inputs {
             return Err(format!(
                 "state snapshot has {} states and {} inputs, this rig has {} and {}",
                 s.x.len(),
                 s.u.len(),
-                self.x.len(),
-                self.u.len()
+                self.n_states,
+                self.n_inputs
             ));
         }
-        self.x.copy_from_slice(&s.x);
-        self.u.copy_from_slice(&s.u);
+        if s.x.iter().chain(&s.u).any(|v| !v.is_finite()) {
+            return Err("state snapshot holds non-finite values".into());
+        }
+        self.z.as_mut_slice()[..self.n_states].copy_from_slice(&s.x);
+        self.z.as_mut_slice()[self.n_states..].copy_from_slice(&s.u);
         self.steps_taken = s.steps_taken;
         self.y_valid = false;
         Ok(())
     }
 
     pub fn reset(&mut self) {
-        self.x.fill(0.0);
-        self.u.fill(0.0);
+        self.z.fill(0.0);
         self.steps_taken = 0;
         self.y_valid = false;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blockwise_outputs_equal_the_dense_product() {
+        let c = DMatrix::from_row_slice(
+            4,
+            5,
+            &[
+                0., 1., 2., 0., 0., 0., 3., 4., 0., 0., 1., 1., 1., 1., 1., 0., 0., 0., 0., 7.,
+            ],
+        );
+        let a = DMatrix::from_fn(5, 5, |i, j| if i == j { 0.9 } else { 0.01 * (i + 2 * j) as f64 });
+        let b = DMatrix::from_fn(5, 2, |i, j| (i + j) as f64 * 0.1);
+        let mut sim = Simulator::new(DiscreteStateSpace {
+            step_s: 1.0,
+            ad: a.clone(),
+            bd: b.clone(),
+            c: c.clone(),
+        });
+        assert_eq!(sim.blocks.len(), 3);
+        sim.set_input(0, 1.0);
+        sim.set_input(1, -0.5);
+        let mut x = DVector::zeros(5);
+        let u = DVector::from_vec(vec![1.0, -0.5]);
+        for n in [1u64, 3, 1, 7] {
+            sim.advance(n);
+            for _ in 0..n {
+                x = &a * &x + &b * &u;
+            }
+            let y_ref = &c * &x;
+            assert!((sim.outputs() - y_ref).abs().max() < 1e-12);
+        }
     }
 }
