@@ -13,7 +13,8 @@ fn case_file(text: &str) -> (tempfile::TempDir, String) {
     (dir, path.display().to_string())
 }
 
-const GOOD: &str = "[case]\nname = \"t\"\n\n[structure]\nmodal_model = \"paper-plate\"\nn_modes = 4\n\n[[exciters]]\nnode = 92\n";
+const GOOD: &str =
+    "[case]\nname = \"t\"\n\n[structure]\nmodal_model = \"paper-plate\"\nn_modes = 4\n\n[[exciters]]\nnode = 92\n";
 
 fn one_line_error(text: &str, needles: &[&str]) {
     let (dir, path) = case_file(text);
@@ -42,7 +43,15 @@ fn rig_json_is_one_object_with_the_rig_size() {
 #[test]
 fn set_overrides_reach_the_design() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dwt(&["rig", "paper-plate", "--json", "--set", "exciters.1.resistance_ohm=1.04", "-o", dir.path().to_str().unwrap()]);
+    let out = dwt(&[
+        "rig",
+        "paper-plate",
+        "--json",
+        "--set",
+        "exciters.1.resistance_ohm=1.04",
+        "-o",
+        dir.path().to_str().unwrap(),
+    ]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     // Blocked-coil force K_f G_V / R = 7.30 / 1.04.
     let f = v["exciters"][0]["blocked_dc_force_n_per_v"].as_f64().unwrap();
@@ -51,11 +60,23 @@ fn set_overrides_reach_the_design() {
 
 #[test]
 fn malformed_cases_get_one_line_naming_key_value_and_line() {
-    one_line_error(&GOOD.replace("node = 92", "node = 92\nresistence_ohm = 1"), &["case.toml:10:", "resistence_ohm"]);
-    one_line_error(&GOOD.replace("node = 92", "node = 92\nresistance_ohm = -0.5"), &["case.toml:10:", "exciters[1].resistance_ohm = -0.5", "must be > 0"]);
-    one_line_error(&GOOD.replace("node = 92", "node = 1000"), &["case.toml:9:", "exciters[1].node = 1000", "no such node"]);
+    one_line_error(
+        &GOOD.replace("node = 92", "node = 92\nresistence_ohm = 1"),
+        &["case.toml:10:", "resistence_ohm"],
+    );
+    one_line_error(
+        &GOOD.replace("node = 92", "node = 92\nresistance_ohm = -0.5"),
+        &["case.toml:10:", "exciters[1].resistance_ohm = -0.5", "must be > 0"],
+    );
+    one_line_error(
+        &GOOD.replace("node = 92", "node = 1000"),
+        &["case.toml:9:", "exciters[1].node = 1000", "no such node"],
+    );
     one_line_error(&GOOD.replace("[structure]", "[structure"), &["case.toml:4:"]);
-    one_line_error(&GOOD.replace("n_modes = 4", "n_modes = 40"), &["structure.n_modes = 40", "only 12 modes"]);
+    one_line_error(
+        &GOOD.replace("n_modes = 4", "n_modes = 40"),
+        &["structure.n_modes = 40", "only 12 modes"],
+    );
 }
 
 #[test]
@@ -63,5 +84,8 @@ fn unknown_case_names_the_builtins() {
     let out = dwt(&["rig", "nonesuch"]);
     assert!(!out.status.success());
     let err = String::from_utf8(out.stderr).unwrap();
-    assert!(err.contains("paper-plate") && err.contains("experimental-plate"), "{err}");
+    assert!(
+        err.contains("paper-plate") && err.contains("experimental-plate"),
+        "{err}"
+    );
 }

@@ -27,7 +27,17 @@ fn instantiate(fd: &common::FmuDir, sink: &LogSink, guid: &str) -> Option<Inst> 
     let name = CString::new("test").unwrap();
     let guid = CString::new(guid).unwrap();
     let uri = fd.resource_uri();
-    let c = unsafe { fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), uri.as_ptr(), &cb, 0, 0) };
+    let c = unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            uri.as_ptr(),
+            &cb,
+            0,
+            0,
+        )
+    };
     (!c.is_null()).then_some(Inst { c })
 }
 
@@ -84,10 +94,19 @@ fn bad_steps_and_values_get_fmi2error_naming_the_problem() {
     let cases: Vec<(&str, Box<dyn Fn(&Inst) -> fmi2Status>)> = vec![
         ("must be > 0 but was 0", Box::new(|i| step(i, 0.0, 0.0))),
         ("must be > 0 but was -0.001", Box::new(|i| step(i, 0.0, -1e-3))),
-        ("must be the current time 0 but was 0.5", Box::new(|i| step(i, 0.5, 1e-4))),
-        ("not a whole multiple of internal_step_s", Box::new(|i| step(i, 0.0, 1.5e-4))),
+        (
+            "must be the current time 0 but was 0.5",
+            Box::new(|i| step(i, 0.5, 1e-4)),
+        ),
+        (
+            "not a whole multiple of internal_step_s",
+            Box::new(|i| step(i, 0.0, 1.5e-4)),
+        ),
         ("amplifier_voltage[1] = NaN", Box::new(move |i| set(i, v1, f64::NAN))),
-        ("amplifier_voltage[1] = inf", Box::new(move |i| set(i, v1, f64::INFINITY))),
+        (
+            "amplifier_voltage[1] = inf",
+            Box::new(move |i| set(i, v1, f64::INFINITY)),
+        ),
         ("unknown value reference 9999", Box::new(|i| set(i, 9999, 1.0))),
         ("exciter_force[1] is an output", Box::new(|i| set(i, 18, 1.0))),
         ("fixed parameter", Box::new(|i| set(i, 1, 2e-4))),
@@ -109,8 +128,16 @@ fn bad_steps_and_values_get_fmi2error_naming_the_problem() {
 fn out_of_range_parameters_are_refused_before_initialization() {
     let fd = fmu_dir("paper-plate", &[]);
     for (name, value, needle) in [
-        ("exciter[1].resistance_ohm", -0.5, "exciter[1].resistance_ohm = -0.5 must be > 0"),
-        ("exciter[2].inductance_h", 0.0, "exciter[2].inductance_h = 0 must be > 0"),
+        (
+            "exciter[1].resistance_ohm",
+            -0.5,
+            "exciter[1].resistance_ohm = -0.5 must be > 0",
+        ),
+        (
+            "exciter[2].inductance_h",
+            0.0,
+            "exciter[2].inductance_h = 0 must be > 0",
+        ),
         ("internal_step_s", 0.0, "internal_step_s = 0"),
     ] {
         let sink = LogSink::default();
@@ -185,13 +212,20 @@ fn fmu_state_round_trips_reproduce_the_trajectory() {
     assert_eq!(unsafe { fmi2SetFMUstate(i.c, s) }, OK);
     assert_eq!(run(0.05), first);
     let mut s2: fmi2FMUstate = null_mut();
-    assert_eq!(unsafe { fmi2DeSerializeFMUstate(i.c, bytes.as_ptr(), size, &mut s2) }, OK);
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(i.c, bytes.as_ptr(), size, &mut s2) },
+        OK
+    );
     assert_eq!(unsafe { fmi2SetFMUstate(i.c, s2) }, OK);
     assert_eq!(run(0.05), first);
     assert_eq!(unsafe { fmi2FreeFMUstate(i.c, &mut s) }, OK);
     assert!(s.is_null());
     assert_eq!(unsafe { fmi2SetFMUstate(i.c, 1usize as fmi2FMUstate) }, ERROR);
-    assert!(sink.contains("was not made by this instance or was freed"), "{}", sink.dump());
+    assert!(
+        sink.contains("was not made by this instance or was freed"),
+        "{}",
+        sink.dump()
+    );
 }
 
 #[test]

@@ -8,7 +8,10 @@ fn checked_in_model_description_is_current() {
     let xml = dwt::fmu_package::model_description_xml(&dwt::fmi::FmuResources::rig(design)).unwrap();
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/DwtRig.xml");
     let on_disk = std::fs::read_to_string(path).unwrap();
-    assert!(on_disk == xml, "modelDescription/DwtRig.xml is stale: run `cargo fmu --write-model-description`");
+    assert!(
+        on_disk == xml,
+        "modelDescription/DwtRig.xml is stale: run `cargo fmu --write-model-description`"
+    );
 }
 
 #[test]

@@ -23,7 +23,11 @@ impl FmuDir {
     }
 
     pub fn vr(&self, name: &str) -> u32 {
-        self.interface.variables.by_name(name).unwrap_or_else(|| panic!("no variable {name}")).value_reference
+        self.interface
+            .variables
+            .by_name(name)
+            .unwrap_or_else(|| panic!("no variable {name}"))
+            .value_reference
     }
 }
 
@@ -35,9 +39,17 @@ pub fn fmu_dir(case: &str, sets: &[&str]) -> FmuDir {
     let res = dwt::fmi::FmuResources::rig(design);
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir_all(dir.path().join("resources")).unwrap();
-    std::fs::write(dir.path().join("resources").join(dwt::fmi::resources::RESOURCE_FILE), res.to_json()).unwrap();
+    std::fs::write(
+        dir.path().join("resources").join(dwt::fmi::resources::RESOURCE_FILE),
+        res.to_json(),
+    )
+    .unwrap();
     let interface = res.interface().unwrap();
-    FmuDir { guid: interface.guid.clone(), dir, interface }
+    FmuDir {
+        guid: interface.guid.clone(),
+        dir,
+        interface,
+    }
 }
 
 /// Messages the FMU sent to the logger, collected through componentEnvironment.
@@ -52,17 +64,34 @@ impl LogSink {
     }
 
     pub fn dump(&self) -> String {
-        self.messages.lock().unwrap().iter().map(|(s, m)| format!("[{s}] {m}")).collect::<Vec<_>>().join("\n")
+        self.messages
+            .lock()
+            .unwrap()
+            .iter()
+            .map(|(s, m)| format!("[{s}] {m}"))
+            .collect::<Vec<_>>()
+            .join("\n")
     }
 }
 
 /// The logger. Rust cannot define a C-variadic function on stable, so this takes the one
 /// argument the FMU passes after "%s"; on x86-64 System V a variadic call with pointer
 /// arguments passes them exactly like this non-variadic signature (test code, linux64 only).
-unsafe extern "C" fn record(env: fmi2ComponentEnvironment, _name: fmi2String, status: fmi2Status, _cat: fmi2String, fmt: fmi2String, msg: fmi2String) {
+unsafe extern "C" fn record(
+    env: fmi2ComponentEnvironment,
+    _name: fmi2String,
+    status: fmi2Status,
+    _cat: fmi2String,
+    fmt: fmi2String,
+    msg: fmi2String,
+) {
     let sink = &*(env as *const LogSink);
     let fmt = CStr::from_ptr(fmt).to_string_lossy().into_owned();
-    let text = if fmt == "%s" { CStr::from_ptr(msg).to_string_lossy().into_owned() } else { format!("unexpected format {fmt}") };
+    let text = if fmt == "%s" {
+        CStr::from_ptr(msg).to_string_lossy().into_owned()
+    } else {
+        format!("unexpected format {fmt}")
+    };
     sink.messages.lock().unwrap().push((status, text));
 }
 
@@ -71,7 +100,14 @@ pub fn callbacks(sink: &LogSink) -> fmi2CallbackFunctions {
         // SAFETY: see `record`.
         logger: Some(unsafe {
             std::mem::transmute::<
-                unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, fmi2String),
+                unsafe extern "C" fn(
+                    fmi2ComponentEnvironment,
+                    fmi2String,
+                    fmi2Status,
+                    fmi2String,
+                    fmi2String,
+                    fmi2String,
+                ),
                 unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
             >(record)
         }),
