@@ -42,6 +42,8 @@ struct StateFile {
 
 const STATE_FORMAT: &str = "dwt-fmu-state/1";
 
+/// `repr(C)` keeps `magic` at offset 0, where `ffi.rs` checks it before trusting a pointer.
+#[repr(C)]
 pub struct Instance {
     pub magic: u64,
     pub name: String,
