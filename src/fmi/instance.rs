@@ -186,9 +186,7 @@ impl Instance {
     }
 
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<Status, CallError> {
-        for (vr, v) in vrs.iter().zip(values.iter_mut()) {
-            *v = self.model.get_real(*vr)?;
-        }
+        self.model.get_reals(vrs, values)?;
         Ok(Status::Ok)
     }
 

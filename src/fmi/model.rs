@@ -24,6 +24,14 @@ pub trait FmuModel {
 
     fn get_real(&mut self, vr: u32) -> Result<f64, FmiError>;
 
+    /// Several values at once (fmi2GetReal); models may override it to share work per call.
+    fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), FmiError> {
+        for (vr, v) in vrs.iter().zip(values.iter_mut()) {
+            *v = self.get_real(*vr)?;
+        }
+        Ok(())
+    }
+
     fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), FmiError>;
 
     /// End of initialization: check the parameters together and build what stepping needs.

@@ -162,6 +162,7 @@ impl FmuModel for RigFmu {
         &self.table
     }
 
+    #[inline]
     fn get_real(&mut self, vr: u32) -> Result<f64, FmiError> {
         Ok(match self.role(vr)? {
             Role::InternalStep => self.current.internal_step_s,
@@ -174,6 +175,14 @@ impl FmuModel for RigFmu {
             }
             Role::Param(i, p) => p.get(&self.current.exciters[i].params),
         })
+    }
+
+    /// One dynamic call per fmi2GetReal; the per-value lookups below inline.
+    fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), FmiError> {
+        for (vr, v) in vrs.iter().zip(values.iter_mut()) {
+            *v = self.get_real(*vr)?;
+        }
+        Ok(())
     }
 
     fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), FmiError> {

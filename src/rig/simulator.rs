@@ -1,6 +1,6 @@
 //! Time stepping of the discretised rig. The input is held over a communication step, so a step
 //! of n internal steps is one product with the lifted map [A_d^n | Σ A_d^i B_d], cached per n;
-//! outputs are formed only where they are read, block by block over C's nonzero columns.
+//! outputs are formed only when read.
 
 use super::discrete::{lift, DiscreteStateSpace};
 use nalgebra::{DMatrix, DVector};
@@ -23,38 +23,34 @@ fn step_map(n_steps: u64, a: &DMatrix<f64>, b: &DMatrix<f64>) -> StepMap {
     StepMap { n_steps, ab }
 }
 
-/// Consecutive output rows whose nonzero columns share one range: y[rows] = C_block x[cols].
+/// How y = C x is formed: rows that pick one state (coil currents, ...) are copies; the rest
+/// go through one dense product over all states, which measured faster than several small
+/// products over each block's nonzero columns (nalgebra's per-call cost dominates at this size).
 #[derive(Debug, Clone)]
-struct OutputBlock {
-    row0: usize,
-    col0: usize,
-    c: DMatrix<f64>,
+struct OutputPlan {
+    dense_rows: Vec<usize>,
+    c_dense: DMatrix<f64>,
+    /// (output row, state index, factor)
+    picks: Vec<(usize, usize, f64)>,
 }
 
-fn output_blocks(c: &DMatrix<f64>) -> Vec<OutputBlock> {
-    let range = |r: usize| {
-        let nz: Vec<usize> = (0..c.ncols()).filter(|&k| c[(r, k)] != 0.0).collect();
-        match (nz.first(), nz.last()) {
-            (Some(&lo), Some(&hi)) => (lo, hi + 1),
-            _ => (0, 0),
-        }
-    };
-    let mut blocks: Vec<(usize, usize, (usize, usize))> = Vec::new(); // (row0, nrows, cols)
+fn output_plan(c: &DMatrix<f64>) -> OutputPlan {
+    let mut dense_rows = Vec::new();
+    let mut picks = Vec::new();
     for r in 0..c.nrows() {
-        let cols = range(r);
-        match blocks.last_mut() {
-            Some((row0, nrows, last)) if *last == cols && *row0 + *nrows == r => *nrows += 1,
-            _ => blocks.push((r, 1, cols)),
+        let nz: Vec<usize> = (0..c.ncols()).filter(|&k| c[(r, k)] != 0.0).collect();
+        match nz.as_slice() {
+            [] => picks.push((r, 0, 0.0)),
+            [k] => picks.push((r, *k, c[(r, *k)])),
+            _ => dense_rows.push(r),
         }
     }
-    blocks
-        .into_iter()
-        .map(|(row0, nrows, (lo, hi))| OutputBlock {
-            row0,
-            col0: lo,
-            c: c.view((row0, lo), (nrows, hi - lo)).clone_owned(),
-        })
-        .collect()
+    let c_dense = DMatrix::from_fn(dense_rows.len(), c.ncols(), |i, k| c[(dense_rows[i], k)]);
+    OutputPlan {
+        dense_rows,
+        c_dense,
+        picks,
+    }
 }
 
 /// The part of a simulator that changes while it runs (what an FMU state snapshot holds).
@@ -72,7 +68,8 @@ pub struct Simulator {
     n_inputs: usize,
     one_step: StepMap,
     lifted: Vec<StepMap>,
-    blocks: Vec<OutputBlock>,
+    plan: OutputPlan,
+    y_dense: DVector<f64>,
     /// z = [x; u]: state and held input side by side for the fused product.
     z: DVector<f64>,
     scratch: DVector<f64>,
@@ -93,7 +90,8 @@ impl Simulator {
             n_inputs: m,
             one_step: step_map(1, &ss.ad, &ss.bd),
             lifted: Vec::new(),
-            blocks: output_blocks(&ss.c),
+            plan: output_plan(&ss.c),
+            y_dense: DVector::zeros(output_plan(&ss.c).dense_rows.len()),
             z: DVector::zeros(n + m),
             scratch: DVector::zeros(n),
             y: DVector::zeros(ss.c.nrows()),
@@ -164,9 +162,14 @@ impl Simulator {
     /// All outputs y = C x at the current time.
     pub fn outputs(&mut self) -> &DVector<f64> {
         if !self.y_valid {
-            for b in &self.blocks {
-                let x = self.z.rows(b.col0, b.c.ncols());
-                self.y.rows_mut(b.row0, b.c.nrows()).gemv(1.0, &b.c, &x, 0.0);
+            let p = &self.plan;
+            let x = self.z.rows(0, self.n_states);
+            self.y_dense.gemv(1.0, &p.c_dense, &x, 0.0);
+            for (i, &r) in p.dense_rows.iter().enumerate() {
+                self.y[r] = self.y_dense[i];
+            }
+            for &(r, k, f) in &p.picks {
+                self.y[r] = f * self.z[k];
             }
             self.y_valid = true;
         }
@@ -214,7 +217,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn blockwise_outputs_equal_the_dense_product() {
+    fn planned_outputs_equal_the_dense_product() {
         let c = DMatrix::from_row_slice(
             4,
             5,
@@ -230,7 +233,8 @@ mod tests {
             bd: b.clone(),
             c: c.clone(),
         });
-        assert_eq!(sim.blocks.len(), 3);
+        assert_eq!(sim.plan.dense_rows, vec![0, 1, 2]);
+        assert_eq!(sim.plan.picks, vec![(3, 4, 7.0)]);
         sim.set_input(0, 1.0);
         sim.set_input(1, -0.5);
         let mut x = DVector::zeros(5);
