@@ -91,7 +91,8 @@ fn illegal_call_sequence_is_logged_and_state_kept() {
 fn bad_steps_and_values_get_fmi2error_naming_the_problem() {
     let fd = fmu_dir("paper-plate", &[]);
     let v1 = fd.vr("amplifier_voltage[1]");
-    let cases: Vec<(&str, Box<dyn Fn(&Inst) -> fmi2Status>)> = vec![
+    type Call = Box<dyn Fn(&Inst) -> fmi2Status>;
+    let cases: Vec<(&str, Call)> = vec![
         ("must be > 0 but was 0", Box::new(|i| step(i, 0.0, 0.0))),
         ("must be > 0 but was -0.001", Box::new(|i| step(i, 0.0, -1e-3))),
         (

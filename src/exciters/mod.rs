@@ -167,6 +167,7 @@ impl ExciterParams {
 }
 
 #[cfg(test)]
+#[allow(clippy::field_reassign_with_default)] // tests change one parameter of the defaults
 mod tests {
     use super::*;
 

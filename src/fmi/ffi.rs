@@ -54,7 +54,7 @@ unsafe fn read_str(p: fmi2String) -> Option<String> {
 
 /// The instance behind a component pointer: null and foreign pointers are refused.
 unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
-    if c.is_null() || (c as usize) % std::mem::align_of::<Instance>() != 0 {
+    if c.is_null() || !(c as usize).is_multiple_of(std::mem::align_of::<Instance>()) {
         return None;
     }
     let inst = &mut *(c as *mut Instance);

@@ -61,6 +61,7 @@ pub struct VariableTable {
 
 impl VariableTable {
     /// Append a variable; its value reference is its 1-based position.
+    #[allow(clippy::too_many_arguments)] // one argument per XML attribute reads best at the call sites
     pub fn push(
         &mut self,
         name: impl Into<String>,

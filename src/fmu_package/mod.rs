@@ -35,12 +35,9 @@ fn io<'a>(what: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> 
 pub fn find_cdylib() -> Option<PathBuf> {
     let exe = std::env::current_exe().ok()?;
     let dir = exe.parent()?;
-    for cand in [dir.join("libdwt.so"), dir.join("../libdwt.so")] {
-        if cand.is_file() {
-            return Some(cand);
-        }
-    }
-    None
+    [dir.join("libdwt.so"), dir.join("../libdwt.so")]
+        .into_iter()
+        .find(|p| p.is_file())
 }
 
 /// What a packaged FMU holds, for the caller to report.

@@ -54,7 +54,7 @@ pub fn whole_steps(t: f64, step: f64) -> Option<u64> {
         return None;
     }
     let n = (t / step).round();
-    if n >= 1.0 && n < 9.0e15 && (t - n * step).abs() <= 1e-9 * t.abs().max(step) {
+    if (1.0..9.0e15).contains(&n) && (t - n * step).abs() <= 1e-9 * t.abs().max(step) {
         Some(n as u64)
     } else {
         None

@@ -1,3 +1,4 @@
+#![allow(clippy::field_reassign_with_default)] // each test changes one parameter of the defaults
 //! State-space assembly checked against closed forms.
 
 use super::continuous::{OutputKind, RigStateSpace};
