@@ -5,11 +5,10 @@
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::{callbacks, fmu_dir, LogSink};
+use common::{fmu_dir, LogSink};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use dwt::fmi::ffi::*;
 use dwt::fmi::types::*;
-use std::ffi::CString;
 use std::time::Instant;
 
 struct Rig {
@@ -24,21 +23,7 @@ struct Rig {
 fn rig() -> Rig {
     let fd = fmu_dir("paper-plate", &["structure.n_modes=10", "rig.internal_step_s=1e-4"]);
     let sink = Box::new(LogSink::default());
-    let cb = callbacks(&sink);
-    let name = CString::new("bench").unwrap();
-    let guid = CString::new(fd.guid.clone()).unwrap();
-    let uri = fd.resource_uri();
-    let c = unsafe {
-        fmi2Instantiate(
-            name.as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            uri.as_ptr(),
-            &cb,
-            0,
-            0,
-        )
-    };
+    let c = common::instantiate_raw(&fd, &sink, "bench", &fd.guid);
     assert!(!c.is_null(), "{}", sink.dump());
     unsafe {
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);

@@ -3,10 +3,9 @@
 
 mod common;
 
-use common::{callbacks, fmu_dir, LogSink};
+use common::{fmu_dir, LogSink};
 use dwt::fmi::ffi::*;
 use dwt::fmi::types::*;
-use std::ffi::CString;
 use std::ptr::null_mut;
 
 const OK: fmi2Status = 0;
@@ -23,21 +22,7 @@ impl Drop for Inst {
 }
 
 fn instantiate(fd: &common::FmuDir, sink: &LogSink, guid: &str) -> Option<Inst> {
-    let cb = callbacks(sink);
-    let name = CString::new("test").unwrap();
-    let guid = CString::new(guid).unwrap();
-    let uri = fd.resource_uri();
-    let c = unsafe {
-        fmi2Instantiate(
-            name.as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            uri.as_ptr(),
-            &cb,
-            0,
-            0,
-        )
-    };
+    let c = common::instantiate_raw(fd, sink, "test", guid);
     (!c.is_null()).then_some(Inst { c })
 }
 

@@ -234,22 +234,16 @@ pub fn to_xml(fi: &FmuInterface) -> String {
             },
         })
         .collect();
-    let outputs: Vec<Unknown> = fi
-        .variables
-        .outputs()
-        .map(|v| Unknown {
-            index: v.value_reference,
-            dependencies: String::new(),
-        })
-        .collect();
-    let initial: Vec<Unknown> = fi
-        .variables
-        .outputs()
-        .map(|v| Unknown {
-            index: v.value_reference,
-            dependencies: String::new(),
-        })
-        .collect();
+    // Outputs and initial unknowns are the same list: every output, none fed through.
+    let unknowns = || -> Vec<Unknown> {
+        fi.variables
+            .outputs()
+            .map(|v| Unknown {
+                index: v.value_reference,
+                dependencies: String::new(),
+            })
+            .collect()
+    };
     let md = Md {
         fmi_version: "2.0",
         model_name: fi.model_identifier.clone(),
@@ -288,8 +282,8 @@ pub fn to_xml(fi: &FmuInterface) -> String {
         },
         model_variables: ModelVariables { variables },
         model_structure: ModelStructure {
-            outputs: Unknowns { unknowns: outputs },
-            initial_unknowns: Unknowns { unknowns: initial },
+            outputs: Unknowns { unknowns: unknowns() },
+            initial_unknowns: Unknowns { unknowns: unknowns() },
         },
     };
     let mut body = String::new();

@@ -95,6 +95,26 @@ unsafe extern "C" fn record(
     sink.messages.lock().unwrap().push((status, text));
 }
 
+/// fmi2Instantiate for co-simulation with the sink as logger; NULL when refused.
+pub fn instantiate_raw(fd: &FmuDir, sink: &LogSink, name: &str, guid: &str) -> fmi2Component {
+    let cb = callbacks(sink);
+    let name = CString::new(name).unwrap();
+    let guid = CString::new(guid).unwrap();
+    let uri = fd.resource_uri();
+    // SAFETY: all strings and the callbacks outlive the call; the FMU copies what it keeps.
+    unsafe {
+        dwt::fmi::ffi::fmi2Instantiate(
+            name.as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            uri.as_ptr(),
+            &cb,
+            0,
+            0,
+        )
+    }
+}
+
 pub fn callbacks(sink: &LogSink) -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {
         // SAFETY: see `record`.
