@@ -1,0 +1,129 @@
+//! What the flat shells share: the local frame of a (nearly) flat element, plane-stress and
+//! bending constitutive matrices, and the rotation of local 6-DOF blocks to global axes.
+//!
+//! Local kinematics (Reissner-Mindlin): u(z) = u₀ + z β_x, v(z) = v₀ + z β_y with the normal's
+//! rotations β_x = θ_y, β_y = −θ_x (θ the rotation vector). Membrane strains ε = (u_x, v_y,
+//! u_y + v_x), curvatures κ = (β_x,x, β_y,y, β_x,y + β_y,x), transverse shear γ = (w_x + β_x,
+//! w_y + β_y). N = D_m ε with D_m = E h/(1 − ν²) [1 ν 0; ν 1 0; 0 0 (1 − ν)/2], M = D_b κ with
+//! D_b = D [same] and D = E h³ / (12 (1 − ν²)), Q = k G h γ with k = 5/6. In the thin limit the
+//! shear strains vanish and β = −∇w: the Kirchhoff plate.
+
+use nalgebra::{DMatrix, Matrix3, Vector3};
+
+use crate::structure::fe::error::{invalid, FeError};
+use crate::structure::fe::material::Material;
+
+/// Shear correction factor.
+pub const SHEAR_FACTOR: f64 = 5.0 / 6.0;
+
+/// Orthonormal frame (rows e1, e2, e3 of `rotation`) and local 2-D node coordinates.
+#[derive(Debug, Clone)]
+pub struct ShellFrame {
+    /// u_local = R u_global.
+    pub rotation: Matrix3<f64>,
+    pub local_xy: Vec<[f64; 2]>,
+}
+
+/// Frame of a triangle or quadrilateral: e3 along the normal (the cross product of the
+/// diagonals for a quad), e1 along the first edge projected on the element plane. A quad whose
+/// nodes lie off the mean plane by more than 1e-3 of its diagonal is rejected as warped.
+pub fn frame(points: &[Vector3<f64>], key: &str) -> Result<ShellFrame, FeError> {
+    let n = points.len();
+    let centroid = points.iter().fold(Vector3::zeros(), |a, p| a + p) / n as f64;
+    let normal = if n == 4 {
+        (points[2] - points[0]).cross(&(points[3] - points[1]))
+    } else {
+        (points[1] - points[0]).cross(&(points[2] - points[0]))
+    };
+    let size = points
+        .iter()
+        .flat_map(|a| points.iter().map(move |b| (a - b).norm()))
+        .fold(0.0, f64::max);
+    if !(size > 0.0) || normal.norm() <= 1e-12 * size * size {
+        return Err(invalid(
+            format!("{key}.nodes"),
+            "zero area",
+            "the element's nodes are coincident or collinear",
+        ));
+    }
+    let e3 = normal.normalize();
+    for p in points {
+        let off = (p - centroid).dot(&e3).abs();
+        if off > 1e-3 * size {
+            return Err(invalid(
+                format!("{key}.nodes"),
+                format!("warp {off:.3e} m"),
+                "the element is not flat (nodes off its mean plane by more than 1e-3 of its size)",
+            ));
+        }
+    }
+    let edge = points[1] - points[0];
+    let e1 = (edge - e3 * edge.dot(&e3)).normalize();
+    let e2 = e3.cross(&e1);
+    let rotation = Matrix3::from_rows(&[e1.transpose(), e2.transpose(), e3.transpose()]);
+    let local_xy = points
+        .iter()
+        .map(|p| {
+            let d = p - centroid;
+            [d.dot(&e1), d.dot(&e2)]
+        })
+        .collect();
+    Ok(ShellFrame { rotation, local_xy })
+}
+
+/// [1 ν 0; ν 1 0; 0 0 (1 − ν)/2] · factor.
+pub fn plane_stress(factor: f64, nu: f64) -> Matrix3<f64> {
+    Matrix3::new(1.0, nu, 0.0, nu, 1.0, 0.0, 0.0, 0.0, 0.5 * (1.0 - nu)) * factor
+}
+
+/// Section constants of a shell of thickness h.
+#[derive(Debug, Clone, Copy)]
+pub struct ShellSection {
+    /// D_m = E h / (1 − ν²) · [...]
+    pub membrane: Matrix3<f64>,
+    /// D_b = E h³ / (12 (1 − ν²)) · [...]
+    pub bending: Matrix3<f64>,
+    /// k G h
+    pub shear: f64,
+    /// ρ h
+    pub areal_mass: f64,
+    /// ρ h³ / 12
+    pub rotary_inertia: f64,
+}
+
+impl ShellSection {
+    pub fn new(mat: &Material, h: f64) -> Self {
+        let e = mat.youngs_modulus_pa;
+        let nu = mat.poisson_ratio;
+        ShellSection {
+            membrane: plane_stress(e * h / (1.0 - nu * nu), nu),
+            bending: plane_stress(e * h.powi(3) / (12.0 * (1.0 - nu * nu)), nu),
+            shear: SHEAR_FACTOR * mat.shear_modulus_pa() * h,
+            areal_mass: mat.density_kg_m3 * h,
+            rotary_inertia: mat.density_kg_m3 * h.powi(3) / 12.0,
+        }
+    }
+}
+
+/// Local DOF offsets within a node's 6: u, v, w, θx, θy, θz.
+pub const U: usize = 0;
+pub const V: usize = 1;
+pub const W: usize = 2;
+pub const TX: usize = 3;
+pub const TY: usize = 4;
+
+/// Kᵍ = Tᵀ Kˡ T with T = diag(R, R, ...) over every 3-vector block.
+pub fn to_global(local: &DMatrix<f64>, r: &Matrix3<f64>) -> DMatrix<f64> {
+    let n = local.nrows();
+    let mut t = DMatrix::zeros(n, n);
+    for b in 0..n / 3 {
+        t.view_mut((3 * b, 3 * b), (3, 3)).copy_from(r);
+    }
+    t.transpose() * local * t
+}
+
+/// Adds Bᵀ D B · w to `k` where B is 3×n and D 3×3.
+pub fn add_btdb(k: &mut DMatrix<f64>, b: &DMatrix<f64>, d: &Matrix3<f64>, w: f64) {
+    let db = DMatrix::from_fn(3, 3, |i, j| d[(i, j)]) * b;
+    k.gemm_tr(w, b, &db, 1.0);
+}
