@@ -86,19 +86,19 @@ pub fn modal_analysis(model: &FeModel, settings: &ModalSettings) -> Result<FeMod
     } else {
         lanczos::solve(&asm.k, &asm.m, settings.n_modes, &eigen)?
     };
-    // Zero-energy modes: ω² tiny against the translational stiffness-to-mass scale
-    // Σ K_ii / Σ M_ii (a mechanism's ω² is roundoff, ~1e-16 of that scale). Rotational DOFs stay
-    // out of the scale: a thin shell's rotary inertia ρh³/12 makes their ratio huge.
+    // Zero-energy modes: ω² at roundoff level against the stiffest translational DOF's
+    // K_ii / M_ii (a mechanism's computed ω² is roundoff, ~1e-16 of that or less; the lowest real
+    // mode of a very thin (h/L = 1e-4), finely and unevenly meshed plate is ~1e-12 of it). Rotational DOFs stay out of the scale:
+    // a thin shell's rotary inertia ρh³/12 makes their ratio meaningless.
     let kd = asm.k.diagonal();
     let md = asm.m.diagonal();
-    let (mut ksum, mut msum) = (0.0, 0.0);
+    let mut top = 0.0_f64;
     for (e, &(_, c)) in asm.dof_map.dofs.iter().enumerate() {
-        if component_dof(c) < 3 {
-            ksum += kd[e].abs();
-            msum += md[e].abs();
+        if component_dof(c) < 3 && md[e] > 0.0 {
+            top = top.max(kd[e] / md[e]);
         }
     }
-    let zero = if msum > 0.0 { 1e-10 * ksum / msum } else { 0.0 };
+    let zero = 1e-14 * top;
     let mut omega2 = pairs.omega2.clone();
     for (r, w2) in omega2.iter_mut().enumerate() {
         if *w2 < zero {

@@ -9,11 +9,11 @@
 //! γ_r = γ_r⁽¹⁾ + c s,   γ_s = γ_s⁽²⁾ − c r,   c = (γ_s⁽²⁾ − γ_r⁽¹⁾) − (γ_s⁽³⁾ − γ_r⁽³⁾),
 //! ```
 //! constant tangential shear along each edge. Shear and mass by the 3-point rule (exact), the
-//! constant membrane and bending strains by one point. No drilling stiffness or mass.
+//! constant membrane and bending strains by one point; drilling penalty as in `shell.rs`.
 
 use nalgebra::{DMatrix, Matrix2, Vector3};
 
-use super::shell::{add_btdb, frame, to_global, ShellSection, TX, TY, U, V, W};
+use super::shell::{add_btdb, add_drilling, frame, to_global, ShellSection, TX, TY, U, V, W};
 use super::ElementMatrices;
 use crate::structure::fe::error::{invalid, FeError};
 
@@ -103,6 +103,7 @@ pub fn matrices(points: &[Vector3<f64>; 3], section: &ShellSection, key: &str) -
         }
         add_btdb(&mut k, &bs, &shear_d, w);
         let n = shape(r, s);
+        add_drilling(&mut k, &n, &nx, &ny, section.drilling, w);
         for a in 0..3 {
             for b in 0..3 {
                 let nn = n[a] * n[b] * w;

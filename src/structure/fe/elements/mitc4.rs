@@ -12,12 +12,11 @@
 //! ```
 //! Stiffness K = ∫ (B_mᵀ D_m B_m + B_bᵀ D_b B_b + B_sᵀ kGh B_s) dA and consistent mass
 //! M = ∫ ρh Nᵀ N (u, v, w) + ρh³/12 Nᵀ N (θx, θy) dA, both by 2 × 2 Gauss (exact for the mass).
-//! The drilling rotation θz carries neither stiffness nor mass (constrain it, or let the
-//! assembly's automatic constraint of empty DOFs take it).
+//! The drilling rotation θz has no mass and only the small Hughes-Brezzi penalty of `shell.rs`.
 
 use nalgebra::{DMatrix, Matrix2, Vector3};
 
-use super::shell::{add_btdb, frame, to_global, ShellSection, TX, TY, U, V, W};
+use super::shell::{add_btdb, add_drilling, frame, to_global, ShellSection, TX, TY, U, V, W};
 use super::ElementMatrices;
 use crate::structure::fe::error::{invalid, FeError};
 
@@ -145,6 +144,7 @@ pub fn matrices(points: &[Vector3<f64>; 4], section: &ShellSection, key: &str) -
         add_btdb(&mut k, &bm, &section.membrane, det);
         add_btdb(&mut k, &bb, &section.bending, det);
         add_btdb(&mut k, &bs, &shear_d, det);
+        add_drilling(&mut k, &n, &nx, &ny, section.drilling, det);
         for a in 0..4 {
             for b in 0..4 {
                 let nn = n[a] * n[b] * det;

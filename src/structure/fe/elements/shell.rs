@@ -16,6 +16,12 @@ use crate::structure::fe::material::Material;
 /// Shear correction factor.
 pub const SHEAR_FACTOR: f64 = 5.0 / 6.0;
 
+/// Drilling penalty γ/G (Hughes & Brezzi 1989): ½ γ h ∫ (θz − ½(v,x − u,y))² dA ties the drilling
+/// rotation to the in-plane rotation of the membrane, so a beam, spring or rotary inertia at a
+/// shell node does not hinge about the shell normal. Rigid motions keep zero energy; the factor
+/// is small enough to leave membrane and bending results unchanged (checked in the tests).
+pub const DRILLING_FACTOR: f64 = 1e-3;
+
 /// Orthonormal frame (rows e1, e2, e3 of `rotation`) and local 2-D node coordinates.
 #[derive(Debug, Clone)]
 pub struct ShellFrame {
@@ -85,6 +91,8 @@ pub struct ShellSection {
     pub bending: Matrix3<f64>,
     /// k G h
     pub shear: f64,
+    /// γ h with γ = DRILLING_FACTOR · G
+    pub drilling: f64,
     /// ρ h
     pub areal_mass: f64,
     /// ρ h³ / 12
@@ -99,6 +107,7 @@ impl ShellSection {
             membrane: plane_stress(e * h / (1.0 - nu * nu), nu),
             bending: plane_stress(e * h.powi(3) / (12.0 * (1.0 - nu * nu)), nu),
             shear: SHEAR_FACTOR * mat.shear_modulus_pa() * h,
+            drilling: DRILLING_FACTOR * mat.shear_modulus_pa() * h,
             areal_mass: mat.density_kg_m3 * h,
             rotary_inertia: mat.density_kg_m3 * h.powi(3) / 12.0,
         }
@@ -111,6 +120,7 @@ pub const V: usize = 1;
 pub const W: usize = 2;
 pub const TX: usize = 3;
 pub const TY: usize = 4;
+pub const TZ: usize = 5;
 
 /// Kᵍ = Tᵀ Kˡ T with T = diag(R, R, ...) over every 3-vector block.
 pub fn to_global(local: &DMatrix<f64>, r: &Matrix3<f64>) -> DMatrix<f64> {
@@ -126,4 +136,16 @@ pub fn to_global(local: &DMatrix<f64>, r: &Matrix3<f64>) -> DMatrix<f64> {
 pub fn add_btdb(k: &mut DMatrix<f64>, b: &DMatrix<f64>, d: &Matrix3<f64>, w: f64) {
     let db = DMatrix::from_fn(3, 3, |i, j| d[(i, j)]) * b;
     k.gemm_tr(w, b, &db, 1.0);
+}
+
+/// Adds the drilling penalty γh (θz − ½(v,x − u,y))² · w at one point to `k`.
+pub fn add_drilling(k: &mut DMatrix<f64>, n: &[f64], nx: &[f64], ny: &[f64], gamma_h: f64, w: f64) {
+    let cols = k.ncols();
+    let mut b = DMatrix::zeros(1, cols);
+    for a in 0..n.len() {
+        b[(0, 6 * a + TZ)] = n[a];
+        b[(0, 6 * a + V)] = -0.5 * nx[a];
+        b[(0, 6 * a + U)] = 0.5 * ny[a];
+    }
+    k.gemm_tr(gamma_h * w, &b, &b, 1.0);
 }
