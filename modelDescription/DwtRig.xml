@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DwtRig" guid="{5702ec6a-123d-3628-1456-6e00c80f9f29}" description="DWT rig 'paper-plate': 10 modes of 'paper-plate' coupled with 4 electromagnetic exciters (amplifier voltages in, point motions and exciter forces out)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DwtRig" guid="{473fdb4f-dce8-970c-24bb-e705ccb4f437}" description="DWT rig 'paper-plate': 10 modes of 'paper-plate' coupled with 4 electromagnetic exciters (amplifier voltages in, point motions and exciter forces out)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DwtRig" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">

@@ -7,7 +7,16 @@ use crate::structure::modal_model::ModalModel;
 /// The modal model a case names, truncated to `n_modes` and with its damping override.
 pub fn modal_model(lc: &LoadedCase) -> Result<ModalModel, CaseError> {
     let s = &lc.case.structure;
-    let spec = s.modal_model.as_str();
+    if lc.case.fe.is_some() {
+        let mut model = fe_analysis(lc, None)?.modal;
+        if let Some(z) = s.damping_ratio {
+            for m in &mut model.modes {
+                m.damping_ratio = z;
+            }
+        }
+        return Ok(model);
+    }
+    let spec = s.modal_model.as_deref().unwrap_or_default();
     let looks_like_path = spec.ends_with(".json") || spec.contains('/');
     let model = if looks_like_path {
         let path = match lc.base_dir() {
@@ -48,6 +57,54 @@ pub fn modal_model(lc: &LoadedCase) -> Result<ModalModel, CaseError> {
         }
     }
     Ok(model)
+}
+
+/// Modes computed from a case's `[fe]` section (`n_modes` from `[structure]`, default 12, or
+/// the override), with the model, the FE modes and the modal model they give.
+pub fn fe_analysis(lc: &LoadedCase, n_modes: Option<usize>) -> Result<FeAnalysis, CaseError> {
+    use crate::structure::fe::FeError;
+    let Some(section) = &lc.case.fe else {
+        return Err(lc.invalid(
+            "fe",
+            "absent",
+            "this case has no [fe] section (it reads structure.modal_model)",
+        ));
+    };
+    let n = n_modes.or(lc.case.structure.n_modes).unwrap_or(12);
+    let to_case = |e: FeError| match e {
+        FeError::Invalid { field, value, reason } => lc.invalid(&field, value, reason),
+        FeError::Singular { .. } => lc.invalid("fe.constraints", "", e.to_string()),
+        other => lc.invalid("fe", "", other.to_string()),
+    };
+    let fc = section.build(&lc.case.case.name, n).map_err(to_case)?;
+    let modes = crate::structure::fe::modal_analysis(&fc.model, &fc.settings).map_err(to_case)?;
+    let description = format!(
+        "FE modal analysis of case '{}' ({} nodes, {} shells, {} beams, {} masses; {} free DOFs): {}",
+        lc.case.case.name,
+        fc.model.nodes.len(),
+        fc.model.shells.len(),
+        fc.model.beams.len(),
+        fc.model.masses.len(),
+        modes.assembled.dof_map.n_free(),
+        modes.method
+    );
+    let modal = modes
+        .modal_model(
+            &fc.model,
+            &lc.case.case.name,
+            &description,
+            &fc.damping_ratios,
+            &fc.output,
+        )
+        .map_err(to_case)?;
+    Ok(FeAnalysis { case: fc, modes, modal })
+}
+
+/// What `fe_analysis` gives.
+pub struct FeAnalysis {
+    pub case: crate::structure::fe::case_section::FeCase,
+    pub modes: crate::structure::fe::FeModes,
+    pub modal: ModalModel,
 }
 
 /// The rig design: modes, exciter placements and parameters, internal step.

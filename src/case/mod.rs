@@ -148,8 +148,25 @@ fn validate(lc: &LoadedCase) -> Result<(), CaseError> {
     if c.case.name.trim().is_empty() {
         return Err(lc.invalid("case.name", "\"\"", "must not be empty"));
     }
-    if c.structure.modal_model.trim().is_empty() {
-        return Err(lc.invalid("structure.modal_model", "\"\"", "name a built-in modal model or a file"));
+    match (&c.structure.modal_model, &c.fe) {
+        (Some(m), None) if m.trim().is_empty() => {
+            return Err(lc.invalid("structure.modal_model", "\"\"", "name a built-in modal model or a file"));
+        }
+        (Some(m), Some(_)) => {
+            return Err(lc.invalid(
+                "structure.modal_model",
+                format!("\"{m}\""),
+                "give either structure.modal_model or an [fe] section, not both",
+            ));
+        }
+        (None, None) => {
+            return Err(lc.invalid(
+                "structure",
+                "no modal_model",
+                "give structure.modal_model (a built-in name or a .json file) or an [fe] section",
+            ));
+        }
+        _ => {}
     }
     if let Some(n) = c.structure.n_modes {
         if n == 0 {

@@ -17,6 +17,10 @@ pub struct Case {
     pub rig: RigSection,
     #[serde(default)]
     pub demo: DemoSection,
+    /// A finite-element model whose modal analysis gives the modes (instead of
+    /// `structure.modal_model`).
+    #[serde(default)]
+    pub fe: Option<crate::structure::fe::case_section::FeSection>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -31,8 +35,9 @@ pub struct CaseInfo {
 #[serde(deny_unknown_fields)]
 pub struct StructureSection {
     /// A built-in modal model's name, or a path (relative to the case file) to a
-    /// `dwt-modal-model/1` JSON file.
-    pub modal_model: String,
+    /// `dwt-modal-model/1` JSON file. Exactly one of this and an `[fe]` section.
+    #[serde(default)]
+    pub modal_model: Option<String>,
     /// How many of the lowest modes to keep (all when absent).
     #[serde(default)]
     pub n_modes: Option<usize>,

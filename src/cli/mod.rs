@@ -1,6 +1,7 @@
 //! The `dwt` command line: argument parsing and glue; the library does the work.
 
 pub mod demo;
+pub mod modes;
 pub mod output;
 pub mod plot;
 pub mod rig_report;
@@ -36,6 +37,9 @@ pub enum Command {
     },
     /// Read and check a case file, printing the effective case (after --set).
     Check(CaseArgs),
+    /// Modal analysis of the case's structure: frequencies, masses, shapes, plots, and with
+    /// --export-matrices the constrained K and M (Matrix Market).
+    Modes(modes::ModesArgs),
 }
 
 #[derive(Args, Clone)]

@@ -7,7 +7,7 @@ use std::sync::Once;
 static FONT: Once = Once::new();
 const FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
-fn register_font() {
+pub fn register_font() {
     FONT.call_once(|| {
         // DejaVu Sans is a valid font; a failure here would only lose the labels.
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT_BYTES);

@@ -13,6 +13,9 @@
 //! modal model's conventions (`docs/modal-model.md`) hold without a sign change.
 //! Every node carries six DOFs (tx, ty, tz, rx, ry, rz) before constraints.
 
+// `!(x > y)` on floats is deliberate: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod assemble;
 pub mod case_section;
 pub mod constraints;

@@ -30,8 +30,7 @@ impl CscMatrix {
     /// y = A x.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);
-        for j in 0..self.n {
-            let xj = x[j];
+        for (j, &xj) in x.iter().enumerate().take(self.n) {
             if xj == 0.0 {
                 continue;
             }

@@ -127,8 +127,8 @@ pub fn matrices(
     let (kl, ml) = local_matrices(sec, len);
     // T = diag(R, R, R, R) · offsets (end DOFs from node DOFs)
     let mut t = DMatrix::zeros(12, 12);
-    for e in 0..2 {
-        let off = DMatrix::from_fn(3, 3, |i, j| -skew(&offsets[e])[(i, j)]);
+    for (e, o) in offsets.iter().enumerate() {
+        let off = DMatrix::from_fn(3, 3, |i, j| -skew(o)[(i, j)]);
         let rr = DMatrix::from_fn(3, 3, |i, j| r[(i, j)]);
         t.view_mut((6 * e, 6 * e), (3, 3)).copy_from(&rr);
         t.view_mut((6 * e, 6 * e + 3), (3, 3)).copy_from(&(&rr * off));

@@ -1,0 +1,293 @@
+//! `dwt modes CASE`: modal analysis of the case's structure (the `[fe]` model, or the modal
+//! model file it names): frequencies, modal and effective masses, shapes (JSON/CSV), one PNG
+//! contour of tz per mode, and with `--export-matrices DIR` the constrained K and M in Matrix
+//! Market form with their DOF map.
+
+use anyhow::{Context, Result};
+use clap::Args;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use super::{output, plot, CaseArgs};
+use dwt::structure::fe::mesh::FeModel;
+use dwt::structure::fe::FeModes;
+use dwt::structure::modal_model::{Component, ModalModel};
+
+#[derive(Args)]
+pub struct ModesArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Number of modes (default: structure.n_modes, else 12).
+    #[arg(long)]
+    pub n_modes: Option<usize>,
+    /// Write K.mtx, M.mtx (Matrix Market, constrained) and dofs.csv into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub export_matrices: Option<PathBuf>,
+    /// Skip the per-mode PNG plots.
+    #[arg(long)]
+    pub no_plots: bool,
+}
+
+pub fn run(args: &ModesArgs) -> Result<()> {
+    let lc = args.case.load()?;
+    let name = lc.case.case.name.clone();
+    let dir = output::out_dir(&args.case.out, &name)?;
+    let mut files = Vec::new();
+    let mut report = serde_json::json!({ "case": name });
+    let (modal, fe) = if lc.case.fe.is_some() {
+        let t0 = Instant::now();
+        let mut a = dwt::pipeline::fe_analysis(&lc, args.n_modes)?;
+        let solve_s = t0.elapsed().as_secs_f64();
+        if let Some(z) = lc.case.structure.damping_ratio {
+            a.modal.modes.iter_mut().for_each(|m| m.damping_ratio = z);
+        }
+        let m = &a.modes;
+        let eff = |d: usize| m.effective_mass_kg.iter().map(|e| e[d]).collect::<Vec<f64>>();
+        report["n_nodes"] = a.case.model.nodes.len().into();
+        report["n_free_dofs"] = m.assembled.dof_map.n_free().into();
+        report["n_constrained_dofs"] = m.assembled.dof_map.n_constrained().into();
+        report["n_auto_constrained_dofs"] = m.assembled.dof_map.n_empty().into();
+        report["total_mass_kg"] = m.assembled.total_mass_kg[2].into();
+        report["effective_masses_kg"] = serde_json::json!({"x": eff(0), "y": eff(1), "z": eff(2)});
+        report["unit_peak_modal_masses_kg"] = (0..m.omega2.len())
+            .map(|r| m.unit_peak_modal_mass_kg(r))
+            .collect::<Vec<_>>()
+            .into();
+        report["method"] = m.method.clone().into();
+        report["iterations"] = m.iterations.into();
+        report["solve_time_s"] = solve_s.into();
+        if let Some(mdir) = &args.export_matrices {
+            let written = dwt::structure::fe::matrix_market::export(mdir, &a.case.model, &m.assembled)?;
+            report["matrices"] = written
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .into();
+        }
+        (a.modal, Some((a.case.model, a.modes)))
+    } else {
+        if args.export_matrices.is_some() {
+            anyhow::bail!(
+                "--export-matrices needs an [fe] section; case '{name}' reads its modes from structure.modal_model"
+            );
+        }
+        let mut m = dwt::pipeline::modal_model(&lc)?;
+        if let Some(n) = args.n_modes {
+            m = m.truncated(n).map_err(|e| anyhow::anyhow!("--n-modes {n}: {e}"))?;
+        }
+        (m, None)
+    };
+    report["frequencies_hz"] = modal.modes.iter().map(|m| m.frequency_hz).collect::<Vec<_>>().into();
+    report["modal_masses_kg"] = modal.modes.iter().map(|m| m.modal_mass_kg).collect::<Vec<_>>().into();
+    report["damping_ratios"] = modal.modes.iter().map(|m| m.damping_ratio).collect::<Vec<_>>().into();
+
+    // Files: the modal model itself (usable as structure.modal_model), frequencies, shapes.
+    let path = dir.join("modes.modal.json");
+    std::fs::write(&path, modal.to_json_pretty() + "\n").with_context(|| format!("writing {}", path.display()))?;
+    files.push(path.display().to_string());
+    let path = dir.join("frequencies.csv");
+    let eff = fe.as_ref().map(|(_, m)| m.effective_mass_kg.clone());
+    output::write_csv(
+        &path,
+        &[
+            "mode",
+            "frequency_hz",
+            "modal_mass_kg",
+            "effective_mass_x_kg",
+            "effective_mass_y_kg",
+            "effective_mass_z_kg",
+        ]
+        .map(String::from),
+        modal.modes.iter().enumerate().map(|(r, m)| {
+            let e = eff.as_ref().map(|e| e[r]).unwrap_or([f64::NAN; 3]);
+            vec![(r + 1) as f64, m.frequency_hz, m.modal_mass_kg, e[0], e[1], e[2]]
+        }),
+    )?;
+    files.push(path.display().to_string());
+    let path = dir.join("shapes.csv");
+    let mut header: Vec<String> = ["mode", "node_id", "x_m", "y_m", "z_m"].map(String::from).to_vec();
+    header.extend(modal.components.iter().map(|c| c.name().to_string()));
+    output::write_csv(
+        &path,
+        &header,
+        modal.modes.iter().enumerate().flat_map(|(r, m)| {
+            modal.nodes.iter().zip(&m.shape).map(move |(n, s)| {
+                let mut row = vec![(r + 1) as f64, n.id as f64, n.x_m, n.y_m, n.z_m];
+                row.extend(s.iter().copied());
+                row
+            })
+        }),
+    )?;
+    files.push(path.display().to_string());
+    if !args.no_plots {
+        for r in 0..modal.n_modes() {
+            let path = dir.join(format!("mode_{:02}.png", r + 1));
+            plot_mode(&path, &modal, fe.as_ref(), r)
+                .map_err(|e| anyhow::anyhow!("plotting {}: {e}", path.display()))?;
+            files.push(path.display().to_string());
+        }
+    }
+    report["output_dir"] = dir.display().to_string().into();
+    report["files"] = files.clone().into();
+    if args.case.json {
+        output::print_json(&report);
+    } else {
+        println!("{}: {} modes", name, modal.n_modes());
+        if let Some(m) = report["method"].as_str() {
+            println!("solver: {m}");
+        }
+        for (r, m) in modal.modes.iter().enumerate() {
+            println!("  mode {:2}: {:10.4} Hz", r + 1, m.frequency_hz);
+        }
+        println!("files in {}", dir.display());
+    }
+    Ok(())
+}
+
+/// Diverging blue-white-red for v in [−1, 1].
+fn colour(v: f64) -> RGBColor {
+    let v = v.clamp(-1.0, 1.0);
+    let (r, g, b) = if v >= 0.0 {
+        (1.0, 1.0 - v, 1.0 - v)
+    } else {
+        (1.0 + v, 1.0 + v, 1.0)
+    };
+    RGBColor((255.0 * r) as u8, (255.0 * g) as u8, (255.0 * b) as u8)
+}
+
+/// Plan view (x aft to the right, y span up) of tz: shells filled by bilinear sub-cells, beams
+/// and bare nodes as coloured lines and dots.
+fn plot_mode(path: &Path, modal: &ModalModel, fe: Option<&(FeModel, FeModes)>, r: usize) -> Result<(), String> {
+    plot::register_font();
+    let tz_col = modal.component_index(Component::Tz);
+    let mode = &modal.modes[r];
+    // tz per node id: from the FE shapes (all nodes) or the modal model.
+    let tz_of: Box<dyn Fn(u32) -> f64> = match fe {
+        Some((model, modes)) => {
+            let idx = model.node_index().map_err(|e| e.to_string())?;
+            let scale = 1.0;
+            let shapes = modes.shapes.column(r).clone_owned();
+            Box::new(move |id| idx.get(id).map(|p| scale * shapes[6 * p + 2]).unwrap_or(0.0))
+        }
+        None => {
+            let col = tz_col;
+            let m = modal.clone();
+            Box::new(move |id| {
+                let (Some(i), Some(c)) = (m.node_index(id), col) else {
+                    return 0.0;
+                };
+                m.modes[r].shape[i][c]
+            })
+        }
+    };
+    let points: Vec<(u32, [f64; 3])> = match fe {
+        Some((model, _)) => model.nodes.iter().map(|n| (n.id, n.xyz_m)).collect(),
+        None => modal.nodes.iter().map(|n| (n.id, [n.x_m, n.y_m, n.z_m])).collect(),
+    };
+    let peak = points
+        .iter()
+        .map(|(id, _)| tz_of(*id).abs())
+        .fold(0.0, f64::max)
+        .max(1e-300);
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for (_, p) in &points {
+        x0 = x0.min(p[0]);
+        x1 = x1.max(p[0]);
+        y0 = y0.min(p[1]);
+        y1 = y1.max(p[1]);
+    }
+    let pad = 0.05 * (x1 - x0).max(y1 - y0).max(1e-9);
+    let (x0, x1, y0, y1) = (x0 - pad, x1 + pad, y0 - pad, y1 + pad);
+    let w = 900u32;
+    let h = ((w as f64) * (y1 - y0) / (x1 - x0)).clamp(300.0, 1400.0) as u32 + 80;
+    let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
+    let e = |e: plotters::drawing::DrawingAreaErrorKind<_>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let title = format!(
+        "{} mode {}: {:.3} Hz (tz, peak |tz| = {:.3e} per unit modal coordinate)",
+        modal.name,
+        r + 1,
+        mode.frequency_hz,
+        peak
+    );
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(50)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("x [m] (aft)")
+        .y_desc("y [m] (span)")
+        .disable_mesh()
+        .draw()
+        .map_err(e)?;
+    let pos = |id: u32| {
+        points
+            .iter()
+            .find(|(i, _)| *i == id)
+            .map(|(_, p)| *p)
+            .unwrap_or([0.0; 3])
+    };
+    if let Some((model, _)) = fe {
+        let k = 6;
+        let mut cells = Vec::new();
+        for s in &model.shells {
+            let p: Vec<[f64; 3]> = s.nodes.iter().map(|&n| pos(n)).collect();
+            let v: Vec<f64> = s.nodes.iter().map(|&n| tz_of(n) / peak).collect();
+            if p.len() == 4 {
+                let at = |a: f64, b: f64| {
+                    let n = [(1.0 - a) * (1.0 - b), a * (1.0 - b), a * b, (1.0 - a) * b];
+                    let x: f64 = (0..4).map(|i| n[i] * p[i][0]).sum();
+                    let y: f64 = (0..4).map(|i| n[i] * p[i][1]).sum();
+                    let t: f64 = (0..4).map(|i| n[i] * v[i]).sum();
+                    (x, y, t)
+                };
+                for i in 0..k {
+                    for j in 0..k {
+                        let (a0, a1) = (i as f64 / k as f64, (i + 1) as f64 / k as f64);
+                        let (b0, b1) = (j as f64 / k as f64, (j + 1) as f64 / k as f64);
+                        let c = at(0.5 * (a0 + a1), 0.5 * (b0 + b1)).2;
+                        let poly: Vec<(f64, f64)> = [at(a0, b0), at(a1, b0), at(a1, b1), at(a0, b1)]
+                            .iter()
+                            .map(|q| (q.0, q.1))
+                            .collect();
+                        cells.push((poly, c));
+                    }
+                }
+            } else {
+                let c = v.iter().sum::<f64>() / 3.0;
+                cells.push((p.iter().map(|q| (q[0], q[1])).collect(), c));
+            }
+        }
+        chart
+            .draw_series(
+                cells
+                    .into_iter()
+                    .map(|(poly, c)| Polygon::new(poly, colour(c).filled())),
+            )
+            .map_err(e)?;
+        for b in &model.beams {
+            let (a, c) = (pos(b.nodes[0]), pos(b.nodes[1]));
+            let v = 0.5 * (tz_of(b.nodes[0]) + tz_of(b.nodes[1])) / peak;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(a[0], a[1]), (c[0], c[1])],
+                    BLACK.stroke_width(3),
+                )))
+                .map_err(e)?;
+            let _ = v;
+        }
+    }
+    chart
+        .draw_series(
+            points
+                .iter()
+                .map(|(id, p)| Circle::new((p[0], p[1]), 3, colour(tz_of(*id) / peak).filled().stroke_width(1))),
+        )
+        .map_err(e)?;
+    root.present().map_err(|e| e.to_string())
+}
