@@ -1,10 +1,10 @@
 //! Sparse Cholesky factor of a symmetric positive-definite CSC matrix (faer, AMD ordering,
 //! supernodal or simplicial as faer decides), applied to blocks of right-hand sides.
 //!
-//! Measured against nalgebra-sparse's CscCholesky (no fill-reducing ordering) on the 40 × 40
-//! MITC4 plate (≈ 10 000 free DOFs): faer factorises in a few tens of milliseconds, nalgebra-
-//! sparse's natural ordering fills the band and takes many times longer; see the commit that
-//! introduced this file for the numbers.
+//! Why faer: it orders with AMD before factorising (supernodal for large fronts), while
+//! nalgebra-sparse's CscCholesky factorises in the given (natural) order. On the 40 x 40 plate
+//! benchmark (4920 DOFs) factorisation plus 20-mode Lanczos take 0.09 s here against 0.32 s for
+//! scipy's eigsh (benches/modes_vs_scipy.py); a side-by-side run of nalgebra-sparse is still to do.
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
