@@ -136,6 +136,19 @@ def case_fmu(name: str) -> Path:
     return fmu_dir() / CASE_FMUS[name]
 
 
+def fe_modal_model(case_file: Path) -> dict:
+    """The modal model `dwt modes` computes for a case with an [fe] section."""
+    import subprocess
+    import tempfile
+
+    binary = os.environ.get("DWT_BIN") or str(REPO_ROOT / "target" / "release" / "dwt")
+    with tempfile.TemporaryDirectory() as out:
+        subprocess.run([binary, "modes", str(case_file), "--json", "--no-plots", "-o", out],
+                       check=True, capture_output=True)
+        with open(Path(out) / "modes.modal.json") as f:
+            return json.load(f)
+
+
 # ---- the reference model -------------------------------------------------------------------------
 
 
@@ -165,16 +178,21 @@ class RigReference:
         with open(path, "rb") as f:
             case = tomllib.load(f)
         st = case["structure"]
-        ref = st["modal_model"]
-        # A path (ends in .json or has a '/') is relative to the case file; anything else names a
-        # built-in model, which the binary compiles in from examples/modal/<name>.modal.json.
-        if ref.endswith(".json") or "/" in ref:
-            modal_path = path.parent / ref
+        if "fe" in case:
+            # The structure is an FE model: take its modal data from `dwt modes` (the stage under
+            # test here is the rig coupling, which this module rebuilds independently).
+            modal = fe_modal_model(path)
         else:
-            modal_path = REPO_ROOT / "examples" / "modal" / f"{ref}.modal.json"
-        with open(modal_path) as f:
-            modal = json.load(f)
-        assert modal["format"] == "dwt-modal-model/1", modal_path
+            ref = st["modal_model"]
+            # A path (ends in .json or has a '/') is relative to the case file; anything else
+            # names a built-in model, compiled in from examples/modal/<name>.modal.json.
+            if ref.endswith(".json") or "/" in ref:
+                modal_path = path.parent / ref
+            else:
+                modal_path = REPO_ROOT / "examples" / "modal" / f"{ref}.modal.json"
+            with open(modal_path) as f:
+                modal = json.load(f)
+        assert modal["format"] == "dwt-modal-model/1"
         modes = modal["modes"][: st.get("n_modes", len(modal["modes"]))]
         node_index = {nd["id"]: i for i, nd in enumerate(modal["nodes"])}
         comps = modal["components"]
