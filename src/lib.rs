@@ -1,4 +1,5 @@
 pub mod case;
+pub mod control;
 pub mod exciters;
 pub mod fmi;
 pub mod fmu_package;

@@ -14,6 +14,7 @@ fn main() -> ExitCode {
         Command::Fmu(a) => cli::fmu(a),
         Command::Cases { json } => cli::cases(*json),
         Command::Check(a) => cli::check(a),
+        Command::Controller(a) => cli::controller::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -106,3 +106,8 @@ fn min_id(m: &ModalModel) -> u32 {
 fn max_id(m: &ModalModel) -> u32 {
     m.nodes.iter().map(|n| n.id).max().unwrap_or(0)
 }
+
+/// The H∞ force-controller spec of a case (`[control]`, paper defaults when absent).
+pub fn control_spec(lc: &LoadedCase) -> crate::control::ControlSpec {
+    crate::case::control::spec(lc)
+}

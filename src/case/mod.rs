@@ -2,6 +2,7 @@
 //! overrides, and errors that name the file, line, key and value on one line.
 
 pub mod builtin;
+pub mod control;
 pub mod error;
 pub mod locate;
 pub mod overrides;
@@ -224,7 +225,7 @@ fn validate(lc: &LoadedCase) -> Result<(), CaseError> {
             ),
         ));
     }
-    Ok(())
+    control::validate(lc)
 }
 
 /// "resistance_ohm = -0.5 must be > 0" → "must be > 0" (the key and value are printed already).

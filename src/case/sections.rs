@@ -17,6 +17,10 @@ pub struct Case {
     pub rig: RigSection,
     #[serde(default)]
     pub demo: DemoSection,
+    #[serde(default)]
+    pub control: Option<super::control::ControlSection>,
+    #[serde(default)]
+    pub study: Option<super::control::StudySection>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

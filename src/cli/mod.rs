@@ -1,5 +1,6 @@
 //! The `dwt` command line: argument parsing and glue; the library does the work.
 
+pub mod controller;
 pub mod demo;
 pub mod output;
 pub mod plot;
@@ -36,6 +37,8 @@ pub enum Command {
     },
     /// Read and check a case file, printing the effective case (after --set).
     Check(CaseArgs),
+    /// H∞ mixed-sensitivity force controller of the exciters (eq 18): γ, achieved norm, Bode plots.
+    Controller(controller::ControllerArgs),
 }
 
 #[derive(Args, Clone)]
