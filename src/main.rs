@@ -15,6 +15,7 @@ fn main() -> ExitCode {
         Command::Cases { json } => cli::cases(*json),
         Command::Check(a) => cli::check(a),
         Command::Controller(a) => cli::controller::run(a),
+        Command::Study(a) => cli::study::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

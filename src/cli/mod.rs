@@ -5,6 +5,7 @@ pub mod demo;
 pub mod output;
 pub mod plot;
 pub mod rig_report;
+pub mod study;
 
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
@@ -39,6 +40,8 @@ pub enum Command {
     Check(CaseArgs),
     /// H∞ mixed-sensitivity force controller of the exciters (eq 18): γ, achieved norm, Bode plots.
     Controller(controller::ControllerArgs),
+    /// Closed-loop force-control studies: tracking (Fig. 11), parameter sensitivity (Fig. 12).
+    Study(study::StudyArgs),
 }
 
 #[derive(Args, Clone)]

@@ -14,6 +14,7 @@ pub mod loops;
 pub mod realisation;
 pub mod riccati;
 pub mod ss;
+pub mod studies;
 pub mod weights;
 
 pub use design::{ControlSpec, ControllerDesign, DesignError};
