@@ -1,0 +1,127 @@
+//! `dwt controller` and `dwt study` through the real binary: the JSON summary, the plots, and
+//! one-line errors for bad weights, a singular problem and a γ search that cannot bracket.
+
+use std::process::Command;
+
+fn dwt(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_dwt")).args(args).output().unwrap()
+}
+
+const BASE: &str = "[case]\nname = \"t\"\n\n[structure]\nmodal_model = \"paper-plate\"\nn_modes = 4\n\n[[exciters]]\nnode = 92\n\n[[exciters]]\nnode = 99\n";
+
+fn case_with(extra: &str) -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("case.toml");
+    std::fs::write(&path, format!("{BASE}{extra}")).unwrap();
+    (dir, path.display().to_string())
+}
+
+fn one_line_error(out: &std::process::Output, needles: &[&str]) {
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    for n in needles {
+        assert!(err.contains(n), "expected '{n}' in: {err}");
+    }
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn controller_json_reports_gamma_norm_order_and_writes_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let dump = dir.path().join("design.json");
+    let out = dwt(&[
+        "controller",
+        "paper-plate",
+        "--json",
+        "-o",
+        dir.path().to_str().unwrap(),
+        "--dump",
+        dump.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let gamma = v["gamma"].as_f64().unwrap();
+    let norm = v["hinf_norm"].as_f64().unwrap();
+    let lower = v["gamma_lower"].as_f64().unwrap();
+    assert!(lower > 0.0 && lower <= norm && norm <= gamma * 1.001, "{v}");
+    // The optimum is within 2 % of the bracket (W_G = 0.1 alone forces ‖W_G T‖ ≥ 0.1 near DC).
+    assert!(norm <= lower * 1.02, "{v}");
+    assert_eq!(v["order"], 56);
+    assert_eq!(v["augmented_states"], 56);
+    assert_eq!(v["closed_loop_stable"], true);
+    assert_eq!(v["discrete_loop_stable"], true);
+    assert!(v["step_time_us"].as_f64().unwrap() < 50.0);
+    for f in [
+        "sensitivity.png",
+        "control_sensitivity.png",
+        "complementary_sensitivity.png",
+        "controller.json",
+    ] {
+        assert!(dir.path().join(f).is_file(), "{f}");
+    }
+    let d: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dump).unwrap()).unwrap();
+    assert!(d["controller"]["a"].is_array() && d["discrete"]["ss"]["a"].is_array());
+}
+
+#[test]
+fn unstable_weight_names_the_key_and_line() {
+    let (dir, path) = case_with("\n[control.w_p]\nkind = \"transfer_function\"\nnum = [1.0]\nden = [1.0, -2.0]\n");
+    let out = dwt(&["controller", &path, "-o", dir.path().to_str().unwrap()]);
+    one_line_error(&out, &["control.w_p.den", "unstable", ":17:"]);
+}
+
+#[test]
+fn weight_pole_on_the_imaginary_axis_is_rejected() {
+    let (dir, path) = case_with("\n[control.w_p]\nkind = \"transfer_function\"\nnum = [10.0]\nden = [1.0, 0.0]\n");
+    let out = dwt(&["controller", &path, "-o", dir.path().to_str().unwrap()]);
+    one_line_error(&out, &["control.w_p.den", "imaginary axis"]);
+}
+
+#[test]
+fn strictly_proper_control_weight_fails_assumption_a2() {
+    let (dir, path) = case_with("\n[control.w_u]\nkind = \"transfer_function\"\nnum = [5.0]\nden = [1.0, 100.0]\n");
+    let out = dwt(&["controller", &path, "-o", dir.path().to_str().unwrap()]);
+    one_line_error(&out, &["assumption A2", "D12", "W_U"]);
+}
+
+#[test]
+fn gamma_search_that_cannot_bracket_says_so() {
+    let (dir, path) = case_with("");
+    let out = dwt(&[
+        "controller",
+        &path,
+        "--set",
+        "control.gamma_max=0.01",
+        "-o",
+        dir.path().to_str().unwrap(),
+    ]);
+    one_line_error(&out, &["cannot bracket", "gamma_max"]);
+}
+
+#[test]
+fn weight_field_that_does_not_belong_to_its_kind_is_an_error() {
+    let (dir, path) = case_with("\n[control.w_u]\nkind = \"constant\"\ngain = 0.05\nband_hz = [1.0, 2.0]\n");
+    let out = dwt(&["controller", &path, "-o", dir.path().to_str().unwrap()]);
+    one_line_error(&out, &["control.w_u.band_hz", "does not apply"]);
+}
+
+#[test]
+fn sensitivity_study_json_ranks_the_electrical_parameters_first() {
+    let (dir, path) = case_with("\n[study.sensitivity]\nduration_s = 1.0\n");
+    let out = dwt(&[
+        "study",
+        "sensitivity",
+        &path,
+        "--json",
+        "-o",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let top: Vec<&str> = v["ranking"].as_array().unwrap()[..2]
+        .iter()
+        .map(|s| s.as_str().unwrap())
+        .collect();
+    assert!(top.contains(&"K_f") && top.contains(&"R"), "{v}");
+}
