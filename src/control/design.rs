@@ -236,26 +236,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn paper_plate_design_meets_its_bound() {
+    fn paper_plate_design_is_near_its_lower_bound() {
         let lc = crate::case::load("paper-plate", &[]).unwrap();
         let rig = crate::pipeline::rig_design(&lc).unwrap();
         let d = design(&rig, &ControlSpec::default()).unwrap();
-        eprintln!(
-            "γ {} lower {} norm {} at {} Hz, order {}, {} steps, {:.3} s, discrete radius {}",
-            d.gamma,
-            d.gamma_lower,
-            d.hinf_norm,
-            d.peak_hz,
-            d.order,
-            d.gamma_steps.len(),
-            d.synthesis_time_s,
-            d.discrete_loop_spectral_radius
-        );
-        for s in &d.gamma_steps {
-            eprintln!("  {:.6} {} {}", s.gamma, s.feasible, s.reason);
-        }
         assert!(d.closed_loop_abscissa < 0.0);
         assert!(d.discrete_loop_spectral_radius < 1.0);
-        assert!(d.hinf_norm <= d.gamma * 1.001);
+        // The achieved norm is within 2 % of the largest γ the Riccati tests reject.
+        assert!(
+            d.gamma_lower <= d.hinf_norm && d.hinf_norm <= 1.02 * d.gamma_lower,
+            "{} vs {}",
+            d.hinf_norm,
+            d.gamma_lower
+        );
+        assert_eq!(d.order, 56);
     }
 }

@@ -576,7 +576,7 @@ pub fn synthesise(p: &StateSpace, n_w: usize, n_z: usize, opts: &HinfOptions) ->
     // The γ-conditions guarantee ‖T_zw‖∞ < γ in exact arithmetic, but near the optimum the formulas
     // lose accuracy, and with D₁₁ ≠ 0 (as in SLICOT's SB10FD, which agrees with ours to all digits
     // here) the central controller can exceed γ. So we measure what the controller achieves and,
-    // if it misses γ, minimise the achieved norm over γ ∈ [γ_hi, 4γ_hi] by golden section.
+    // if it misses γ, step γ upwards until the achieved norm stops falling and keep the best.
     let nopts = NormOptions::default();
     let evaluate = |gamma: f64, sol: &Feasible| -> Option<(StateSpace, hinf_norm::NormResult, f64)> {
         let k = norm.denormalise(norm.controller(gamma, sol).ok()?).ok()?;
@@ -608,26 +608,18 @@ pub fn synthesise(p: &StateSpace, n_w: usize, n_z: usize, opts: &HinfOptions) ->
             }
             v
         };
-        let (mut a, mut b) = (hi.ln(), (4.0 * hi).ln());
-        let r = 0.5 * (5f64.sqrt() - 1.0);
-        let mut x1 = b - r * (b - a);
-        let mut x2 = a + r * (b - a);
-        let mut f1 = at(x1, &mut steps, &mut chosen);
-        let mut f2 = at(x2, &mut steps, &mut chosen);
-        for _ in 0..14 {
-            if f1 < f2 {
-                b = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = b - r * (b - a);
-                f1 = at(x1, &mut steps, &mut chosen);
-            } else {
-                a = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = a + r * (b - a);
-                f2 = at(x2, &mut steps, &mut chosen);
+        // Ladder γ_hi(1 + 2^k tol), k = 0, 1, 2, ...: stop at the first γ whose controller meets
+        // it, or once the achieved norm stops falling (the near-optimal plateau), keeping the best.
+        let mut k = 1.0;
+        let mut last = chosen.as_ref().map(|c| c.2.norm).unwrap_or(f64::INFINITY);
+        while k * opts.gamma_rel_tol < 3.0 {
+            let lg = (hi * (1.0 + k * opts.gamma_rel_tol)).ln();
+            let v = at(lg, &mut steps, &mut chosen);
+            if v <= lg.exp() * (1.0 + 1e-6) || (v.is_finite() && v >= last * (1.0 - 1e-5)) {
+                break;
             }
+            last = v;
+            k *= 2.0;
         }
     }
     let (gamma, controller, nr, abscissa) = match chosen {
@@ -735,5 +727,33 @@ mod tests {
                 sol.gamma_lower
             );
         }
+    }
+
+    #[test]
+    fn plant_with_an_unreachable_undamped_mode_is_not_stabilisable() {
+        // G: a coil (1/(s+1)) plus an undamped 5 Hz mode that no voltage reaches but the force sees.
+        let w = 2.0 * std::f64::consts::PI * 5.0;
+        let g = StateSpace {
+            a: DMatrix::from_row_slice(3, 3, &[-1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -w * w, 0.0]),
+            b: DMatrix::from_row_slice(3, 1, &[1.0, 0.0, 0.0]),
+            c: DMatrix::from_row_slice(1, 3, &[1.0, 1.0, 0.0]),
+            d: DMatrix::zeros(1, 1),
+        };
+        let wp = super::super::weights::WeightSpec::paper_performance()
+            .realise()
+            .unwrap();
+        let wu = StateSpace::gain(DMatrix::from_element(1, 1, 0.05));
+        let wg = StateSpace::gain(DMatrix::from_element(1, 1, 0.1));
+        let aug = super::super::augmented_plant::build(&g, &wp, &wu, &wg).unwrap();
+        let e = synthesise(&aug.p, aug.n_w, aug.n_z, &HinfOptions::default()).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            matches!(e, HinfError::Assumption(AssumptionError::NotStabilisable { .. })),
+            "{msg}"
+        );
+        assert!(
+            msg.contains("A1") && msg.contains("5.0000 Hz") && msg.contains("damping"),
+            "{msg}"
+        );
     }
 }
