@@ -21,7 +21,7 @@ pub struct NormOptions {
 impl Default for NormOptions {
     fn default() -> Self {
         NormOptions {
-            points_per_decade: 60,
+            points_per_decade: 30,
             refine_peaks: 6,
             refine_iterations: 30,
         }

@@ -1,7 +1,7 @@
 //! Stabilising solutions of continuous algebraic Riccati equations
 //!   Fᵀ X + X F − X G X + Q = 0,   G = Gᵀ, Q = Qᵀ (G, Q possibly indefinite, as in H∞),
 //! from the Hamiltonian H = [F, −G; −Q, −Fᵀ] by the matrix sign function (scaled Newton,
-//! Z ← ½(μZ + μ⁻¹Z⁻¹), μ = √(‖Z⁻¹‖_F/‖Z‖_F), Higham's norm scaling). With W = sign(H), the stable
+//! Z ← ½(μZ + μ⁻¹Z⁻¹), μ = |det Z|^{-1/N}, Byers' determinantal scaling, off once the step is small). With W = sign(H), the stable
 //! invariant subspace is ker(W + I) = range [I; X], so X solves the overdetermined, consistent
 //!   [W₁₂; W₂₂ + I] X = −[W₁₁ + I; W₂₁]
 //! (least squares by QR). No convergence means H has eigenvalues on (or very near) the imaginary axis.
@@ -59,14 +59,22 @@ pub fn sign(h: &DMatrix<f64>, opts: &RiccatiOptions) -> Result<(DMatrix<f64>, us
     let mut scale = true;
     let mut change = f64::INFINITY;
     for it in 1..=opts.max_iterations {
-        let zi = z
-            .clone()
-            .try_inverse()
-            .ok_or(RiccatiError::Singular { iteration: it })?;
+        let lu = z.clone().lu();
+        // Determinantal scaling μ = |det Z|^{-1/N} (Byers), from the LU factor's diagonal.
+        let log_det: f64 = if scale {
+            lu.u().diagonal().iter().map(|v| v.abs().ln()).sum()
+        } else {
+            0.0
+        };
+        let zi = lu.try_inverse().ok_or(RiccatiError::Singular { iteration: it })?;
         if zi.iter().any(|v| !v.is_finite()) {
             return Err(RiccatiError::Singular { iteration: it });
         }
-        let mu = if scale { (zi.norm() / z.norm()).sqrt() } else { 1.0 };
+        let mu = if scale && log_det.is_finite() {
+            (-log_det / h.nrows() as f64).exp()
+        } else {
+            1.0
+        };
         let next = (&z * (0.5 * mu)) + (zi * (0.5 / mu));
         change = norm1(&(&next - &z)) / norm1(&next).max(f64::MIN_POSITIVE);
         z = next;
