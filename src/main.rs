@@ -15,6 +15,8 @@ fn main() -> ExitCode {
         Command::Cases { json } => cli::cases(*json),
         Command::Check(a) => cli::check(a),
         Command::Modes(a) => cli::modes::run(a),
+        Command::Controller(a) => cli::controller::run(a),
+        Command::Study(a) => cli::study::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

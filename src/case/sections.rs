@@ -21,6 +21,10 @@ pub struct Case {
     /// `structure.modal_model`).
     #[serde(default)]
     pub fe: Option<crate::structure::fe::case_section::FeSection>,
+    #[serde(default)]
+    pub control: Option<super::control::ControlSection>,
+    #[serde(default)]
+    pub study: Option<super::control::StudySection>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,10 +1,12 @@
 //! The `dwt` command line: argument parsing and glue; the library does the work.
 
+pub mod controller;
 pub mod demo;
 pub mod modes;
 pub mod output;
 pub mod plot;
 pub mod rig_report;
+pub mod study;
 
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
@@ -40,6 +42,10 @@ pub enum Command {
     /// Modal analysis of the case's structure: frequencies, masses, shapes, plots, and with
     /// --export-matrices the constrained K and M (Matrix Market).
     Modes(modes::ModesArgs),
+    /// H∞ mixed-sensitivity force controller of the exciters (eq 18): γ, achieved norm, Bode plots.
+    Controller(controller::ControllerArgs),
+    /// Closed-loop force-control studies: tracking (Fig. 11), parameter sensitivity (Fig. 12).
+    Study(study::StudyArgs),
 }
 
 #[derive(Args, Clone)]
