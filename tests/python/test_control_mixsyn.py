@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import control
 
+from conftest import report
 from control_common import design, diag, ss, stable, sweep_norm
 
 TWO_EXCITERS = """
@@ -55,8 +56,8 @@ def test_achieved_norm_within_one_percent_of_mixsyn(case, tmp_path):
         K, CL, info = control.mixsyn(G, WP, WU, WG)
     assert stable(CL)
     theirs = sweep_norm(CL)
-    print(
-        f"{n_exc} exciters: ours gamma {summary['gamma']:.6f} achieved {ours_norm:.6f}; "
+    report(
+        f"H-infinity {n_exc} exciters: ours gamma {summary['gamma']:.6f} achieved {ours_norm:.6f}; "
         f"mixsyn gamma {info[0]:.6f} achieved {theirs:.6f}"
     )
     assert ours_norm <= 1.01 * theirs
