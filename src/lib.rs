@@ -1,3 +1,4 @@
+pub mod aero;
 pub mod case;
 pub mod exciters;
 pub mod fmi;
