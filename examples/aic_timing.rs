@@ -19,14 +19,25 @@ fn main() {
     let mut s = Surface::rectangle(1.0, 4.0, nc, ns);
     s.root_le_m = [0.0, -2.0, 0.0];
     let mesh = AeroMesh::new(&[s], Symmetry::None).expect("mesh");
+    let nalgebra_lu = std::env::var_os("DWT_NALGEBRA_LU").is_some();
     let mut best = (f64::INFINITY, f64::INFINITY);
     for _ in 0..repeats {
         let t0 = Instant::now();
         let d = normalwash_matrix(&mesh, 0.5, 0.2, 0.5, kernel).expect("aic");
         let t1 = Instant::now();
-        let aic = Aic::factor(d, 0.5, 0.2).expect("lu");
+        let aic = Aic::factor(&d, 0.5, 0.2).expect("lu");
         let t2 = Instant::now();
         std::hint::black_box(&aic);
+        if nalgebra_lu {
+            let t = Instant::now();
+            let lu = d.clone().lu();
+            std::hint::black_box(&lu);
+            eprintln!(
+                "nalgebra LU {:.3} s (faer {:.3} s)",
+                t.elapsed().as_secs_f64(),
+                (t2 - t1).as_secs_f64()
+            );
+        }
         let a = (t1 - t0).as_secs_f64();
         let l = (t2 - t1).as_secs_f64();
         if a + l < best.0 + best.1 {

@@ -11,7 +11,7 @@ use super::geometry::mesh::{AeroBox, P3};
 
 /// Induced velocity of a unit-circulation segment a→b at p (Biot-Savart).
 #[inline]
-fn segment(p: P3, a: P3, b: P3, cutoff2: f64) -> P3 {
+pub fn segment(p: P3, a: P3, b: P3, cutoff2: f64) -> P3 {
     let r1 = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
     let r2 = [p[0] - b[0], p[1] - b[1], p[2] - b[2]];
     let c = [
@@ -33,7 +33,7 @@ fn segment(p: P3, a: P3, b: P3, cutoff2: f64) -> P3 {
 
 /// Induced velocity at p of a unit vortex from `a` to x = +∞ along +x.
 #[inline]
-fn semi_infinite(p: P3, a: P3, cutoff2: f64) -> P3 {
+pub fn semi_infinite(p: P3, a: P3, cutoff2: f64) -> P3 {
     let r = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
     // d × r with d = x̂: (0, −r_z, r_y)
     let h2 = r[1] * r[1] + r[2] * r[2];

@@ -169,42 +169,123 @@ fn fit(kernel: DlmKernel, v: &[C64; 5], e: f64) -> [C64; 5] {
     }
 }
 
-/// D1 + D2 of sending box s at receiving point r.
+/// A doublet-line end point shared by spanwise-neighbouring boxes of one surface: the kernel
+/// and the trailing-vortex velocity there are evaluated once per receiving point.
+#[derive(Debug, Clone, Copy)]
+struct EdgePoint {
+    p: [f64; 3],
+    cos_g: f64,
+    sin_g: f64,
+    gamma: f64,
+}
+
+/// The sending boxes (the mesh, or its mirror image) with their shared edge points.
+struct SenderSet {
+    senders: Vec<Sender>,
+    edges: Vec<EdgePoint>,
+    /// Per sender: indices of its η = −e and η = +e edge points.
+    ends: Vec<(usize, usize)>,
+    sign: f64,
+}
+
+impl SenderSet {
+    fn new(boxes: &[AeroBox], sign: f64) -> SenderSet {
+        let senders: Vec<Sender> = boxes.iter().map(Sender::new).collect();
+        let mut edges: Vec<EdgePoint> = Vec::new();
+        let mut index = std::collections::HashMap::new();
+        let mut ends = Vec::with_capacity(senders.len());
+        for (b, s) in boxes.iter().zip(&senders) {
+            let mut id = |p: [f64; 3]| -> usize {
+                let key = (b.surface, p.map(f64::to_bits));
+                *index.entry(key).or_insert_with(|| {
+                    edges.push(EdgePoint {
+                        p,
+                        cos_g: s.cos_g,
+                        sin_g: s.sin_g,
+                        gamma: s.gamma,
+                    });
+                    edges.len() - 1
+                })
+            };
+            ends.push((id(s.a), id(s.b)));
+        }
+        SenderSet {
+            senders,
+            edges,
+            ends,
+            sign,
+        }
+    }
+}
+
+/// Kernel numerators at a doublet-line point `q` of a sender with frame (cos γs, sin γs, γs).
 #[inline]
-fn increment(r: &Receiver, s: &Sender, mach: f64, omega_v: f64, kernel: DlmKernel) -> C64 {
-    let d = [r.p[0] - s.mid[0], r.p[1] - s.mid[1], r.p[2] - s.mid[2]];
-    let xbar = d[0];
-    let ybar = d[1] * s.cos_g + d[2] * s.sin_g;
-    let zbar = d[2] * s.cos_g - d[1] * s.sin_g;
-    let dg = r.gamma - s.gamma;
+#[allow(clippy::too_many_arguments)]
+fn numerators_at(
+    r: &Receiver,
+    q: [f64; 3],
+    cos_gs: f64,
+    sin_gs: f64,
+    gamma_s: f64,
+    mach: f64,
+    omega_v: f64,
+    approx: IntegralApprox,
+) -> (C64, C64) {
+    let d = [r.p[0] - q[0], r.p[1] - q[1], r.p[2] - q[2]];
+    let y0 = d[1] * cos_gs + d[2] * sin_gs;
+    let z = d[2] * cos_gs - d[1] * sin_gs;
+    let dg = r.gamma - gamma_s;
+    let (sin_g, cos_g) = dg.sin_cos();
     let c = KernelConsts {
         mach,
         omega_v,
-        cos_g: dg.cos(),
-        sin_g: dg.sin(),
-        approx: kernel.approx(),
+        cos_g,
+        sin_g,
+        approx,
     };
+    incremental_numerators(KernelPoint { x0: d[0], y0, z }, &c, z != 0.0)
+}
+
+/// D1 + D2 of sending box s at receiving point r, given the numerators at its two ends.
+#[inline]
+fn increment(
+    r: &Receiver,
+    s: &Sender,
+    ends: ((C64, C64), (C64, C64)),
+    mach: f64,
+    omega_v: f64,
+    kernel: DlmKernel,
+) -> C64 {
+    let d = [r.p[0] - s.mid[0], r.p[1] - s.mid[1], r.p[2] - s.mid[2]];
+    let ybar = d[1] * s.cos_g + d[2] * s.sin_g;
+    let zbar = d[2] * s.cos_g - d[1] * s.sin_g;
     let e = s.e;
     let nonplanar = zbar.abs() > 1e-3 * e;
-    let etas: &[f64] = match kernel {
-        DlmKernel::Parabolic => &[-1.0, 0.0, 1.0],
-        DlmKernel::Quartic => &[-1.0, -0.5, 0.0, 0.5, 1.0],
-    };
-    let slots: &[usize] = match kernel {
-        DlmKernel::Parabolic => &[0, 2, 4],
-        DlmKernel::Quartic => &[0, 1, 2, 3, 4],
-    };
     let zero = C64::new(0.0, 0.0);
     let mut v1 = [zero; 5];
     let mut v2 = [zero; 5];
-    for (&f, &slot) in etas.iter().zip(slots) {
+    (v1[0], v2[0]) = ends.0;
+    (v1[4], v2[4]) = ends.1;
+    let interior: &[(f64, usize)] = match kernel {
+        DlmKernel::Parabolic => &[(0.0, 2)],
+        DlmKernel::Quartic => &[(-0.5, 1), (0.0, 2), (0.5, 3)],
+    };
+    for &(f, slot) in interior {
         let eta = f * e;
-        let pt = KernelPoint {
-            x0: xbar - eta * s.tan_sweep,
-            y0: ybar - eta,
-            z: zbar,
-        };
-        let (p1, p2) = incremental_numerators(pt, &c, nonplanar);
+        let (p1, p2) = numerators_at(
+            r,
+            [
+                s.mid[0] + eta * s.tan_sweep,
+                s.mid[1] + eta * s.cos_g,
+                s.mid[2] + eta * s.sin_g,
+            ],
+            s.cos_g,
+            s.sin_g,
+            s.gamma,
+            mach,
+            omega_v,
+            kernel.approx(),
+        );
         v1[slot] = p1;
         v2[slot] = p2;
     }
@@ -222,13 +303,16 @@ fn increment(r: &Receiver, s: &Sender, mach: f64, omega_v: f64, kernel: DlmKerne
     }
 }
 
-/// Steady normalwash D0 (vortex lattice, Prandtl-Glauert).
+/// Steady normalwash D0 (vortex lattice, Prandtl-Glauert) from the bound vortex and the two
+/// trailing legs' velocities (evaluated at the shared edge points, stretched).
 #[inline]
-fn steady(r: &Receiver, s: &Sender, beta: f64) -> f64 {
-    let p = vlm::stretch(r.p, beta);
+fn steady(r_stretched: [f64; 3], r: &Receiver, s: &Sender, beta: f64, legs: ([f64; 3], [f64; 3])) -> f64 {
     let a = vlm::stretch(s.a, beta);
     let b = vlm::stretch(s.b, beta);
-    vlm::horseshoe_normalwash(p, r.n, a, b, 1e-14 * 4.0 * s.e * s.e) * 0.5 * s.chord
+    let vb = vlm::segment(r_stretched, a, b, 1e-14 * 4.0 * s.e * s.e);
+    let (la, lb) = legs;
+    let w: f64 = (0..3).map(|i| (vb[i] + lb[i] - la[i]) * r.n[i]).sum();
+    w * 0.5 * s.chord
 }
 
 /// Check a Mach number and reduced frequency before any work.
@@ -251,6 +335,7 @@ pub fn check_condition(mach: f64, k: f64, b_ref: f64) -> Result<(), AeroError> {
 
 /// The normalwash matrix D(M, k) of a mesh (column s: box s, row r: collocation point r), with the
 /// mirror image added (symmetric) or subtracted (antisymmetric) for a half-span model.
+/// Rows are computed in parallel; within a row the kernel at each shared box edge is evaluated once.
 pub fn normalwash_matrix(
     mesh: &AeroMesh,
     mach: f64,
@@ -261,67 +346,95 @@ pub fn normalwash_matrix(
     check_condition(mach, k, b_ref)?;
     let n = mesh.n_boxes();
     let recv: Vec<Receiver> = mesh.boxes.iter().map(Receiver::new).collect();
-    let send: Vec<Sender> = mesh.boxes.iter().map(Sender::new).collect();
-    let sign = match mesh.symmetry {
-        Symmetry::None => 0.0,
-        Symmetry::Symmetric => 1.0,
-        Symmetry::Antisymmetric => -1.0,
-    };
-    let mirror: Vec<Sender> = if sign != 0.0 {
-        mesh.mirrored_boxes().iter().map(Sender::new).collect()
-    } else {
-        Vec::new()
-    };
+    let mut sets = vec![SenderSet::new(&mesh.boxes, 1.0)];
+    match mesh.symmetry {
+        Symmetry::None => {}
+        Symmetry::Symmetric => sets.push(SenderSet::new(&mesh.mirrored_boxes(), 1.0)),
+        Symmetry::Antisymmetric => sets.push(SenderSet::new(&mesh.mirrored_boxes(), -1.0)),
+    }
     let beta = (1.0 - mach * mach).sqrt();
     let omega_v = k / b_ref;
-    let mut d = DMatrix::<C64>::zeros(n, n);
-    d.as_mut_slice().par_chunks_mut(n).enumerate().for_each(|(si, col)| {
-        let s = &send[si];
-        for (ri, out) in col.iter_mut().enumerate() {
-            let r = &recv[ri];
-            let mut v = C64::new(steady(r, s, beta), 0.0);
-            if omega_v > 0.0 {
-                v += increment(r, s, mach, omega_v, kernel);
-            }
-            if sign != 0.0 {
-                let m = &mirror[si];
-                let mut w = C64::new(steady(r, m, beta), 0.0);
+    let approx = kernel.approx();
+    let mut rows = vec![C64::new(0.0, 0.0); n * n];
+    rows.par_chunks_mut(n).enumerate().for_each(|(ri, row)| {
+        let r = &recv[ri];
+        let rs = vlm::stretch(r.p, beta);
+        for set in &sets {
+            let legs: Vec<[f64; 3]> = set
+                .edges
+                .iter()
+                .map(|q| vlm::semi_infinite(rs, vlm::stretch(q.p, beta), 1e-20))
+                .collect();
+            let kern: Vec<(C64, C64)> = if omega_v > 0.0 {
+                set.edges
+                    .iter()
+                    .map(|q| numerators_at(r, q.p, q.cos_g, q.sin_g, q.gamma, mach, omega_v, approx))
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            for (si, (s, &(ia, ib))) in set.senders.iter().zip(&set.ends).enumerate() {
+                let mut v = C64::new(steady(rs, r, s, beta, (legs[ia], legs[ib])), 0.0);
                 if omega_v > 0.0 {
-                    w += increment(r, m, mach, omega_v, kernel);
+                    v += increment(r, s, (kern[ia], kern[ib]), mach, omega_v, kernel);
                 }
-                v += w * sign;
+                row[si] += v * set.sign;
             }
-            *out = v;
         }
     });
-    Ok(d)
+    Ok(DMatrix::from_row_slice(n, n, &rows))
 }
 
 /// D(M, k) of a mesh with its LU factors: Δcp = −D⁻¹ w without forming the inverse.
+///
+/// The factorisation is faer's partial-pivoting LU (blocked, parallel): at 800 boxes it takes
+/// ~30 ms where nalgebra's unblocked `LU` takes ~230 ms, which alone would miss the speed target
+/// (AIC + LU ten times faster than PanelAero's 1.5-2 s). `examples/aic_timing.rs` prints both.
 pub struct Aic {
     pub mach: f64,
     pub k: f64,
-    lu: nalgebra::LU<C64, nalgebra::Dyn, nalgebra::Dyn>,
+    n: usize,
+    lu: faer::linalg::solvers::PartialPivLu<C64>,
 }
 
 impl Aic {
     pub fn new(mesh: &AeroMesh, mach: f64, k: f64, b_ref: f64, kernel: DlmKernel) -> Result<Aic, AeroError> {
         let d = normalwash_matrix(mesh, mach, k, b_ref, kernel)?;
-        Self::factor(d, mach, k)
+        Self::factor(&d, mach, k)
     }
 
-    pub fn factor(d: DMatrix<C64>, mach: f64, k: f64) -> Result<Aic, AeroError> {
-        let lu = d.lu();
-        if !lu.is_invertible() {
+    pub fn factor(d: &DMatrix<C64>, mach: f64, k: f64) -> Result<Aic, AeroError> {
+        let n = d.nrows();
+        let view = faer::MatRef::from_column_major_slice(d.as_slice(), n, d.ncols());
+        let lu = view.partial_piv_lu();
+        let u = lu.U();
+        let max = (0..n).map(|i| u[(i, i)].norm()).fold(0.0, f64::max);
+        let min = (0..n).map(|i| u[(i, i)].norm()).fold(f64::INFINITY, f64::min);
+        if n == 0 || min.is_nan() || min <= 1e-13 * max || !max.is_finite() {
             return Err(AeroError::SingularAic { mach, k });
         }
-        Ok(Aic { mach, k, lu })
+        Ok(Aic { mach, k, n, lu })
+    }
+
+    pub fn n(&self) -> usize {
+        self.n
     }
 
     /// Pressure jumps Δcp (one column per normalwash column): solves D Δcp = −w.
     pub fn pressures(&self, w: &DMatrix<C64>) -> Result<DMatrix<C64>, AeroError> {
+        use faer::linalg::solvers::Solve;
         let mut x = -w.clone();
-        if !self.lu.solve_mut(&mut x) {
+        let (r, c) = x.shape();
+        if r != self.n {
+            return Err(crate::aero::error::invalid(
+                "normalwash",
+                format!("{r} rows"),
+                format!("needs one row per box ({})", self.n),
+            ));
+        }
+        let view = faer::MatMut::from_column_major_slice_mut(x.as_mut_slice(), r, c);
+        self.lu.solve_in_place(view);
+        if x.iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
             return Err(AeroError::SingularAic {
                 mach: self.mach,
                 k: self.k,

@@ -3,7 +3,7 @@
 //! We keep the 1968 sign convention of K1, K2 (the 1971 paper switches it), as PanelAero does,
 //! so that D1 + D2 adds to the vortex-lattice D0 directly.
 
-use super::integrals::{i1_3i2, IntegralApprox};
+use super::integrals::{i1_3i2_phase, IntegralApprox};
 use crate::aero::C64;
 
 /// Geometry of one (receiving point, doublet-line point) pair.
@@ -41,7 +41,8 @@ pub fn incremental_numerators(p: KernelPoint, c: &KernelConsts, need_p2: bool) -
     let r1 = r1sq.sqrt(); // eq 4
     let t1 = c.cos_g;
     let t2 = p.z * (p.z * c.cos_g - p.y0 * c.sin_g);
-    let ekx = C64::new((c.omega_v * p.x0).cos(), -(c.omega_v * p.x0).sin());
+    let (sx, cx) = (c.omega_v * p.x0).sin_cos();
+    let ekx = C64::new(cx, -sx);
     let scale = p.x0.abs().max(1e-300);
     if r1 <= 1e-12 * scale {
         // On the doublet point's own streamline: K1 → −2, K2 → 4 downstream, 0 upstream
@@ -56,10 +57,12 @@ pub fn incremental_numerators(p: KernelPoint, c: &KernelConsts, need_p2: bool) -
     let r = (p.x0 * p.x0 + beta2 * r1sq).sqrt(); // eq 10
     let u1 = (m * r - p.x0) / (beta2 * r1); // eq 11
     let k1 = c.omega_v * r1; // eq 12 (ω/V, not NASTRAN's reduced frequency)
-    let (i1, i2x3) = i1_3i2(u1, k1, c.approx);
+    let (su, cu) = (k1 * u1.abs()).sin_cos();
+    let e_abs = C64::new(cu, -su); // e^{−i k1 |u1|}
+    let (i1, i2x3) = i1_3i2_phase(u1, k1, e_abs, c.approx, need_p2);
     let s2 = 1.0 + u1 * u1;
     let s = s2.sqrt();
-    let eku = C64::new((k1 * u1).cos(), -(k1 * u1).sin());
+    let eku = if u1 >= 0.0 { e_abs } else { e_abs.conj() };
     let mr1_r = m * r1 / r;
     // eq 7 (Landahl): K1 = −I1 − M r1 e^{−i k1 u1} / (R √(1+u1²))
     let k1_kernel = -i1 - eku * (mr1_r / s);
