@@ -18,12 +18,24 @@ fn main() {
     let repeats: usize = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(3);
     let mut s = Surface::rectangle(1.0, 4.0, nc, ns);
     s.root_le_m = [0.0, -2.0, 0.0];
-    let mesh = AeroMesh::new(&[s], Symmetry::None).expect("mesh");
+    let mesh = if std::env::var_os("DWT_PAPER_PLATE").is_some() {
+        let mut p = Surface::rectangle(2.54, 2.54, nc, ns);
+        p.tip_chord_m = 1.27;
+        p.tip_le_offset_m = Some(0.635);
+        AeroMesh::new(&[p], Symmetry::Symmetric).expect("mesh")
+    } else {
+        AeroMesh::new(&[s], Symmetry::None).expect("mesh")
+    };
     let nalgebra_lu = std::env::var_os("DWT_NALGEBRA_LU").is_some();
     let mut best = (f64::INFINITY, f64::INFINITY);
     for _ in 0..repeats {
         let t0 = Instant::now();
-        let d = normalwash_matrix(&mesh, 0.5, 0.2, 0.5, kernel).expect("aic");
+        let mach: f64 = std::env::var("DWT_MACH")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0.5);
+        let kk: f64 = std::env::var("DWT_K").ok().and_then(|s| s.parse().ok()).unwrap_or(0.1);
+        let d = normalwash_matrix(&mesh, mach, kk, 0.5, kernel).expect("aic");
         let t1 = Instant::now();
         let aic = Aic::factor(&d, 0.5, 0.2).expect("lu");
         let t2 = Instant::now();

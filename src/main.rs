@@ -14,6 +14,8 @@ fn main() -> ExitCode {
         Command::Fmu(a) => cli::fmu(a),
         Command::Cases { json } => cli::cases(*json),
         Command::Check(a) => cli::check(a),
+        Command::Aero(a) => cli::aero::run(a),
+        Command::AeroCoefficients(a) => cli::aero::coefficients(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

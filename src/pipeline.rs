@@ -106,3 +106,42 @@ fn min_id(m: &ModalModel) -> u32 {
 fn max_id(m: &ModalModel) -> u32 {
     m.nodes.iter().map(|n| n.id).max().unwrap_or(0)
 }
+
+/// The case's `[aero]` section (an error naming the section when it has none).
+pub fn aero_section(lc: &LoadedCase) -> Result<&crate::case::AeroSection, CaseError> {
+    lc.case.aero.as_ref().ok_or_else(|| {
+        lc.invalid(
+            "aero",
+            "(none)",
+            "this case has no [aero] section (lifting surfaces, mach, reduced_frequencies)",
+        )
+    })
+}
+
+/// The generalised aerodynamic forces of the case over its Mach and k lists.
+pub fn gaf_set(lc: &LoadedCase) -> Result<crate::aero::GafSet, CaseError> {
+    let a = aero_section(lc)?;
+    let modal = modal_model(lc)?;
+    let n_modes = a.n_modes.unwrap_or(modal.n_modes());
+    let err = |e| crate::case::aero_section::case_error(lc, e);
+    let freqs: Vec<f64> = modal.modes.iter().take(n_modes).map(|m| m.frequency_hz).collect();
+    match a.method {
+        crate::case::aero_section::AeroMethod::Dlm => {
+            let solver =
+                crate::aero::model::dlm_solver(&a.surfaces, a.symmetry, a.kernel, a.b_ref_m(), &modal, n_modes)
+                    .map_err(err)?;
+            solver.gaf_set(&a.mach, &a.reduced_frequencies, &freqs).map_err(err)
+        }
+        crate::case::aero_section::AeroMethod::Strip => crate::aero::strip::gaf_set_for(
+            &a.surfaces,
+            a.symmetry,
+            a.b_ref_m(),
+            &modal,
+            n_modes,
+            &a.mach,
+            &a.reduced_frequencies,
+            &freqs,
+        )
+        .map_err(err),
+    }
+}

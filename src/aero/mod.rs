@@ -29,6 +29,7 @@ pub mod dlm;
 pub mod error;
 pub mod gaf;
 pub mod geometry;
+pub mod model;
 pub mod rfa;
 pub mod spline;
 pub mod strip;
@@ -36,6 +37,7 @@ pub mod theodorsen;
 pub mod vlm;
 
 pub use error::AeroError;
+pub use gaf::{GafSet, GafSolver};
 
 pub use geometry::mesh::{AeroBox, AeroMesh, Spacing, Symmetry};
 pub use geometry::surface::Surface;

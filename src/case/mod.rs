@@ -1,6 +1,7 @@
 //! Case files: TOML read with serde, one struct per section, unknown keys rejected, `--set`
 //! overrides, and errors that name the file, line, key and value on one line.
 
+pub mod aero_section;
 pub mod builtin;
 pub mod error;
 pub mod locate;
@@ -223,6 +224,9 @@ fn validate(lc: &LoadedCase) -> Result<(), CaseError> {
                 c.rig.internal_step_s
             ),
         ));
+    }
+    if let Some(a) = &c.aero {
+        a.validate().map_err(|e| aero_section::case_error(lc, e))?;
     }
     Ok(())
 }

@@ -1,5 +1,6 @@
 //! The sections of a case file, one struct each; unknown keys are rejected everywhere.
 
+pub use super::aero_section::AeroSection;
 use crate::exciters::{ExciterParam, ExciterParams};
 use crate::structure::modal_model::Component;
 use serde::{Deserialize, Serialize};
@@ -17,6 +18,8 @@ pub struct Case {
     pub rig: RigSection,
     #[serde(default)]
     pub demo: DemoSection,
+    #[serde(default)]
+    pub aero: Option<AeroSection>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

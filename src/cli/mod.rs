@@ -1,5 +1,6 @@
 //! The `dwt` command line: argument parsing and glue; the library does the work.
 
+pub mod aero;
 pub mod demo;
 pub mod output;
 pub mod plot;
@@ -36,6 +37,11 @@ pub enum Command {
     },
     /// Read and check a case file, printing the effective case (after --set).
     Check(CaseArgs),
+    /// Unsteady aerodynamics of a case: GAFs over its k list, minimum-state and Roger fits.
+    Aero(CaseArgs),
+    /// Rigid pitch/plunge CL, CM of a case's aero mesh (for cross-checks against other codes).
+    #[command(hide = true)]
+    AeroCoefficients(aero::AeroCoeffArgs),
 }
 
 #[derive(Args, Clone)]

@@ -387,14 +387,17 @@ pub fn normalwash_matrix(
 
 /// D(M, k) of a mesh with its LU factors: Δcp = −D⁻¹ w without forming the inverse.
 ///
-/// The factorisation is faer's partial-pivoting LU (blocked, parallel): at 800 boxes it takes
-/// ~30 ms where nalgebra's unblocked `LU` takes ~230 ms, which alone would miss the speed target
-/// (AIC + LU ten times faster than PanelAero's 1.5-2 s). `examples/aic_timing.rs` prints both.
+/// The factorisation is faer's blocked partial-pivoting LU: at 800 boxes it takes ~0.05 s where
+/// nalgebra's unblocked `LU` takes ~0.23 s, which alone would miss the speed target (AIC + LU ten
+/// times faster than PanelAero's 1.5-2 s); `examples/aic_timing.rs` prints both. It runs
+/// sequentially (`Par::Seq`): faer's rayon-parallel LU left the next parallel AIC assembly 5-10x
+/// slower on this shared 2-core machine, and the assembly is where the cores pay.
 pub struct Aic {
     pub mach: f64,
     pub k: f64,
-    n: usize,
-    lu: faer::linalg::solvers::PartialPivLu<C64>,
+    lu: faer::Mat<C64>,
+    fwd: Vec<usize>,
+    bwd: Vec<usize>,
 }
 
 impl Aic {
@@ -404,36 +407,66 @@ impl Aic {
     }
 
     pub fn factor(d: &DMatrix<C64>, mach: f64, k: f64) -> Result<Aic, AeroError> {
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::linalg::lu::partial_pivoting::factor::{lu_in_place, lu_in_place_scratch};
         let n = d.nrows();
-        let view = faer::MatRef::from_column_major_slice(d.as_slice(), n, d.ncols());
-        let lu = view.partial_piv_lu();
-        let u = lu.U();
-        let max = (0..n).map(|i| u[(i, i)].norm()).fold(0.0, f64::max);
-        let min = (0..n).map(|i| u[(i, i)].norm()).fold(f64::INFINITY, f64::min);
-        if n == 0 || min.is_nan() || min <= 1e-13 * max || !max.is_finite() {
+        if n == 0 || d.ncols() != n {
             return Err(AeroError::SingularAic { mach, k });
         }
-        Ok(Aic { mach, k, n, lu })
+        let mut lu = faer::MatRef::from_column_major_slice(d.as_slice(), n, n).to_owned();
+        let mut fwd = vec![0usize; n];
+        let mut bwd = vec![0usize; n];
+        let par = faer::Par::Seq;
+        let mut buf = MemBuffer::new(lu_in_place_scratch::<usize, C64>(n, n, par, Default::default()));
+        lu_in_place(
+            lu.as_mut(),
+            &mut fwd,
+            &mut bwd,
+            par,
+            MemStack::new(&mut buf),
+            Default::default(),
+        );
+        let diag: Vec<f64> = (0..n).map(|i| lu[(i, i)].norm()).collect();
+        let max = diag.iter().cloned().fold(0.0, f64::max);
+        let min = diag.iter().cloned().fold(f64::INFINITY, f64::min);
+        if min.is_nan() || min <= 1e-13 * max || !max.is_finite() {
+            return Err(AeroError::SingularAic { mach, k });
+        }
+        Ok(Aic { mach, k, lu, fwd, bwd })
     }
 
     pub fn n(&self) -> usize {
-        self.n
+        self.fwd.len()
     }
 
     /// Pressure jumps Δcp (one column per normalwash column): solves D Δcp = −w.
     pub fn pressures(&self, w: &DMatrix<C64>) -> Result<DMatrix<C64>, AeroError> {
-        use faer::linalg::solvers::Solve;
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::linalg::lu::partial_pivoting::solve::{solve_in_place, solve_in_place_scratch};
+        let n = self.n();
         let mut x = -w.clone();
         let (r, c) = x.shape();
-        if r != self.n {
+        if r != n {
             return Err(crate::aero::error::invalid(
                 "normalwash",
                 format!("{r} rows"),
-                format!("needs one row per box ({})", self.n),
+                format!("needs one row per box ({n})"),
             ));
         }
+        let par = faer::Par::Seq;
+        // the permutation arrays come from lu_in_place (new_checked verifies they are inverses)
+        let perm = faer::perm::PermRef::new_checked(&self.fwd, &self.bwd, n);
+        let mut buf = MemBuffer::new(solve_in_place_scratch::<usize, C64>(n, c, par));
         let view = faer::MatMut::from_column_major_slice_mut(x.as_mut_slice(), r, c);
-        self.lu.solve_in_place(view);
+        // L (unit lower) and U share the factored matrix
+        solve_in_place(
+            self.lu.as_ref(),
+            self.lu.as_ref(),
+            perm,
+            view,
+            par,
+            MemStack::new(&mut buf),
+        );
         if x.iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
             return Err(AeroError::SingularAic {
                 mach: self.mach,

@@ -1,0 +1,349 @@
+//! Karpel's minimum-state approximation (Karpel 1982; Tiffany & Adams 1988):
+//!   Q(p) ≈ A0 + A1 p + A2 p² + D (pI − R)⁻¹ E p,   R = −diag(γ),  A0 = Q(0)   (paper eq 21)
+//! fitted by alternating least squares: with E fixed, each row of D is linear; with D fixed, each
+//! column of E is. A1 and A2 are eliminated exactly (variable projection): for every element the
+//! residual is projected off span{i k, −k²}, which is the same projection for every element since
+//! the weights are constant in k. Each half-step is then a small n_lag × n_lag normal-equation
+//! solve per row (column). The start is Roger's fit with the same lags, each lag matrix split by
+//! its leading singular pair.
+//!
+//! Time domain (DESIGN.md §2): ẋ_a = (V/b) R x_a + E q̇,
+//!   f̄ = q∞ [A0 q + (b/V) A1 q̇ + (b/V)² A2 q̈ + D x_a].
+
+use super::roger::RogerFit;
+use super::{report, FitReport, GafTable, RfaSettings};
+use crate::aero::error::AeroError;
+use crate::aero::gaf::{from_real_rows, real_rows};
+use crate::aero::C64;
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MinimumStateFit {
+    /// γ_l > 0; R = −diag(γ).
+    pub lags: Vec<f64>,
+    pub a0: Vec<Vec<f64>>,
+    pub a1: Vec<Vec<f64>>,
+    pub a2: Vec<Vec<f64>>,
+    /// n × n_lags
+    pub d: Vec<Vec<f64>>,
+    /// n_lags × n
+    pub e: Vec<Vec<f64>>,
+    pub report: FitReport,
+}
+
+/// Projected data of the fit (see the module doc).
+struct Projected {
+    n: usize,
+    nl: usize,
+    /// G[l][m] = τ̂_l · τ̂_m
+    g: DMatrix<f64>,
+    /// h[(i, j)][l] = τ̂_l · b̂_ij
+    h: Vec<DVector<f64>>,
+    /// b̂_ij · b̂_ij
+    bb: DMatrix<f64>,
+    w2: DMatrix<f64>,
+}
+
+/// Real stacking [Re over k_1..; Im over k_1..] of a function of the nonzero k.
+fn stack(ks: &[f64], f: impl Fn(f64) -> C64) -> DVector<f64> {
+    let nk = ks.len();
+    let mut v = DVector::zeros(2 * nk);
+    for (r, &k) in ks.iter().enumerate() {
+        let z = f(k);
+        v[r] = z.re;
+        v[nk + r] = z.im;
+    }
+    v
+}
+
+/// Project off span{(−k² real), (k imaginary)}: the A2 and A1 columns.
+fn project(ks: &[f64], v: &DVector<f64>) -> DVector<f64> {
+    let nk = ks.len();
+    let mut out = v.clone();
+    let s4: f64 = ks.iter().map(|k| k.powi(4)).sum();
+    let s2: f64 = ks.iter().map(|k| k * k).sum();
+    let a2: f64 = ks.iter().enumerate().map(|(r, k)| -k * k * v[r]).sum::<f64>() / s4;
+    let a1: f64 = ks.iter().enumerate().map(|(r, k)| k * v[nk + r]).sum::<f64>() / s2;
+    for (r, k) in ks.iter().enumerate() {
+        out[r] -= a2 * (-k * k);
+        out[nk + r] -= a1 * k;
+    }
+    out
+}
+
+fn residual_data(table: &GafTable, i: usize, j: usize) -> DVector<f64> {
+    let ks = &table.k[1..];
+    let a0 = table.q[0][(i, j)].re;
+    let nk = ks.len();
+    let mut v = DVector::zeros(2 * nk);
+    for (r, q) in table.q[1..].iter().enumerate() {
+        v[r] = q[(i, j)].re - a0;
+        v[nk + r] = q[(i, j)].im;
+    }
+    v
+}
+
+impl Projected {
+    fn new(table: &GafTable, lags: &[f64], w: &DMatrix<f64>) -> Projected {
+        let n = table.n();
+        let nl = lags.len();
+        let ks = &table.k[1..];
+        let tau: Vec<DVector<f64>> = lags
+            .iter()
+            .map(|&g| project(ks, &stack(ks, |k| super::lag_term(k, g))))
+            .collect();
+        let g = DMatrix::from_fn(nl, nl, |l, m| tau[l].dot(&tau[m]));
+        let mut h = Vec::with_capacity(n * n);
+        let mut bb = DMatrix::zeros(n, n);
+        for j in 0..n {
+            for i in 0..n {
+                let b = project(ks, &residual_data(table, i, j));
+                bb[(i, j)] = b.dot(&b);
+                h.push(DVector::from_fn(nl, |l, _| tau[l].dot(&b)));
+            }
+        }
+        Projected {
+            n,
+            nl,
+            g,
+            h,
+            bb,
+            w2: w.map(|v| v * v),
+        }
+    }
+
+    fn h(&self, i: usize, j: usize) -> &DVector<f64> {
+        &self.h[i + self.n * j]
+    }
+
+    /// Weighted cost Σ W² ‖b̂ − Σ_l D_il E_lj τ̂_l‖².
+    fn cost(&self, d: &DMatrix<f64>, e: &DMatrix<f64>) -> f64 {
+        let mut c = 0.0;
+        for i in 0..self.n {
+            for j in 0..self.n {
+                let cv = DVector::from_fn(self.nl, |l, _| d[(i, l)] * e[(l, j)]);
+                let r = self.bb[(i, j)] - 2.0 * cv.dot(self.h(i, j)) + (cv.transpose() * &self.g * &cv)[0];
+                c += self.w2[(i, j)] * r.max(0.0);
+            }
+        }
+        c
+    }
+
+    /// Solve (Σ w² (x xᵀ) ∘ G) y = Σ w² x ∘ h over the given (x, w², h) triples.
+    fn solve(&self, terms: impl Iterator<Item = (DVector<f64>, f64, DVector<f64>)>) -> Option<DVector<f64>> {
+        let mut m = DMatrix::<f64>::zeros(self.nl, self.nl);
+        let mut r = DVector::<f64>::zeros(self.nl);
+        for (x, w2, h) in terms {
+            m += (&x * x.transpose()).component_mul(&self.g) * w2;
+            r += x.component_mul(&h) * w2;
+        }
+        let scale = m.diagonal().max();
+        if scale.is_nan() || scale <= 0.0 {
+            return Some(DVector::zeros(self.nl));
+        }
+        // a tiny ridge keeps a lag the data do not excite from making the system singular
+        for l in 0..self.nl {
+            m[(l, l)] += 1e-13 * scale;
+        }
+        m.cholesky().map(|c| c.solve(&r))
+    }
+}
+
+impl MinimumStateFit {
+    pub fn fit(table: &GafTable, lags: &[f64], settings: &RfaSettings) -> Result<MinimumStateFit, AeroError> {
+        let nl = lags.len();
+        table.check(2 + nl)?;
+        let n = table.n();
+        let w = table.weights(settings.weighting, settings.significance);
+        let roger = RogerFit::fit(table, lags, settings)?;
+        // start: A_l ≈ σ u vᵀ → D[:, l] = σ u, E[l, :] = vᵀ
+        let mut d = DMatrix::<f64>::zeros(n, nl);
+        let mut e = DMatrix::<f64>::zeros(nl, n);
+        for l in 0..nl {
+            let a = from_real_rows(&roger.a_lag[l]);
+            let svd = a.svd(true, true);
+            let (u, vt) = (svd.u.as_ref(), svd.v_t.as_ref());
+            let (Some(u), Some(vt)) = (u, vt) else {
+                return Err(AeroError::SingularFit {
+                    what: "minimum-state start".into(),
+                });
+            };
+            let imax = svd.singular_values.imax();
+            let s = svd.singular_values[imax];
+            for i in 0..n {
+                d[(i, l)] = s * u[(i, imax)];
+                e[(l, i)] = vt[(imax, i)];
+            }
+        }
+        let p = Projected::new(table, lags, &w);
+        let singular = || AeroError::SingularFit {
+            what: "minimum-state alternating least squares".into(),
+        };
+        let mut cost = p.cost(&d, &e);
+        let mut iterations = 0;
+        let mut change = f64::INFINITY;
+        while iterations < settings.max_iterations {
+            iterations += 1;
+            // rows of D with E fixed
+            for i in 0..n {
+                let row = p
+                    .solve((0..n).map(|j| (e.column(j).into_owned(), p.w2[(i, j)], p.h(i, j).clone())))
+                    .ok_or_else(singular)?;
+                d.row_mut(i).copy_from(&row.transpose());
+            }
+            // columns of E with D fixed
+            for j in 0..n {
+                let col = p
+                    .solve((0..n).map(|i| (d.row(i).transpose(), p.w2[(i, j)], p.h(i, j).clone())))
+                    .ok_or_else(singular)?;
+                e.column_mut(j).copy_from(&col);
+            }
+            // fix the scale freedom D diag(s), diag(1/s) E: unit rows of E
+            for l in 0..nl {
+                let s = e.row(l).norm();
+                if s > 0.0 {
+                    e.row_mut(l).scale_mut(1.0 / s);
+                    d.column_mut(l).scale_mut(s);
+                }
+            }
+            let c = p.cost(&d, &e);
+            change = (cost - c).abs() / cost.max(f64::MIN_POSITIVE);
+            cost = c;
+            if change <= settings.tolerance || cost <= 1e-28 {
+                return Ok(Self::finish(table, lags, settings, d, e, iterations));
+            }
+        }
+        Err(AeroError::NoConvergence {
+            what: "minimum-state RFA (alternating least squares)".into(),
+            iterations,
+            change,
+            tolerance: settings.tolerance,
+        })
+    }
+
+    /// A1, A2 from the element-wise projection, then the report.
+    fn finish(
+        table: &GafTable,
+        lags: &[f64],
+        settings: &RfaSettings,
+        d: DMatrix<f64>,
+        e: DMatrix<f64>,
+        iterations: usize,
+    ) -> MinimumStateFit {
+        let n = table.n();
+        let ks = &table.k[1..];
+        let nk = ks.len();
+        let s4: f64 = ks.iter().map(|k| k.powi(4)).sum();
+        let s2: f64 = ks.iter().map(|k| k * k).sum();
+        let mut a1 = DMatrix::zeros(n, n);
+        let mut a2 = DMatrix::zeros(n, n);
+        for i in 0..n {
+            for j in 0..n {
+                let mut b = residual_data(table, i, j);
+                for (l, &g) in lags.iter().enumerate() {
+                    b -= stack(ks, |k| super::lag_term(k, g)) * (d[(i, l)] * e[(l, j)]);
+                }
+                a2[(i, j)] = ks.iter().enumerate().map(|(r, k)| -k * k * b[r]).sum::<f64>() / s4;
+                a1[(i, j)] = ks.iter().enumerate().map(|(r, k)| k * b[nk + r]).sum::<f64>() / s2;
+            }
+        }
+        let a0 = table.q[0].map(|v| v.re);
+        let rep = report("minimum-state", lags, table, settings.significance, iterations, |k| {
+            eval_parts(&a0, &a1, &a2, &d, &e, lags, C64::new(0.0, k))
+        });
+        MinimumStateFit {
+            lags: lags.to_vec(),
+            a0: real_rows(&a0),
+            a1: real_rows(&a1),
+            a2: real_rows(&a2),
+            d: real_rows(&d),
+            e: real_rows(&e),
+            report: rep,
+        }
+    }
+
+    /// Q̃(p) = A0 + A1 p + A2 p² + D (pI − R)⁻¹ E p at p = ik.
+    pub fn eval(&self, k: f64) -> DMatrix<C64> {
+        self.eval_p(C64::new(0.0, k))
+    }
+
+    /// Q̃ at any complex p (e.g. for p-k or root locus).
+    pub fn eval_p(&self, p: C64) -> DMatrix<C64> {
+        let m = from_real_rows;
+        eval_parts(
+            &m(&self.a0),
+            &m(&self.a1),
+            &m(&self.a2),
+            &m(&self.d),
+            &m(&self.e),
+            &self.lags,
+            p,
+        )
+    }
+
+    /// The time-domain aero model at flight speed V (m/s), density ρ (kg/m³), semi-chord b (m).
+    #[allow(non_snake_case)]
+    pub fn state_space(&self, speed_m_s: f64, density_kg_m3: f64, b_ref_m: f64) -> AeroStateSpace {
+        let q_dyn_pa = 0.5 * density_kg_m3 * speed_m_s * speed_m_s;
+        let tb = b_ref_m / speed_m_s;
+        let scale = |rows: &[Vec<f64>], s: f64| real_rows(&(from_real_rows(rows) * s));
+        AeroStateSpace {
+            speed_m_s,
+            density_kg_m3,
+            b_ref_m,
+            q_dyn_pa,
+            lag_rates_1_s: self.lags.iter().map(|g| -g / tb).collect(),
+            e: self.e.clone(),
+            k0: scale(&self.a0, q_dyn_pa),
+            k1: scale(&self.a1, q_dyn_pa * tb),
+            k2: scale(&self.a2, q_dyn_pa * tb * tb),
+            c: scale(&self.d, q_dyn_pa),
+        }
+    }
+}
+
+/// A0 + A1 p + A2 p² + D diag(p/(p + γ)) E.
+fn eval_parts(
+    a0: &DMatrix<f64>,
+    a1: &DMatrix<f64>,
+    a2: &DMatrix<f64>,
+    d: &DMatrix<f64>,
+    e: &DMatrix<f64>,
+    lags: &[f64],
+    p: C64,
+) -> DMatrix<C64> {
+    let c = |m: &DMatrix<f64>| m.map(|v| C64::new(v, 0.0));
+    let lag = DMatrix::from_diagonal(&DVector::from_iterator(lags.len(), lags.iter().map(|&g| p / (p + g))));
+    c(a0) + c(a1) * p + c(a2) * (p * p) + c(d) * lag * c(e)
+}
+
+/// ẋ_a = diag(lag_rates) x_a + E q̇;  f̄ = K0 q + K1 q̇ + K2 q̈ + C x_a  (SI, at one V and ρ).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AeroStateSpace {
+    pub speed_m_s: f64,
+    pub density_kg_m3: f64,
+    pub b_ref_m: f64,
+    pub q_dyn_pa: f64,
+    /// (V/b) R: −γ_l V/b (1/s).
+    pub lag_rates_1_s: Vec<f64>,
+    pub e: Vec<Vec<f64>>,
+    /// q∞ A0, q∞ (b/V) A1, q∞ (b/V)² A2, q∞ D.
+    pub k0: Vec<Vec<f64>>,
+    pub k1: Vec<Vec<f64>>,
+    pub k2: Vec<Vec<f64>>,
+    pub c: Vec<Vec<f64>>,
+}
+
+impl AeroStateSpace {
+    /// Frequency response f̄/q at angular frequency ω (rad/s): q∞ Q̃(i ω b/V).
+    pub fn response(&self, omega: f64) -> DMatrix<C64> {
+        let s = C64::new(0.0, omega);
+        let c = |m: &[Vec<f64>]| from_real_rows(m).map(|v| C64::new(v, 0.0));
+        let lag = DMatrix::from_diagonal(&DVector::from_iterator(
+            self.lag_rates_1_s.len(),
+            self.lag_rates_1_s.iter().map(|&r| s / (s - r)),
+        ));
+        c(&self.k0) + c(&self.k1) * s + c(&self.k2) * (s * s) + c(&self.c) * lag * c(&self.e)
+    }
+}
