@@ -150,76 +150,168 @@ impl Projected {
     }
 }
 
-impl MinimumStateFit {
-    pub fn fit(table: &GafTable, lags: &[f64], settings: &RfaSettings) -> Result<MinimumStateFit, AeroError> {
-        let nl = lags.len();
-        table.check(2 + nl)?;
-        let n = table.n();
-        let w = table.weights(settings.weighting, settings.significance);
-        let roger = RogerFit::fit(table, lags, settings)?;
-        // start: A_l ≈ σ u vᵀ → D[:, l] = σ u, E[l, :] = vᵀ
-        let mut d = DMatrix::<f64>::zeros(n, nl);
-        let mut e = DMatrix::<f64>::zeros(nl, n);
+/// Smallest ratio between two lag roots the automatic choice accepts.
+pub const MIN_LAG_RATIO: f64 = 1.25;
+
+/// Result of the alternating least squares: D, E, iterations, weighted cost, converged.
+type AlsResult = (DMatrix<f64>, DMatrix<f64>, usize, f64, bool);
+
+/// Alternating least squares from Roger's start: (D, E, iterations, weighted cost, converged).
+fn als(
+    table: &GafTable,
+    lags: &[f64],
+    settings: &RfaSettings,
+    w: &DMatrix<f64>,
+    max_iterations: usize,
+    tolerance: f64,
+) -> Result<AlsResult, AeroError> {
+    let nl = lags.len();
+    let n = table.n();
+    let roger = RogerFit::fit(table, lags, settings)?;
+    // start: A_l ≈ σ u vᵀ → D[:, l] = σ u, E[l, :] = vᵀ
+    let mut d = DMatrix::<f64>::zeros(n, nl);
+    let mut e = DMatrix::<f64>::zeros(nl, n);
+    for l in 0..nl {
+        let a = from_real_rows(&roger.a_lag[l]);
+        let svd = a.svd(true, true);
+        let (Some(u), Some(vt)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
+            return Err(AeroError::SingularFit {
+                what: "minimum-state start".into(),
+            });
+        };
+        let imax = svd.singular_values.imax();
+        let s = svd.singular_values[imax];
+        for i in 0..n {
+            d[(i, l)] = s * u[(i, imax)];
+            e[(l, i)] = vt[(imax, i)];
+        }
+    }
+    let p = Projected::new(table, lags, w);
+    let singular = || AeroError::SingularFit {
+        what: "minimum-state alternating least squares".into(),
+    };
+    let mut cost = p.cost(&d, &e);
+    let mut iterations = 0;
+    while iterations < max_iterations {
+        iterations += 1;
+        // rows of D with E fixed
+        for i in 0..n {
+            let row = p
+                .solve((0..n).map(|j| (e.column(j).into_owned(), p.w2[(i, j)], p.h(i, j).clone())))
+                .ok_or_else(singular)?;
+            d.row_mut(i).copy_from(&row.transpose());
+        }
+        // columns of E with D fixed
+        for j in 0..n {
+            let col = p
+                .solve((0..n).map(|i| (d.row(i).transpose(), p.w2[(i, j)], p.h(i, j).clone())))
+                .ok_or_else(singular)?;
+            e.column_mut(j).copy_from(&col);
+        }
+        // fix the scale freedom D diag(s), diag(1/s) E: unit rows of E
         for l in 0..nl {
-            let a = from_real_rows(&roger.a_lag[l]);
-            let svd = a.svd(true, true);
-            let (u, vt) = (svd.u.as_ref(), svd.v_t.as_ref());
-            let (Some(u), Some(vt)) = (u, vt) else {
-                return Err(AeroError::SingularFit {
-                    what: "minimum-state start".into(),
-                });
-            };
-            let imax = svd.singular_values.imax();
-            let s = svd.singular_values[imax];
-            for i in 0..n {
-                d[(i, l)] = s * u[(i, imax)];
-                e[(l, i)] = vt[(imax, i)];
+            let s = e.row(l).norm();
+            if s > 0.0 {
+                e.row_mut(l).scale_mut(1.0 / s);
+                d.column_mut(l).scale_mut(s);
             }
         }
-        let p = Projected::new(table, lags, &w);
-        let singular = || AeroError::SingularFit {
-            what: "minimum-state alternating least squares".into(),
-        };
-        let mut cost = p.cost(&d, &e);
-        let mut iterations = 0;
-        let mut change = f64::INFINITY;
-        while iterations < settings.max_iterations {
-            iterations += 1;
-            // rows of D with E fixed
-            for i in 0..n {
-                let row = p
-                    .solve((0..n).map(|j| (e.column(j).into_owned(), p.w2[(i, j)], p.h(i, j).clone())))
-                    .ok_or_else(singular)?;
-                d.row_mut(i).copy_from(&row.transpose());
+        let c = p.cost(&d, &e);
+        let change = (cost - c).abs() / cost.max(f64::MIN_POSITIVE);
+        cost = c;
+        if change <= tolerance || cost <= 1e-28 {
+            return Ok((d, e, iterations, cost, true));
+        }
+    }
+    Ok((d, e, iterations, cost, false))
+}
+
+/// Lags for the minimum-state fit: the best geometric sequence of a coarse search (by the
+/// weighted minimum-state cost), refined lag by lag by a shrinking multiplicative pattern
+/// search. Neighbouring lags are kept at least a factor `MIN_LAG_RATIO` apart: nearly equal
+/// lags fit marginally better but make D and E large and cancelling (an ill-conditioned
+/// state space). Roger is then reported with the same lags.
+pub fn choose_lags(table: &GafTable, settings: &RfaSettings) -> Result<Vec<f64>, AeroError> {
+    if let Some(l) = &settings.lags {
+        return Ok(l.clone());
+    }
+    let n = settings.n_lags;
+    table.check(2 + n)?;
+    let w = table.weights(settings.weighting, settings.significance);
+    let kmax = table.k.iter().cloned().fold(0.0, f64::max);
+    let eval = |lags: &[f64]| -> f64 {
+        match als(table, lags, settings, &w, 200, 1e-6) {
+            Ok((_, _, _, c, _)) if c.is_finite() => c,
+            _ => f64::INFINITY,
+        }
+    };
+    let grid: Vec<f64> = (0..10).map(|i| kmax * 0.05 * 60f64.powf(i as f64 / 9.0)).collect();
+    let mut best = (f64::INFINITY, Vec::new());
+    for (a, &g0) in grid.iter().enumerate() {
+        for &g1 in &grid[a..] {
+            if n > 1 && g1 < g0 * MIN_LAG_RATIO.powi(n as i32 - 1) {
+                continue;
             }
-            // columns of E with D fixed
-            for j in 0..n {
-                let col = p
-                    .solve((0..n).map(|i| (d.row(i).transpose(), p.w2[(i, j)], p.h(i, j).clone())))
-                    .ok_or_else(singular)?;
-                e.column_mut(j).copy_from(&col);
+            let lags = super::roger::geometric(n, g0, g1);
+            let c = eval(&lags);
+            if c < best.0 {
+                best = (c, lags);
             }
-            // fix the scale freedom D diag(s), diag(1/s) E: unit rows of E
-            for l in 0..nl {
-                let s = e.row(l).norm();
-                if s > 0.0 {
-                    e.row_mut(l).scale_mut(1.0 / s);
-                    d.column_mut(l).scale_mut(s);
+            if n == 1 {
+                break;
+            }
+        }
+    }
+    if !best.0.is_finite() {
+        return Err(AeroError::SingularFit {
+            what: "minimum-state lag search".into(),
+        });
+    }
+    let mut step = 1.3;
+    while step > 1.02 {
+        let mut improved = false;
+        for l in 0..n {
+            for f in [step, 1.0 / step] {
+                let mut t = best.1.clone();
+                t[l] *= f;
+                if t[..l]
+                    .iter()
+                    .chain(&t[l + 1..])
+                    .any(|&g| g.max(t[l]) < MIN_LAG_RATIO * g.min(t[l]))
+                {
+                    continue;
+                }
+                let c = eval(&t);
+                if c < best.0 {
+                    best = (c, t);
+                    improved = true;
                 }
             }
-            let c = p.cost(&d, &e);
-            change = (cost - c).abs() / cost.max(f64::MIN_POSITIVE);
-            cost = c;
-            if change <= settings.tolerance || cost <= 1e-28 {
-                return Ok(Self::finish(table, lags, settings, d, e, iterations));
-            }
         }
-        Err(AeroError::NoConvergence {
-            what: "minimum-state RFA (alternating least squares)".into(),
-            iterations,
-            change,
-            tolerance: settings.tolerance,
-        })
+        if !improved {
+            step = step.sqrt();
+        }
+    }
+    let mut lags = best.1;
+    lags.sort_by(f64::total_cmp);
+    Ok(lags)
+}
+
+impl MinimumStateFit {
+    pub fn fit(table: &GafTable, lags: &[f64], settings: &RfaSettings) -> Result<MinimumStateFit, AeroError> {
+        table.check(2 + lags.len())?;
+        let w = table.weights(settings.weighting, settings.significance);
+        let (d, e, iterations, _cost, converged) =
+            als(table, lags, settings, &w, settings.max_iterations, settings.tolerance)?;
+        if !converged {
+            return Err(AeroError::NoConvergence {
+                what: "minimum-state RFA (alternating least squares)".into(),
+                iterations,
+                change: f64::NAN,
+                tolerance: settings.tolerance,
+            });
+        }
+        Ok(Self::finish(table, lags, settings, d, e, iterations))
     }
 
     /// A1, A2 from the element-wise projection, then the report.

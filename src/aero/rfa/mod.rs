@@ -322,7 +322,7 @@ pub fn fit_gaf_set(gaf: &super::GafSet, settings: &RfaSettings) -> Result<RfaSet
             q: (0..gaf.k.len()).map(|i| gaf.q_matrix(m, i)).collect(),
         };
         table.check(2 + settings.n_lags)?;
-        let lags = roger::choose_lags(&table, settings)?;
+        let lags = minimum_state::choose_lags(&table, settings)?;
         let roger = RogerFit::fit(&table, &lags, settings)?;
         let minimum_state = MinimumStateFit::fit(&table, &lags, settings)?;
         fits.push(RfaAtMach {
