@@ -145,3 +145,11 @@ pub fn gaf_set(lc: &LoadedCase) -> Result<crate::aero::GafSet, CaseError> {
         .map_err(err),
     }
 }
+
+/// The GAF set of the case and its minimum-state and Roger fits (the `[aero.rfa]` settings).
+pub fn rfa_set(lc: &LoadedCase) -> Result<(crate::aero::GafSet, crate::aero::rfa::RfaSet), CaseError> {
+    let gaf = gaf_set(lc)?;
+    let a = aero_section(lc)?;
+    let rfa = crate::aero::rfa::fit_gaf_set(&gaf, &a.rfa).map_err(|e| crate::case::aero_section::case_error(lc, e))?;
+    Ok((gaf, rfa))
+}

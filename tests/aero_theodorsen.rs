@@ -111,3 +111,87 @@ fn typical_section_flutter_matches_hodges_pierce() {
     assert!((uf - 2.184).abs() < 0.01, "U_F/(b ω_θ) = {uf}");
     assert!((wf - 0.649).abs() < 0.005, "ω_F/ω_θ = {wf}");
 }
+
+/// A flat rectangular beam wing (chord 1, span `span`, root at y = 0) with rigid heave (tz = 1)
+/// and rigid pitch about midchord (tz = −(x − 0.5), nose up) as modes.
+fn rigid_modal(span: f64) -> dwt::structure::modal_model::ModalModel {
+    use dwt::structure::modal_model::{Component, ModalModel, Mode, Node};
+    let mut nodes = Vec::new();
+    let (mut heave, mut pitch) = (Vec::new(), Vec::new());
+    for j in 0..6 {
+        for i in 0..3 {
+            let (x, y) = (0.5 * i as f64, span * j as f64 / 5.0);
+            nodes.push(Node {
+                id: (1 + i + 3 * j) as u32,
+                x_m: x,
+                y_m: y,
+                z_m: 0.0,
+            });
+            heave.push(vec![1.0]);
+            pitch.push(vec![-(x - 0.5)]);
+        }
+    }
+    let mode = |f: f64, shape| Mode {
+        frequency_hz: f,
+        damping_ratio: 0.0,
+        modal_mass_kg: 1.0,
+        shape,
+    };
+    ModalModel {
+        format: dwt::structure::modal_model::MODAL_MODEL_FORMAT.into(),
+        name: "rigid".into(),
+        description: String::new(),
+        nodes,
+        components: vec![Component::Tz],
+        modes: vec![mode(1.0, heave), mode(2.0, pitch)],
+    }
+}
+
+/// Strip theory on rigid modes is Theodorsen times the span; the DLM of a long wing is near it.
+#[test]
+fn strip_theory_is_theodorsen_on_every_strip_and_near_the_dlm_for_a_long_wing() {
+    let span = 16.0;
+    let modal = rigid_modal(span);
+    let surf = Surface::rectangle(1.0, span, 4, 24);
+    let ks = [0.0, 0.1, 0.3];
+    let strip = dwt::aero::strip::gaf_set_for(
+        std::slice::from_ref(&surf),
+        Symmetry::None,
+        0.5,
+        &modal,
+        2,
+        &[0.0],
+        &ks,
+        &[1.0, 2.0],
+    )
+    .unwrap();
+    assert_eq!(strip.method, "strip-theodorsen");
+    let dlm = dwt::aero::model::dlm_solver(&[surf], Symmetry::Symmetric, DlmKernel::Quartic, 0.5, &modal, 2).unwrap();
+    for (i, &k) in ks.iter().enumerate() {
+        let q = strip.q_matrix(0, i);
+        // modes are (h, α) with h in m, h̄ = h/b: Q_strip = span · T Q_2D T, T = diag(1/b, 1)
+        let q2 = section_q(k, 0.0, 0.5);
+        let t = [2.0, 1.0];
+        for r in 0..2 {
+            for c in 0..2 {
+                let want = q2[(r, c)] * (span * t[r] * t[c]);
+                assert!(
+                    (q[(r, c)] - want).norm() < 1e-9 * want.norm().max(1e-3),
+                    "k {k} ({r},{c}): {} vs {want}",
+                    q[(r, c)]
+                );
+            }
+        }
+        // the DLM on the half-span (mirror image: AR 32) is within 10 % of strip theory in total
+        // lift: lifting-line theory puts the 3-D loss near 2/AR ≈ 6 %
+        let (qd, _) = dlm.q_at(0.0, k).unwrap();
+        let e = (qd[(0, 1)] - q[(0, 1)]).norm() / q[(0, 1)].norm();
+        println!(
+            "k {k}: Q_hα DLM {:.4} strip {:.4} ({:.2} %)",
+            qd[(0, 1)],
+            q[(0, 1)],
+            100.0 * e
+        );
+        assert!(e < 0.10, "{e}");
+    }
+}

@@ -12,7 +12,7 @@
 //! (the threshold of NASTRAN and Rodden) H_0 is Mangler's finite part 2e/(ȳ² − e²) and D2 = 0.
 
 use super::integrals::IntegralApprox;
-use super::kernel::{incremental_numerators, KernelConsts, KernelPoint};
+use super::kernel::{incremental_numerators_phase, KernelConsts, KernelPoint};
 use crate::aero::error::{invalid, AeroError};
 use crate::aero::geometry::mesh::{AeroBox, AeroMesh, Symmetry};
 use crate::aero::vlm;
@@ -218,7 +218,26 @@ impl SenderSet {
     }
 }
 
-/// Kernel numerators at a doublet-line point `q` of a sender with frame (cos γs, sin γs, γs).
+/// e^{−i θ}
+#[inline]
+fn phase(theta: f64) -> C64 {
+    let (s, c) = theta.sin_cos();
+    C64::new(c, -s)
+}
+
+/// cos and sin of γr − γs (no trigonometry for the common coplanar case).
+#[inline]
+fn relative_dihedral(gamma_r: f64, gamma_s: f64) -> (f64, f64) {
+    if gamma_r == gamma_s {
+        (1.0, 0.0)
+    } else {
+        let (s, c) = (gamma_r - gamma_s).sin_cos();
+        (c, s)
+    }
+}
+
+/// Kernel numerators at a doublet-line point `q` of a sender with frame (cos γs, sin γs), with
+/// the relative dihedral (cos, sin)(γr − γs) and the phase e^{−i ω (x_r − x_q)/V} given.
 #[inline]
 #[allow(clippy::too_many_arguments)]
 fn numerators_at(
@@ -226,7 +245,8 @@ fn numerators_at(
     q: [f64; 3],
     cos_gs: f64,
     sin_gs: f64,
-    gamma_s: f64,
+    rel: (f64, f64),
+    ekx: C64,
     mach: f64,
     omega_v: f64,
     approx: IntegralApprox,
@@ -234,24 +254,26 @@ fn numerators_at(
     let d = [r.p[0] - q[0], r.p[1] - q[1], r.p[2] - q[2]];
     let y0 = d[1] * cos_gs + d[2] * sin_gs;
     let z = d[2] * cos_gs - d[1] * sin_gs;
-    let dg = r.gamma - gamma_s;
-    let (sin_g, cos_g) = dg.sin_cos();
     let c = KernelConsts {
         mach,
         omega_v,
-        cos_g,
-        sin_g,
+        cos_g: rel.0,
+        sin_g: rel.1,
         approx,
     };
-    incremental_numerators(KernelPoint { x0: d[0], y0, z }, &c, z != 0.0)
+    incremental_numerators_phase(KernelPoint { x0: d[0], y0, z }, &c, ekx, z != 0.0)
 }
 
-/// D1 + D2 of sending box s at receiving point r, given the numerators at its two ends.
+/// D1 + D2 of sending box s at receiving point r, given the numerators at its two ends, the
+/// receiver's phase e^{−i ω x_r/V} and the sender's interior-point phases e^{+i ω x_q/V}.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 fn increment(
     r: &Receiver,
     s: &Sender,
     ends: ((C64, C64), (C64, C64)),
+    er: C64,
+    eq: &[C64; 3],
     mach: f64,
     omega_v: f64,
     kernel: DlmKernel,
@@ -266,11 +288,8 @@ fn increment(
     let mut v2 = [zero; 5];
     (v1[0], v2[0]) = ends.0;
     (v1[4], v2[4]) = ends.1;
-    let interior: &[(f64, usize)] = match kernel {
-        DlmKernel::Parabolic => &[(0.0, 2)],
-        DlmKernel::Quartic => &[(-0.5, 1), (0.0, 2), (0.5, 3)],
-    };
-    for &(f, slot) in interior {
+    let rel = relative_dihedral(r.gamma, s.gamma);
+    for (pi, &(f, slot)) in interior_points(kernel).iter().enumerate() {
         let eta = f * e;
         let (p1, p2) = numerators_at(
             r,
@@ -281,7 +300,8 @@ fn increment(
             ],
             s.cos_g,
             s.sin_g,
-            s.gamma,
+            rel,
+            er * eq[pi],
             mach,
             omega_v,
             kernel.approx(),
@@ -300,6 +320,15 @@ fn increment(
     } else {
         // receiving point exactly on a trailing edge line of the sender (|ȳ| = e, z̄ = 0)
         zero
+    }
+}
+
+/// Interior sample points (fraction of e, slot in the 5-point table) of each kernel.
+#[inline]
+fn interior_points(kernel: DlmKernel) -> &'static [(f64, usize)] {
+    match kernel {
+        DlmKernel::Parabolic => &[(0.0, 2)],
+        DlmKernel::Quartic => &[(-0.5, 1), (0.0, 2), (0.5, 3)],
     }
 }
 
@@ -355,11 +384,32 @@ pub fn normalwash_matrix(
     let beta = (1.0 - mach * mach).sqrt();
     let omega_v = k / b_ref;
     let approx = kernel.approx();
+    // phases e^{+i ω x_q/V} of every edge point and every sender's interior points
+    let edge_phase: Vec<Vec<C64>> = sets
+        .iter()
+        .map(|set| set.edges.iter().map(|q| phase(-omega_v * q.p[0])).collect())
+        .collect();
+    let interior_phase: Vec<Vec<[C64; 3]>> = sets
+        .iter()
+        .map(|set| {
+            set.senders
+                .iter()
+                .map(|s| {
+                    let mut out = [C64::new(1.0, 0.0); 3];
+                    for (i, &(f, _)) in interior_points(kernel).iter().enumerate() {
+                        out[i] = phase(-omega_v * (s.mid[0] + f * s.e * s.tan_sweep));
+                    }
+                    out
+                })
+                .collect()
+        })
+        .collect();
     let mut rows = vec![C64::new(0.0, 0.0); n * n];
     rows.par_chunks_mut(n).enumerate().for_each(|(ri, row)| {
         let r = &recv[ri];
         let rs = vlm::stretch(r.p, beta);
-        for set in &sets {
+        let er = phase(omega_v * r.p[0]);
+        for (si_set, set) in sets.iter().enumerate() {
             let legs: Vec<[f64; 3]> = set
                 .edges
                 .iter()
@@ -368,7 +418,11 @@ pub fn normalwash_matrix(
             let kern: Vec<(C64, C64)> = if omega_v > 0.0 {
                 set.edges
                     .iter()
-                    .map(|q| numerators_at(r, q.p, q.cos_g, q.sin_g, q.gamma, mach, omega_v, approx))
+                    .zip(&edge_phase[si_set])
+                    .map(|(q, &eq)| {
+                        let rel = relative_dihedral(r.gamma, q.gamma);
+                        numerators_at(r, q.p, q.cos_g, q.sin_g, rel, er * eq, mach, omega_v, approx)
+                    })
                     .collect()
             } else {
                 Vec::new()
@@ -376,7 +430,16 @@ pub fn normalwash_matrix(
             for (si, (s, &(ia, ib))) in set.senders.iter().zip(&set.ends).enumerate() {
                 let mut v = C64::new(steady(rs, r, s, beta, (legs[ia], legs[ib])), 0.0);
                 if omega_v > 0.0 {
-                    v += increment(r, s, (kern[ia], kern[ib]), mach, omega_v, kernel);
+                    v += increment(
+                        r,
+                        s,
+                        (kern[ia], kern[ib]),
+                        er,
+                        &interior_phase[si_set][si],
+                        mach,
+                        omega_v,
+                        kernel,
+                    );
                 }
                 row[si] += v * set.sign;
             }

@@ -35,14 +35,20 @@ pub struct KernelConsts {
 ///   P2 = −(K2 e^{−i ω x0/V} − K20) T2,   T2 = z̄ (z̄ cos(γr − γs) − y0 sin(γr − γs)) (eq 36b, 21a ×r1²)
 #[inline]
 pub fn incremental_numerators(p: KernelPoint, c: &KernelConsts, need_p2: bool) -> (C64, C64) {
+    let (sx, cx) = (c.omega_v * p.x0).sin_cos();
+    incremental_numerators_phase(p, c, C64::new(cx, -sx), need_p2)
+}
+
+/// As `incremental_numerators`, with the phase `ekx` = e^{−i ω x0/V} given (the AIC assembly
+/// factors it as e^{−i ω x_r/V} e^{+i ω x_q/V} and saves a sine and cosine per point).
+#[inline]
+pub fn incremental_numerators_phase(p: KernelPoint, c: &KernelConsts, ekx: C64, need_p2: bool) -> (C64, C64) {
     let m = c.mach;
     let beta2 = 1.0 - m * m; // eq 9
     let r1sq = p.y0 * p.y0 + p.z * p.z;
     let r1 = r1sq.sqrt(); // eq 4
     let t1 = c.cos_g;
     let t2 = p.z * (p.z * c.cos_g - p.y0 * c.sin_g);
-    let (sx, cx) = (c.omega_v * p.x0).sin_cos();
-    let ekx = C64::new(cx, -sx);
     let scale = p.x0.abs().max(1e-300);
     if r1 <= 1e-12 * scale {
         // On the doublet point's own streamline: K1 → −2, K2 → 4 downstream, 0 upstream
