@@ -39,6 +39,10 @@ pub fn run(args: &CaseArgs) -> Result<()> {
     let rfa_path = dir.join("rfa.json");
     write_json(&gaf_path, &serde_json::to_value(&gaf)?)?;
     write_json(&rfa_path, &serde_json::to_value(&rfa)?)?;
+    let mut files = vec!["gaf.json".to_string(), "rfa.json".to_string()];
+    if let Some(f) = rfa.fits.first() {
+        files.push(write_fit_plot(&dir, &gaf, f)?);
+    }
     let b = gaf.b_ref_m;
     let k_hz: Option<Vec<f64>> = a
         .speed_m_s
@@ -79,7 +83,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
         "gaf_time_s": gaf_s,
         "rfa_time_s": rfa_s,
         "output_dir": dir.display().to_string(),
-        "files": ["gaf.json", "rfa.json"],
+        "files": files,
     });
     if args.json {
         print_json(&summary);
@@ -109,9 +113,62 @@ pub fn run(args: &CaseArgs) -> Result<()> {
                 100.0 * f.roger.report.worst_rms_rel_error,
             );
         }
-        println!("files in {}: gaf.json, rfa.json", dir.display());
+        println!("files in {}: {}", dir.display(), files.join(", "));
     }
     Ok(())
+}
+
+/// Nyquist-style plot (Re, Im over k) of the GAFs of the first two modes at the first Mach
+/// number, DLM points against the minimum-state fit.
+fn write_fit_plot(dir: &std::path::Path, gaf: &dwt::aero::GafSet, fit: &dwt::aero::rfa::RfaAtMach) -> Result<String> {
+    use super::plot::{lines, Series};
+    let n = gaf.n_modes.min(2);
+    let kmax = gaf.k.iter().cloned().fold(0.0, f64::max);
+    let fine: Vec<f64> = (0..=200).map(|i| kmax * i as f64 / 200.0).collect();
+    let mut series = Vec::new();
+    let mut colour = 0;
+    for i in 0..n {
+        for j in 0..n {
+            let pts = (0..gaf.k.len())
+                .map(|m| {
+                    let q = gaf.q[0][m].re[i][j];
+                    (q, gaf.q[0][m].im[i][j])
+                })
+                .collect();
+            let curve = fine
+                .iter()
+                .map(|&k| {
+                    let q = fit.minimum_state.eval(k)[(i, j)];
+                    (q.re, q.im)
+                })
+                .collect();
+            series.push(Series {
+                name: format!("Q{}{} minimum state", i + 1, j + 1),
+                points: curve,
+                markers: false,
+                colour: Some(colour),
+            });
+            series.push(Series {
+                name: format!("Q{}{} {}", i + 1, j + 1, gaf.method),
+                points: pts,
+                markers: true,
+                colour: Some(colour),
+            });
+            colour += 1;
+        }
+    }
+    let name = "rfa_fit.png";
+    lines(
+        &dir.join(name),
+        &format!("GAFs at M {} over k = 0..{kmax}: points, minimum-state fit", fit.mach),
+        "Re Q",
+        "Im Q",
+        &series,
+        false,
+        false,
+    )
+    .map_err(|e| anyhow::anyhow!("plot {name}: {e}"))?;
+    Ok(name.to_string())
 }
 
 pub fn coefficients(args: &AeroCoeffArgs) -> Result<()> {
