@@ -35,7 +35,8 @@ pub struct Surface {
     pub chord_spacing: Spacing,
     #[serde(default)]
     pub span_spacing: Spacing,
-    /// Node ids of the modal model that the spline of this surface uses (all nodes when absent).
+    /// Node ids of the modal model that the spline of this surface uses (default: the nodes on
+    /// the surface, see `aero::model::node_sets`).
     #[serde(default)]
     pub spline_nodes: Option<Vec<u32>>,
 }
