@@ -1,7 +1,8 @@
 """The doublet-lattice method of `dwt` against PanelAero (the DLR DLM, installed from PyPI), live,
 on the very same boxes: `dwt aero-coefficients CASE --boxes` prints our CL, CM and the box corners,
 PanelAero's VLM + DLM run on those corners, and the rigid pitch/plunge coefficients must agree
-within 0.5 % on two planforms (one swept and tapered), two Mach numbers, both kernels
+within 0.5 % on three configurations (rectangular; swept and tapered; nonplanar with dihedral and
+a tail above the wing), two Mach numbers, both kernels
 (parabolic: PanelAero's default; quartic) and three reduced frequencies. A half-span model with
 our symmetry flag is compared with PanelAero on the full-span mesh (PanelAero's own xz_symmetry
 option is wrong for its DLM, DESIGN.md §5)."""
@@ -25,12 +26,13 @@ K_LIST = [0.0, 0.1, 0.5]  # k = omega b / V; PanelAero's k = omega / V = k / b
 TOL = 5e-3
 
 
-def surface(root_le, root_chord, tip_chord, span, tip_le_offset, n_chord, n_span):
+def surface(root_le, root_chord, tip_chord, span, tip_le_offset, n_chord, n_span, dihedral_deg=0.0):
     return (
         "[[aero.surfaces]]\n"
         f"root_le_m = [{root_le[0]}, {root_le[1]}, {root_le[2]}]\n"
         f"root_chord_m = {root_chord}\ntip_chord_m = {tip_chord}\nspan_m = {span}\n"
         f"tip_le_offset_m = {tip_le_offset}\nn_chord = {n_chord}\nn_span = {n_span}\n"
+        f"dihedral_deg = {dihedral_deg}\n"
     )
 
 
@@ -48,6 +50,17 @@ PLANFORMS = {
         surfaces=[
             surface((3.0 * np.tan(np.radians(30.0)), -3.0, 0.0), 1.0, 2.0, 3.0, -3.0 * np.tan(np.radians(30.0)), 8, 10),
             surface((0.0, 0.0, 0.0), 2.0, 1.0, 3.0, 3.0 * np.tan(np.radians(30.0)), 8, 10),
+        ],
+    ),
+    # nonplanar: flat left wing, right wing with 10 deg dihedral, a tail 0.3 above the wing
+    # plane (the nonplanar kernel D2 and a kinked surface junction)
+    "nonplanar-wing-tail": dict(
+        c_ref=1.0,
+        x_ref=0.25,
+        surfaces=[
+            surface((0.0, -3.0, 0.0), 1.0, 1.0, 3.0, 0.0, 6, 10),
+            surface((0.0, 0.0, 0.0), 1.0, 1.0, 3.0, 0.0, 6, 10, dihedral_deg=10.0),
+            surface((3.0, -1.0, 0.3), 0.6, 0.6, 2.0, 0.0, 4, 6),
         ],
     ),
 }
