@@ -106,6 +106,16 @@ fn aero_json_reports_k_list_q_size_and_fit_errors() {
 }
 
 #[test]
+fn strip_theory_runs_behind_the_same_command() {
+    let (dir, path) = case_dir(false, |s| s.replace("[aero]\n", "[aero]\nmethod = \"strip\"\n"));
+    let out = dwt(&["aero", &path, "--json", "-o", dir.path().to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["method"], "strip-theodorsen");
+    assert_eq!(v["q_size"], serde_json::json!([3, 3]));
+}
+
+#[test]
 fn paper_plate_aero_runs_from_the_builtin_case() {
     let dir = tempfile::tempdir().unwrap();
     let out = dwt(&["aero", "paper-plate", "--json", "-o", dir.path().to_str().unwrap()]);
