@@ -30,10 +30,17 @@ fn steady_lift_slope_matches_panelaero() {
 #[test]
 fn parabolic_dlm_matches_panelaero_reference_numbers() {
     let m = ar4();
-    for (k, cl) in [(0.1, [3.9551, 0.3577]), (0.5, [3.5004, 2.5469])] {
+    // CL: DESIGN.md §5. CM about c/4 (nose up, per unit α, forces at the 1/4-chord load points):
+    // PanelAero 2025.8 calc_Qjj on the same mesh, run by tests/python/test_aero_panelaero.py.
+    for (k, cl, cm) in [
+        (0.0, [4.0444, 0.0], [0.082242, 0.0]),
+        (0.1, [3.9551, 0.3577], [0.084845, -0.172028]),
+        (0.5, [3.5004, 2.5469], [0.187368, -0.867879]),
+    ] {
         let c = rigid_coefficients(&m, 0.5, k, 0.5, 0.25, DlmKernel::Parabolic).unwrap();
         println!("k {k}: CL {:?} CM {:?}", c.cl_pitch, c.cm_pitch);
         close(c.cl_pitch, cl, 5e-4);
+        close(c.cm_pitch, cm, 5e-4);
     }
 }
 

@@ -73,9 +73,21 @@ fn minimum_state_fit_of_the_paper_plate_is_within_two_percent() {
     assert!(ss.lag_rates_1_s.iter().all(|&r| r < 0.0), "stable lags");
     // serde round trip of what later stages read
     let text = serde_json::to_string(&set).unwrap();
-    let back: dwt::aero::rfa::RfaSet = serde_json::from_str(&text).unwrap();
+    let back = dwt::aero::rfa::RfaSet::from_json_str(&text).unwrap();
+    let mut bad = set.clone();
+    bad.fits[0].minimum_state.d[2].push(1.0);
+    let e = dwt::aero::rfa::RfaSet::from_json_str(&serde_json::to_string(&bad).unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("fits[1].minimum_state.d = matrix: must be 6 x 4"), "{e}");
     assert_eq!(back.fits[0].minimum_state.lags, f.minimum_state.lags);
-    let back: GafSet = serde_json::from_str(&serde_json::to_string(&g).unwrap()).unwrap();
+    let back = GafSet::from_json_str(&serde_json::to_string(&g).unwrap()).unwrap();
+    let mut bad = g.clone();
+    bad.q[0][3].re.pop();
+    let e = GafSet::from_json_str(&serde_json::to_string(&bad).unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("q[1][4] = matrix: must be 6 x 6"), "{e}");
     assert_eq!((back.n_modes, back.k.clone()), (g.n_modes, g.k.clone()));
     assert!((back.q_matrix(0, 5) - g.q_matrix(0, 5)).norm() < 1e-12 * g.q_matrix(0, 5).norm());
 }

@@ -70,9 +70,63 @@ pub struct GafSet {
     pub q: Vec<Vec<ComplexMatrix>>,
 }
 
+impl ComplexMatrix {
+    /// Both parts `n × n`.
+    pub fn is_square(&self, n: usize) -> bool {
+        self.re.len() == n
+            && self.im.len() == n
+            && self
+                .re
+                .iter()
+                .chain(&self.im)
+                .all(|r| r.len() == n && r.iter().all(|v| v.is_finite()))
+    }
+}
+
 impl GafSet {
     pub fn q_matrix(&self, mach_index: usize, k_index: usize) -> DMatrix<C64> {
         self.q[mach_index][k_index].to_matrix()
+    }
+
+    /// Check a set read from a file before use: format, lists, and every matrix n × n.
+    pub fn validate(&self) -> Result<(), AeroError> {
+        if self.format != GAF_FORMAT {
+            return Err(invalid("format", &self.format, format!("expected \"{GAF_FORMAT}\"")));
+        }
+        check_lists(&self.mach, &self.k)?;
+        if self.q.len() != self.mach.len() {
+            return Err(invalid(
+                "q",
+                format!("{} Mach rows", self.q.len()),
+                "needs one row per Mach number",
+            ));
+        }
+        for (m, row) in self.q.iter().enumerate() {
+            if row.len() != self.k.len() {
+                return Err(invalid(
+                    format!("q[{}]", m + 1),
+                    format!("{} matrices", row.len()),
+                    "needs one matrix per reduced frequency",
+                ));
+            }
+            for (i, q) in row.iter().enumerate() {
+                if !q.is_square(self.n_modes) {
+                    return Err(invalid(
+                        format!("q[{}][{}]", m + 1, i + 1),
+                        "matrix",
+                        format!("must be {0} x {0} and finite (n_modes)", self.n_modes),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Read and check a GAF set (`dwt-gaf/1` JSON).
+    pub fn from_json_str(text: &str) -> Result<GafSet, AeroError> {
+        let g: GafSet = serde_json::from_str(text).map_err(|e| invalid("gaf.json", "text", e.to_string()))?;
+        g.validate()?;
+        Ok(g)
     }
 }
 

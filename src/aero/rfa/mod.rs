@@ -339,3 +339,63 @@ pub fn fit_gaf_set(gaf: &super::GafSet, settings: &RfaSettings) -> Result<RfaSet
         fits,
     })
 }
+
+fn check_rows(field: &str, rows: &[Vec<f64>], r: usize, c: usize) -> Result<(), AeroError> {
+    if rows.len() != r
+        || rows
+            .iter()
+            .any(|row| row.len() != c || row.iter().any(|v| !v.is_finite()))
+    {
+        return Err(invalid(field, "matrix", format!("must be {r} x {c} and finite")));
+    }
+    Ok(())
+}
+
+impl RfaSet {
+    /// Check a set read from a file before use: every matrix has the size its fit implies.
+    pub fn validate(&self) -> Result<(), AeroError> {
+        if self.format != RFA_FORMAT {
+            return Err(invalid("format", &self.format, format!("expected \"{RFA_FORMAT}\"")));
+        }
+        let n = self.n_modes;
+        for (m, f) in self.fits.iter().enumerate() {
+            let p = format!("fits[{}]", m + 1);
+            let ms = &f.minimum_state;
+            let nl = ms.lags.len();
+            if nl == 0 || ms.lags.iter().any(|g| !(g.is_finite() && *g > 0.0)) {
+                return Err(invalid(
+                    format!("{p}.minimum_state.lags"),
+                    format!("{:?}", ms.lags),
+                    "must be > 0",
+                ));
+            }
+            for (name, rows) in [("a0", &ms.a0), ("a1", &ms.a1), ("a2", &ms.a2)] {
+                check_rows(&format!("{p}.minimum_state.{name}"), rows, n, n)?;
+            }
+            check_rows(&format!("{p}.minimum_state.d"), &ms.d, n, nl)?;
+            check_rows(&format!("{p}.minimum_state.e"), &ms.e, nl, n)?;
+            let ro = &f.roger;
+            for (name, rows) in [("a0", &ro.a0), ("a1", &ro.a1), ("a2", &ro.a2)] {
+                check_rows(&format!("{p}.roger.{name}"), rows, n, n)?;
+            }
+            if ro.a_lag.len() != ro.lags.len() {
+                return Err(invalid(
+                    format!("{p}.roger.a_lag"),
+                    ro.a_lag.len(),
+                    "needs one matrix per lag",
+                ));
+            }
+            for (l, a) in ro.a_lag.iter().enumerate() {
+                check_rows(&format!("{p}.roger.a_lag[{}]", l + 1), a, n, n)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Read and check an RFA set (`dwt-rfa/1` JSON).
+    pub fn from_json_str(text: &str) -> Result<RfaSet, AeroError> {
+        let r: RfaSet = serde_json::from_str(text).map_err(|e| invalid("rfa.json", "text", e.to_string()))?;
+        r.validate()?;
+        Ok(r)
+    }
+}
