@@ -26,13 +26,13 @@ K_LIST = [0.0, 0.1, 0.5]  # k = omega b / V; PanelAero's k = omega / V = k / b
 TOL = 5e-3
 
 
-def surface(root_le, root_chord, tip_chord, span, tip_le_offset, n_chord, n_span, dihedral_deg=0.0):
+def surface(root_le, root_chord, tip_chord, span, tip_le_offset, n_chord, n_span, dihedral_deg=0.0, spacing="uniform"):
     return (
         "[[aero.surfaces]]\n"
         f"root_le_m = [{root_le[0]}, {root_le[1]}, {root_le[2]}]\n"
         f"root_chord_m = {root_chord}\ntip_chord_m = {tip_chord}\nspan_m = {span}\n"
         f"tip_le_offset_m = {tip_le_offset}\nn_chord = {n_chord}\nn_span = {n_span}\n"
-        f"dihedral_deg = {dihedral_deg}\n"
+        f"dihedral_deg = {dihedral_deg}\nspan_spacing = \"{spacing}\"\nchord_spacing = \"{spacing}\"\n"
     )
 
 
@@ -50,6 +50,17 @@ PLANFORMS = {
         surfaces=[
             surface((3.0 * np.tan(np.radians(30.0)), -3.0, 0.0), 1.0, 2.0, 3.0, -3.0 * np.tan(np.radians(30.0)), 8, 10),
             surface((0.0, 0.0, 0.0), 2.0, 1.0, 3.0, 3.0 * np.tan(np.radians(30.0)), 8, 10),
+        ],
+    ),
+    # the same wing with cosine box spacing (span and chord)
+    "swept-tapered-cosine": dict(
+        c_ref=1.5,
+        x_ref=0.6,
+        surfaces=[
+            surface(
+                (3.0 * np.tan(np.radians(30.0)), -3.0, 0.0), 1.0, 2.0, 3.0, -3.0 * np.tan(np.radians(30.0)), 8, 10, spacing="cosine"
+            ),
+            surface((0.0, 0.0, 0.0), 2.0, 1.0, 3.0, 3.0 * np.tan(np.radians(30.0)), 8, 10, spacing="cosine"),
         ],
     ),
     # nonplanar: flat left wing, right wing with 10 deg dihedral, a tail 0.3 above the wing
