@@ -300,18 +300,56 @@ pub fn choose_lags(table: &GafTable, settings: &RfaSettings) -> Result<Vec<f64>,
 impl MinimumStateFit {
     pub fn fit(table: &GafTable, lags: &[f64], settings: &RfaSettings) -> Result<MinimumStateFit, AeroError> {
         table.check(2 + lags.len())?;
-        let w = table.weights(settings.weighting, settings.significance);
-        let (d, e, iterations, _cost, converged) =
-            als(table, lags, settings, &w, settings.max_iterations, settings.tolerance)?;
-        if !converged {
-            return Err(AeroError::NoConvergence {
-                what: "minimum-state RFA (alternating least squares)".into(),
-                iterations,
-                change: f64::NAN,
-                tolerance: settings.tolerance,
-            });
+        let base = table.weights(settings.weighting, settings.significance);
+        let mut w = base.clone();
+        let mut best: Option<MinimumStateFit> = None;
+        // Least squares spreads the error; a few passes that raise the weight of the elements
+        // with the largest relative error (w ← w (e/ē)^½) lower the worst element's error, which
+        // is what the fit report (and a loop that must hold every element) judges.
+        for _pass in 0..=settings.reweight_passes {
+            let (d, e, iterations, _cost, converged) =
+                als(table, lags, settings, &w, settings.max_iterations, settings.tolerance)?;
+            if !converged {
+                return Err(AeroError::NoConvergence {
+                    what: "minimum-state RFA (alternating least squares)".into(),
+                    iterations,
+                    change: f64::NAN,
+                    tolerance: settings.tolerance,
+                });
+            }
+            let fit = Self::finish(table, lags, settings, d, e, iterations);
+            let err = crate::aero::gaf::from_real_rows(&fit.report.max_rel_error);
+            let sig = fit.report.significant.clone();
+            let (mut sum, mut count) = (0.0, 0.0);
+            for i in 0..err.nrows() {
+                for j in 0..err.ncols() {
+                    if sig[i][j] {
+                        sum += err[(i, j)];
+                        count += 1.0;
+                    }
+                }
+            }
+            let mean = if count > 0.0 { sum / count } else { 0.0 };
+            if best
+                .as_ref()
+                .is_none_or(|b| fit.report.worst_max_rel_error < b.report.worst_max_rel_error)
+            {
+                best = Some(fit);
+            }
+            if mean <= 0.0 {
+                break;
+            }
+            for i in 0..w.nrows() {
+                for j in 0..w.ncols() {
+                    if sig[i][j] {
+                        w[(i, j)] *= (err[(i, j)] / mean).max(0.25).sqrt();
+                    }
+                }
+            }
         }
-        Ok(Self::finish(table, lags, settings, d, e, iterations))
+        best.ok_or_else(|| AeroError::SingularFit {
+            what: "minimum-state RFA".into(),
+        })
     }
 
     /// A1, A2 from the element-wise projection, then the report.

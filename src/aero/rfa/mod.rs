@@ -40,6 +40,9 @@ fn d_iter() -> usize {
 fn d_sig() -> f64 {
     0.01
 }
+fn d_reweight() -> usize {
+    15
+}
 
 /// RFA settings (the `[aero.rfa]` table of a case).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -62,6 +65,10 @@ pub struct RfaSettings {
     /// An element is significant when max_k |Q_ij| >= significance × max |Q|.
     #[serde(default = "d_sig")]
     pub significance: f64,
+    /// Minimum-state refits that raise the weights of the worst-fitted elements (0: plain
+    /// weighted least squares); the fit with the smallest worst-element error is kept.
+    #[serde(default = "d_reweight")]
+    pub reweight_passes: usize,
 }
 
 impl Default for RfaSettings {
@@ -73,6 +80,7 @@ impl Default for RfaSettings {
             max_iterations: d_iter(),
             weighting: Weighting::Relative,
             significance: d_sig(),
+            reweight_passes: d_reweight(),
         }
     }
 }
@@ -104,6 +112,13 @@ impl RfaSettings {
         }
         if self.max_iterations == 0 {
             return Err(invalid("rfa.max_iterations", 0, "must be >= 1"));
+        }
+        if self.reweight_passes > 50 {
+            return Err(invalid(
+                "rfa.reweight_passes",
+                self.reweight_passes,
+                "must be in 0..=50",
+            ));
         }
         if !(self.significance.is_finite() && (0.0..1.0).contains(&self.significance)) {
             return Err(invalid("rfa.significance", self.significance, "must be in [0, 1)"));
