@@ -4,10 +4,10 @@
 //!
 //! Kutta-Joukowski relates the circulation to the pressure jump, Γ/V = Δcp c/2, with c the box's
 //! real (unstretched) chord: in the stretched space the chord is c/β but Δcp = Δcp_inc/β, so the
-//! factor c/2 holds unchanged. The result is `D0[r, s]`: normalwash at collocation point r per unit
-//! Δcp on box s (the steady part of D in `aero/mod.rs`).
+//! factor c/2 holds unchanged. `dlm::aic` assembles `D0[r, s]` from these pieces: normalwash at
+//! collocation point r per unit Δcp on box s (the steady part of D in `aero/mod.rs`).
 
-use super::geometry::mesh::{AeroBox, P3};
+use super::geometry::mesh::P3;
 
 /// Induced velocity of a unit-circulation segment a→b at p (Biot-Savart).
 #[inline]
@@ -58,18 +58,6 @@ pub fn horseshoe_normalwash(p: P3, n: P3, a: P3, b: P3, cutoff2: f64) -> f64 {
 #[inline]
 pub fn stretch(p: P3, beta: f64) -> P3 {
     [p[0] / beta, p[1], p[2]]
-}
-
-/// D0[r, s] for receiving boxes `recv` and sending boxes `send` at Mach `mach` (< 1), row-major.
-pub fn d0_row(recv: &AeroBox, send: &[AeroBox], mach: f64, out: &mut [f64]) {
-    let beta = (1.0 - mach * mach).sqrt();
-    let p = stretch(recv.collocation, beta);
-    for (o, s) in out.iter_mut().zip(send) {
-        let a = stretch(s.doublet_in, beta);
-        let b = stretch(s.doublet_out, beta);
-        let scale2 = (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2);
-        *o = horseshoe_normalwash(p, recv.normal, a, b, 1e-14 * scale2) * 0.5 * s.chord_m;
-    }
 }
 
 #[cfg(test)]
