@@ -1,11 +1,9 @@
-//! Time the GAF set of a case (default: the paper plate): `cargo run --release --example gaf_timing [CASE]`.
+//! Time the GAF set of a case (default: the paper plate): `cargo run --release --example gaf_timing [CASE]`
+//! (DWT_VERBOSE=1 also times every reduced frequency). benches/aic_vs_panelaero.py runs it.
 use std::time::Instant;
 
 fn main() {
     let case = std::env::args().nth(1).unwrap_or_else(|| "paper-plate".into());
-    if std::env::var_os("DWT_FAER_SEQ").is_some() {
-        faer::set_global_parallelism(faer::Par::Seq);
-    }
     let lc = dwt::case::load(&case, &[]).expect("case");
     let a = dwt::pipeline::aero_section(&lc).expect("aero").clone();
     let modal = dwt::pipeline::modal_model(&lc).expect("modal");
