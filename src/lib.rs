@@ -1,3 +1,4 @@
+pub mod aero;
 pub mod case;
 pub mod control;
 pub mod exciters;

@@ -17,6 +17,8 @@ fn main() -> ExitCode {
         Command::Modes(a) => cli::modes::run(a),
         Command::Controller(a) => cli::controller::run(a),
         Command::Study(a) => cli::study::run(a),
+        Command::Aero(a) => cli::aero::run(a),
+        Command::AeroCoefficients(a) => cli::aero::coefficients(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,5 +1,6 @@
 //! The `dwt` command line: argument parsing and glue; the library does the work.
 
+pub mod aero;
 pub mod controller;
 pub mod demo;
 pub mod modes;
@@ -46,6 +47,11 @@ pub enum Command {
     Controller(controller::ControllerArgs),
     /// Closed-loop force-control studies: tracking (Fig. 11), parameter sensitivity (Fig. 12).
     Study(study::StudyArgs),
+    /// Unsteady aerodynamics of a case: GAFs over its k list, minimum-state and Roger fits.
+    Aero(CaseArgs),
+    /// Rigid pitch/plunge CL, CM of a case's aero mesh (for cross-checks against other codes).
+    #[command(hide = true)]
+    AeroCoefficients(aero::AeroCoeffArgs),
 }
 
 #[derive(Args, Clone)]
