@@ -71,9 +71,14 @@ impl Drop for Rig {
     }
 }
 
+/// Wall time per cycle over one warm second after a warm-up, as criterion measures it.
 fn real_time_factor(h: f64) -> (f64, f64) {
     let mut r = rig();
-    let n = (2.0 / h) as usize; // two simulated seconds
+    let warm = Instant::now();
+    while warm.elapsed().as_secs_f64() < 0.5 {
+        black_box(r.cycle(h));
+    }
+    let n = 2_000_000usize;
     let t0 = Instant::now();
     for _ in 0..n {
         black_box(r.cycle(h));

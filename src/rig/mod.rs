@@ -5,6 +5,7 @@ pub mod continuous;
 pub mod design;
 pub mod discrete;
 pub mod frf;
+pub mod matvec;
 pub mod simulator;
 pub mod sweep;
 

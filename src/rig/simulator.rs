@@ -141,7 +141,7 @@ impl Simulator {
             let idx = self.lifted_index(n_steps);
             &self.lifted[idx]
         };
-        self.scratch.gemv(1.0, &map.ab, &self.z, 0.0);
+        super::matvec::matvec(self.scratch.as_mut_slice(), map.ab.as_slice(), self.z.as_slice());
         self.z.rows_mut(0, self.n_states).copy_from(&self.scratch);
         self.steps_taken += n_steps;
         self.y_valid = false;
@@ -163,8 +163,8 @@ impl Simulator {
     pub fn outputs(&mut self) -> &DVector<f64> {
         if !self.y_valid {
             let p = &self.plan;
-            let x = self.z.rows(0, self.n_states);
-            self.y_dense.gemv(1.0, &p.c_dense, &x, 0.0);
+            let x = &self.z.as_slice()[..self.n_states];
+            super::matvec::matvec(self.y_dense.as_mut_slice(), p.c_dense.as_slice(), x);
             for (i, &r) in p.dense_rows.iter().enumerate() {
                 self.y[r] = self.y_dense[i];
             }
