@@ -1,6 +1,8 @@
 //! `dwt aero` and `dwt aero-coefficients` through the real binary: one JSON object on stdout,
 //! files written, one-line errors naming key and value for bad aero input.
 
+mod common;
+
 use std::process::Command;
 
 fn dwt(args: &[&str]) -> std::process::Output {
@@ -140,13 +142,7 @@ fn aero_coefficients_prints_cl_cm_and_boxes() {
 fn one_line_error(coincident: bool, edit: impl Fn(&str) -> String, needles: &[&str]) {
     let (dir, path) = case_dir(coincident, edit);
     let out = dwt(&["aero", &path, "--json", "-o", dir.path().to_str().unwrap()]);
-    assert!(!out.status.success());
-    let err = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    for n in needles {
-        assert!(err.contains(n), "expected '{n}' in: {err}");
-    }
-    assert!(out.stdout.is_empty());
+    common::assert_one_line_error(&out, needles);
 }
 
 #[test]

@@ -1,5 +1,7 @@
 //! The real `dwt` binary: JSON on stdout, one-line errors for malformed cases.
 
+mod common;
+
 use std::process::Command;
 
 fn dwt(args: &[&str]) -> std::process::Output {
@@ -19,13 +21,7 @@ const GOOD: &str =
 fn one_line_error(text: &str, needles: &[&str]) {
     let (dir, path) = case_file(text);
     let out = dwt(&["rig", &path, "--json", "-o", dir.path().to_str().unwrap()]);
-    assert!(!out.status.success());
-    let err = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    for n in needles {
-        assert!(err.contains(n), "expected '{n}' in: {err}");
-    }
-    assert!(out.stdout.is_empty());
+    common::assert_one_line_error(&out, needles);
 }
 
 #[test]

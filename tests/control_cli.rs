@@ -1,6 +1,8 @@
 //! `dwt controller` and `dwt study` through the real binary: the JSON summary, the plots, and
 //! one-line errors for bad weights, a singular problem and a γ search that cannot bracket.
 
+mod common;
+
 use std::process::Command;
 
 fn dwt(args: &[&str]) -> std::process::Output {
@@ -16,15 +18,7 @@ fn case_with(extra: &str) -> (tempfile::TempDir, String) {
     (dir, path.display().to_string())
 }
 
-fn one_line_error(out: &std::process::Output, needles: &[&str]) {
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    for n in needles {
-        assert!(err.contains(n), "expected '{n}' in: {err}");
-    }
-    assert!(out.stdout.is_empty());
-}
+use common::assert_one_line_error as one_line_error;
 
 #[test]
 fn controller_json_reports_gamma_norm_order_and_writes_plots() {

@@ -137,3 +137,14 @@ pub fn callbacks(sink: &LogSink) -> fmi2CallbackFunctions {
         component_environment: sink as *const LogSink as *mut libc::c_void,
     }
 }
+
+/// A failed command printed exactly one line on stderr, containing every needle, and nothing on stdout.
+pub fn assert_one_line_error(out: &std::process::Output, needles: &[&str]) {
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    for n in needles {
+        assert!(err.contains(n), "expected '{n}' in: {err}");
+    }
+    assert!(out.stdout.is_empty());
+}
