@@ -13,7 +13,7 @@
 
 use nalgebra::{DMatrix, Matrix2, Vector3};
 
-use super::shell::{add_btdb, add_drilling, frame, to_global, ShellSection, TX, TY, U, V, W};
+use super::shell::{self, add_btdb, add_drilling, frame, jacobian, to_global, ShellSection, TX, TY, U, V, W};
 use super::ElementMatrices;
 use crate::structure::fe::error::{invalid, FeError};
 
@@ -24,31 +24,15 @@ const NR: [f64; 3] = [-1.0, 1.0, 0.0];
 const NS: [f64; 3] = [-1.0, 0.0, 1.0];
 
 fn covariant_shear_row(j: &Matrix2<f64>, r: f64, s: f64, d: usize) -> [f64; 18] {
-    let n = shape(r, s);
-    let (nd, xd, yd) = if d == 0 {
-        (NR, j[(0, 0)], j[(0, 1)])
-    } else {
-        (NS, j[(1, 0)], j[(1, 1)])
-    };
     let mut row = [0.0; 18];
-    for a in 0..3 {
-        row[6 * a + W] = nd[a];
-        row[6 * a + TY] = n[a] * xd;
-        row[6 * a + TX] = -n[a] * yd;
-    }
+    shell::covariant_shear_row(&mut row, j, &shape(r, s), &NR, &NS, d);
     row
 }
 
 pub fn matrices(points: &[Vector3<f64>; 3], section: &ShellSection, key: &str) -> Result<ElementMatrices, FeError> {
     let fr = frame(points, key)?;
     let xy = &fr.local_xy;
-    let mut j = Matrix2::zeros();
-    for a in 0..3 {
-        j[(0, 0)] += NR[a] * xy[a][0];
-        j[(0, 1)] += NR[a] * xy[a][1];
-        j[(1, 0)] += NS[a] * xy[a][0];
-        j[(1, 1)] += NS[a] * xy[a][1];
-    }
+    let j = jacobian(xy, &NR, &NS);
     let det = j.determinant();
     let size2 = (0..3)
         .map(|a| {

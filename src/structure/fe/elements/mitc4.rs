@@ -14,9 +14,9 @@
 //! M = ∫ ρh Nᵀ N (u, v, w) + ρh³/12 Nᵀ N (θx, θy) dA, both by 2 × 2 Gauss (exact for the mass).
 //! The drilling rotation θz has no mass and only the small Hughes-Brezzi penalty of `shell.rs`.
 
-use nalgebra::{DMatrix, Matrix2, Vector3};
+use nalgebra::{DMatrix, Vector3};
 
-use super::shell::{add_btdb, add_drilling, frame, to_global, ShellSection, TX, TY, U, V, W};
+use super::shell::{self, add_btdb, add_drilling, frame, jacobian, to_global, ShellSection, TX, TY, U, V, W};
 use super::ElementMatrices;
 use crate::structure::fe::error::{invalid, FeError};
 
@@ -35,34 +35,12 @@ fn shape(r: f64, s: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
     (n, nr, ns)
 }
 
-/// J = [x_r y_r; x_s y_s].
-fn jacobian(xy: &[[f64; 2]], nr: &[f64; 4], ns: &[f64; 4]) -> Matrix2<f64> {
-    let mut j = Matrix2::zeros();
-    for a in 0..4 {
-        j[(0, 0)] += nr[a] * xy[a][0];
-        j[(0, 1)] += nr[a] * xy[a][1];
-        j[(1, 0)] += ns[a] * xy[a][0];
-        j[(1, 1)] += ns[a] * xy[a][1];
-    }
-    j
-}
-
 /// Row of the covariant shear strain along direction `d` (0: r, 1: s) at (r, s), over the 24
-/// local DOFs: γ_d = Σ N_a,d w_a + N_a (θy_a x_d − θx_a y_d).
+/// local DOFs.
 fn covariant_shear_row(xy: &[[f64; 2]], r: f64, s: f64, d: usize) -> [f64; 24] {
     let (n, nr, ns) = shape(r, s);
-    let j = jacobian(xy, &nr, &ns);
-    let (nd, xd, yd) = if d == 0 {
-        (nr, j[(0, 0)], j[(0, 1)])
-    } else {
-        (ns, j[(1, 0)], j[(1, 1)])
-    };
     let mut row = [0.0; 24];
-    for a in 0..4 {
-        row[6 * a + W] = nd[a];
-        row[6 * a + TY] = n[a] * xd;
-        row[6 * a + TX] = -n[a] * yd;
-    }
+    shell::covariant_shear_row(&mut row, &jacobian(xy, &nr, &ns), &n, &nr, &ns, d);
     row
 }
 

@@ -149,3 +149,31 @@ pub fn add_drilling(k: &mut DMatrix<f64>, n: &[f64], nx: &[f64], ny: &[f64], gam
     }
     k.gemm_tr(gamma_h * w, &b, &b, 1.0);
 }
+
+/// J = [x_r y_r; x_s y_s] of an isoparametric element from its nodes' local (x, y) and ∂N/∂r, ∂N/∂s.
+pub fn jacobian(xy: &[[f64; 2]], nr: &[f64], ns: &[f64]) -> nalgebra::Matrix2<f64> {
+    let mut j = nalgebra::Matrix2::zeros();
+    for ((p, r), s) in xy.iter().zip(nr).zip(ns) {
+        j[(0, 0)] += r * p[0];
+        j[(0, 1)] += r * p[1];
+        j[(1, 0)] += s * p[0];
+        j[(1, 1)] += s * p[1];
+    }
+    j
+}
+
+/// Row of the covariant shear strain along natural direction `d` (0: r, 1: s), over 6 DOFs per
+/// node: γ_d = Σ N_a,d w_a + N_a (θy_a x_d − θx_a y_d), with N, ∂N/∂r, ∂N/∂s at the point.
+pub fn covariant_shear_row(row: &mut [f64], j: &nalgebra::Matrix2<f64>, n: &[f64], nr: &[f64], ns: &[f64], d: usize) {
+    let (nd, xd, yd) = if d == 0 {
+        (nr, j[(0, 0)], j[(0, 1)])
+    } else {
+        (ns, j[(1, 0)], j[(1, 1)])
+    };
+    row.fill(0.0);
+    for a in 0..n.len() {
+        row[6 * a + W] = nd[a];
+        row[6 * a + TY] = n[a] * xd;
+        row[6 * a + TX] = -n[a] * yd;
+    }
+}
