@@ -81,8 +81,8 @@ impl Instance {
             Ok(r) => r,
             Err(e) => return Err((log, format!("fmi2Instantiate: {e}"))),
         };
-        let interface = match resources.interface() {
-            Ok(i) => i,
+        let model = match resources.instantiate_model() {
+            Ok(m) => m,
             Err(e) => {
                 return Err((
                     log,
@@ -90,6 +90,7 @@ impl Instance {
                 ))
             }
         };
+        let interface = resources.interface_of(model.as_ref());
         if interface.guid != guid {
             return Err((
                 log,
@@ -99,10 +100,6 @@ impl Instance {
                 ),
             ));
         }
-        let model = match resources.instantiate_model() {
-            Ok(m) => m,
-            Err(e) => return Err((log, format!("fmi2Instantiate: {e}"))),
-        };
         Ok(Instance {
             magic: INSTANCE_MAGIC,
             name,

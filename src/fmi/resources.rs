@@ -71,7 +71,11 @@ impl FmuResources {
 
     /// The interface (variables, GUID, defaults) the model description states.
     pub fn interface(&self) -> Result<FmuInterface, String> {
-        let model = self.instantiate_model()?;
+        Ok(self.interface_of(self.instantiate_model()?.as_ref()))
+    }
+
+    /// The interface of a model already built from these resources (so instantiate builds it once).
+    pub fn interface_of(&self, model: &dyn FmuModel) -> FmuInterface {
         let variables = model.variables().clone();
         let variables_json = serde_json::to_string(&variables).expect("variables serialise");
         let id = self.model_identifier();
@@ -93,13 +97,13 @@ impl FmuResources {
                 (1e-3 / rig.internal_step_s).round().max(1.0) * rig.internal_step_s,
             ),
         };
-        Ok(FmuInterface {
+        FmuInterface {
             model_identifier: id.to_string(),
             description,
             guid,
             variables,
             default_step_s: step,
             default_stop_s: 1.0,
-        })
+        }
     }
 }
