@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests" / "python"))
 from scipy_pk import ScipyPk  # noqa: E402
 
-DWT = os.environ.get("DWT_BIN", str(ROOT / "target" / "release" / "dwt"))
+DWT = os.environ.get("DWT_BIN", str(ROOT / os.environ.get("CARGO_TARGET_DIR", "target") / "release" / "dwt"))
 
 
 def main():

@@ -1,7 +1,10 @@
-//! Time the AIC (normalwash matrix) and its LU for an 800-box wing at one (M, k):
-//! `cargo run --release --example aic_timing -- [n_span n_chord kernel]`. The side-by-side with
-//! PanelAero is benches/aic_vs_panelaero.py, which runs this.
+//! Time the AIC (normalwash matrix), its LU and the solve for the rigid pitch and plunge normalwash
+//! of an 800-box wing at one (M, k), and print the pitch CL that solve gives (so the side-by-side
+//! can check both codes did the same work):
+//! `cargo run --release --example aic_timing -- [n_span n_chord kernel repeats]`. The side-by-side
+//! with PanelAero is benches/aic_vs_panelaero.py, which runs this.
 
+use dwt::aero::coefficients::rigid_pressures;
 use dwt::aero::dlm::aic::normalwash_matrix;
 use dwt::aero::dlm::{Aic, DlmKernel};
 use dwt::aero::{AeroMesh, Surface, Symmetry};
@@ -27,7 +30,8 @@ fn main() {
         AeroMesh::new(&[s], Symmetry::None).expect("mesh")
     };
     let nalgebra_lu = std::env::var_os("DWT_NALGEBRA_LU").is_some();
-    let mut best = (f64::INFINITY, f64::INFINITY);
+    let mut best = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    let mut cl_pitch = dwt::aero::C64::new(0.0, 0.0);
     for _ in 0..repeats {
         let t0 = Instant::now();
         let mach: f64 = std::env::var("DWT_MACH")
@@ -39,7 +43,16 @@ fn main() {
         let t1 = Instant::now();
         let aic = Aic::factor(&d, 0.5, 0.2).expect("lu");
         let t2 = Instant::now();
-        std::hint::black_box(&aic);
+        // pitch about the quarter chord (x = 0.25 c) and plunge: two right-hand sides
+        let cp = rigid_pressures(&mesh, &aic, 0.5, 0.25).expect("solve");
+        let t3 = Instant::now();
+        let s_m2 = mesh.area_m2();
+        cl_pitch = mesh
+            .boxes
+            .iter()
+            .enumerate()
+            .map(|(i, b)| cp[(i, 0)] * (b.area_m2 * b.normal[2] / s_m2))
+            .sum();
         if nalgebra_lu {
             let t = Instant::now();
             let lu = d.clone().lu();
@@ -52,17 +65,21 @@ fn main() {
         }
         let a = (t1 - t0).as_secs_f64();
         let l = (t2 - t1).as_secs_f64();
-        if a + l < best.0 + best.1 {
-            best = (a, l);
+        let so = (t3 - t2).as_secs_f64();
+        if a + l + so < best.0 + best.1 + best.2 {
+            best = (a, l, so);
         }
     }
     println!(
-        "{{\"n_boxes\": {}, \"kernel\": \"{:?}\", \"aic_s\": {:.6}, \"lu_s\": {:.6}, \"total_s\": {:.6}, \"threads\": {}}}",
+        "{{\"n_boxes\": {}, \"kernel\": \"{:?}\", \"aic_s\": {:.6}, \"lu_s\": {:.6}, \"solve_s\": {:.6}, \"total_s\": {:.6}, \"threads\": {}, \"cl_pitch\": [{:.10}, {:.10}]}}",
         mesh.n_boxes(),
         kernel,
         best.0,
         best.1,
-        best.0 + best.1,
-        rayon::current_num_threads()
+        best.2,
+        best.0 + best.1 + best.2,
+        rayon::current_num_threads(),
+        cl_pitch.re,
+        cl_pitch.im
     );
 }

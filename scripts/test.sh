@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Every test: Rust unit and integration tests, then the Python suite that drives the built FMUs
-# with fmpy. Creates .venv (or $DWT_VENV) and installs what the Python tests need into it.
+# Every test: formatting and lints, Rust unit and integration tests, then the Python suite that drives
+# the built FMUs with fmpy. Creates .venv (or $DWT_VENV) and installs what the Python tests need into it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,11 +10,18 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
 
+# Where cargo puts its output: CARGO_TARGET_DIR, build.target-dir of a cargo config, or ./target.
+# Exported so that fmu-build, the tests and the Python suite all use the binaries just built.
+target="$(cargo metadata --format-version 1 --no-deps | "$venv/bin/python" -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')"
+export CARGO_TARGET_DIR="$target"
+
+cargo fmt --all -- --check
 # One release build serves the CLI, the cdylib inside the FMUs and the tests.
 cargo build --release --workspace --quiet
-cargo run --release --quiet -p fmu-build -- paper-plate -o target/fmu --no-build
-cargo run --release --quiet -p fmu-build -- experimental-plate -o target/fmu/experimental-plate --no-build
+cargo clippy --release --workspace --all-targets --quiet -- -D warnings
+cargo run --release --quiet -p fmu-build -- paper-plate -o "$target/fmu" --no-build
+cargo run --release --quiet -p fmu-build -- experimental-plate -o "$target/fmu/experimental-plate" --no-build
 
 cargo test --release --workspace --quiet
-DWT_BIN="$PWD/target/release/dwt" DWT_FMU_DIR="$PWD/target/fmu" \
+DWT_BIN="$target/release/dwt" DWT_FMU_DIR="$target/fmu" \
   "$venv/bin/python" -m pytest tests/python -q

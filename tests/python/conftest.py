@@ -1,8 +1,8 @@
 """Shared fixtures of the Python suite: where the built artefacts are, extracted FMUs, reference
 models, and a summary of measured numbers printed at the end of the run (also under -q).
 
-DWT_BIN and DWT_FMU_DIR (set by scripts/test.sh) default to target/release/dwt and target/fmu
-relative to the repository root.
+DWT_BIN and DWT_FMU_DIR (set by scripts/test.sh) default to release/dwt and fmu under
+cargo's target directory ($CARGO_TARGET_DIR, else target/ in the repository).
 """
 
 from __future__ import annotations
@@ -19,8 +19,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import dwt_reference as ref  # noqa: E402
 
-os.environ.setdefault("DWT_BIN", str(ref.REPO_ROOT / "target" / "release" / "dwt"))
-os.environ.setdefault("DWT_FMU_DIR", str(ref.REPO_ROOT / "target" / "fmu"))
+os.environ.setdefault("DWT_BIN", str(ref.dwt_bin()))
+os.environ.setdefault("DWT_FMU_DIR", str(ref.fmu_dir()))
 
 # Lines tests want shown after the run (measured errors), whatever the verbosity.
 REPORT: list[str] = []

@@ -113,12 +113,17 @@ FMI2_FUNCTIONS = FMI2_COMMON + FMI2_COSIMULATION
 # ---- paths ---------------------------------------------------------------------------------------
 
 
+def target_dir() -> Path:
+    """Cargo's output directory: CARGO_TARGET_DIR (relative to the repository) or ./target."""
+    return REPO_ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
+
+
 def dwt_bin() -> Path:
-    return Path(os.environ.get("DWT_BIN") or REPO_ROOT / "target" / "release" / "dwt")
+    return Path(os.environ.get("DWT_BIN") or target_dir() / "release" / "dwt")
 
 
 def fmu_dir() -> Path:
-    return Path(os.environ.get("DWT_FMU_DIR") or REPO_ROOT / "target" / "fmu")
+    return Path(os.environ.get("DWT_FMU_DIR") or target_dir() / "fmu")
 
 
 def case_path(name: str) -> Path:
@@ -141,7 +146,7 @@ def fe_modal_model(case_file: Path) -> dict:
     import subprocess
     import tempfile
 
-    binary = os.environ.get("DWT_BIN") or str(REPO_ROOT / "target" / "release" / "dwt")
+    binary = str(dwt_bin())
     with tempfile.TemporaryDirectory() as out:
         subprocess.run([binary, "modes", str(case_file), "--json", "--no-plots", "-o", out],
                        check=True, capture_output=True)
