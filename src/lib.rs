@@ -7,5 +7,6 @@ pub mod fmi;
 pub mod fmu_package;
 pub mod linalg;
 pub mod pipeline;
+pub mod placement;
 pub mod rig;
 pub mod structure;

@@ -19,6 +19,7 @@ fn main() -> ExitCode {
         Command::Study(a) => cli::study::run(a),
         Command::Aero(a) => cli::aero::run(a),
         Command::Flutter(a) => cli::flutter::run(a),
+        Command::Place(a) => cli::placement::run(a),
         Command::AeroCoefficients(a) => cli::aero::coefficients(a),
     };
     match result {

@@ -6,6 +6,7 @@ pub mod demo;
 pub mod flutter;
 pub mod modes;
 pub mod output;
+pub mod placement;
 pub mod plot;
 pub mod rig_report;
 pub mod study;
@@ -52,6 +53,8 @@ pub enum Command {
     Aero(CaseArgs),
     /// Reference flutter solution of a case: p-k, k and state-space sweeps, V-g / V-f diagrams.
     Flutter(flutter::FlutterArgs),
+    /// Where the j sensors/exciters go: effective independence (paper Sect. 3) or nodes by hand.
+    Place(placement::PlaceArgs),
     /// Rigid pitch/plunge CL, CM of a case's aero mesh (for cross-checks against other codes).
     #[command(hide = true)]
     AeroCoefficients(aero::AeroCoeffArgs),

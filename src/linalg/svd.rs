@@ -1,0 +1,68 @@
+//! Bounded singular values and the 2-norm condition number (nalgebra's `svd()` iterates without a limit).
+
+use super::eigen::EigenError;
+use nalgebra::{DMatrix, DVector, SVD};
+
+/// Singular values of any real matrix, largest first; input checked finite, iteration bounded.
+pub fn singular_values(a: &DMatrix<f64>, what: &str) -> Result<DVector<f64>, EigenError> {
+    for c in 0..a.ncols() {
+        for r in 0..a.nrows() {
+            let v = a[(r, c)];
+            if !v.is_finite() {
+                return Err(EigenError::NonFinite {
+                    what: what.to_string(),
+                    n: a.nrows().max(a.ncols()),
+                    row: r,
+                    col: c,
+                    value: v,
+                });
+            }
+        }
+    }
+    let n = a.nrows().min(a.ncols());
+    if n == 0 {
+        return Ok(DVector::zeros(0));
+    }
+    let iterations = 200 * a.nrows().max(a.ncols()) + 100;
+    let svd =
+        SVD::try_new(a.clone(), false, false, f64::EPSILON, iterations).ok_or_else(|| EigenError::NoConvergence {
+            what: what.to_string(),
+            n: a.nrows().max(a.ncols()),
+            iterations,
+        })?;
+    let mut s: Vec<f64> = svd.singular_values.iter().copied().collect();
+    s.sort_by(|x, y| y.total_cmp(x));
+    Ok(DVector::from_vec(s))
+}
+
+/// σ_max / σ_min of the thin matrix (infinite when it is rank deficient).
+pub fn condition_number(a: &DMatrix<f64>, what: &str) -> Result<f64, EigenError> {
+    let s = singular_values(a, what)?;
+    if s.is_empty() {
+        return Ok(f64::INFINITY);
+    }
+    let max = s[0];
+    let min = s[s.len() - 1];
+    Ok(if min > 0.0 { max / min } else { f64::INFINITY })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn singular_values_of_a_scaled_rotation() {
+        // R(30°) diag(3, 0.5): singular values 3 and 0.5, condition 6
+        let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+        let a = DMatrix::from_row_slice(3, 2, &[3.0 * c, -0.5 * s, 3.0 * s, 0.5 * c, 0.0, 0.0]);
+        let sv = singular_values(&a, "test").unwrap();
+        assert!((sv[0] - 3.0).abs() < 1e-14 && (sv[1] - 0.5).abs() < 1e-14);
+        assert!((condition_number(&a, "test").unwrap() - 6.0).abs() < 1e-12);
+        let mut b = a.clone();
+        b[(1, 1)] = f64::NAN;
+        assert!(matches!(
+            singular_values(&b, "b"),
+            Err(EigenError::NonFinite { row: 1, col: 1, .. })
+        ));
+    }
+}
