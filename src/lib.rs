@@ -1,6 +1,7 @@
 pub mod aero;
 pub mod case;
 pub mod control;
+pub mod equivalence;
 pub mod exciters;
 pub mod flutter;
 pub mod fmi;

@@ -10,4 +10,4 @@ pub mod eigen;
 pub mod svd;
 
 pub use eigen::{eigenvalues, schur, symmetric_eigen, symmetric_eigenvalues, EigenError};
-pub use svd::{condition_number, singular_values};
+pub use svd::{condition_number, pseudo_inverse, singular_values};

@@ -46,6 +46,37 @@ pub fn condition_number(a: &DMatrix<f64>, what: &str) -> Result<f64, EigenError>
     Ok(if min > 0.0 { max / min } else { f64::INFINITY })
 }
 
+/// Moore-Penrose pseudo-inverse A⁺ by a bounded SVD, with the 2-norm condition number of A. Singular values
+/// below `rcond` times the largest count as zero (the returned condition number is then infinite).
+pub fn pseudo_inverse(a: &DMatrix<f64>, rcond: f64, what: &str) -> Result<(DMatrix<f64>, f64), EigenError> {
+    if a.is_empty() {
+        return Ok((DMatrix::zeros(a.ncols(), a.nrows()), f64::INFINITY));
+    }
+    singular_values(a, what)?; // finite check
+    let iterations = 200 * a.nrows().max(a.ncols()) + 100;
+    let svd =
+        SVD::try_new(a.clone(), true, true, f64::EPSILON, iterations).ok_or_else(|| EigenError::NoConvergence {
+            what: what.to_string(),
+            n: a.nrows().max(a.ncols()),
+            iterations,
+        })?;
+    let (u, vt) = (
+        svd.u.as_ref().expect("asked for U"),
+        svd.v_t.as_ref().expect("asked for Vᵀ"),
+    );
+    let s = &svd.singular_values;
+    let max = s.iter().copied().fold(0.0, f64::max);
+    let min = s.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut pinv = DMatrix::zeros(a.ncols(), a.nrows());
+    for (i, &si) in s.iter().enumerate() {
+        if si > rcond * max {
+            pinv += (vt.row(i).transpose() / si) * u.column(i).transpose();
+        }
+    }
+    let cond = if min > rcond * max { max / min } else { f64::INFINITY };
+    Ok((pinv, cond))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -58,6 +89,12 @@ mod tests {
         let sv = singular_values(&a, "test").unwrap();
         assert!((sv[0] - 3.0).abs() < 1e-14 && (sv[1] - 0.5).abs() < 1e-14);
         assert!((condition_number(&a, "test").unwrap() - 6.0).abs() < 1e-12);
+        // A⁺A = I for a full-column-rank A, and A⁺ = (AᵀA)⁻¹Aᵀ
+        let (p, cond) = pseudo_inverse(&a, 1e-12, "test").unwrap();
+        assert!((&p * &a - DMatrix::<f64>::identity(2, 2)).norm() < 1e-14);
+        let normal = (a.transpose() * &a).try_inverse().unwrap() * a.transpose();
+        assert!((&p - normal).norm() < 1e-14);
+        assert!((cond - 6.0).abs() < 1e-12);
         let mut b = a.clone();
         b[(1, 1)] = f64::NAN;
         assert!(matches!(
