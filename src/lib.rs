@@ -1,6 +1,7 @@
 pub mod aero;
 pub mod case;
 pub mod control;
+pub mod dwt_flutter;
 pub mod equivalence;
 pub mod exciters;
 pub mod flutter;

@@ -197,5 +197,6 @@ fn method_name(p: &Placement) -> &'static str {
     match p.method {
         dwt::placement::PlacementMethod::Efi => "effective independence",
         dwt::placement::PlacementMethod::ByHand => "hand",
+        dwt::placement::PlacementMethod::Spillover => "spillover-aware search",
     }
 }

@@ -14,8 +14,10 @@ pub mod candidates;
 pub mod efi;
 pub mod error;
 pub mod selection;
+pub mod spillover;
 
 pub use candidates::Candidates;
 pub use efi::{effective_independence, EfiSelection};
 pub use error::PlacementError;
 pub use selection::{by_hand, efi_placement, Placement, PlacementMethod, Point};
+pub use spillover::{spillover_placement, FlutterTarget, SpilloverResult, SpilloverSettings};

@@ -14,6 +14,8 @@ pub enum PlacementMethod {
     Efi,
     /// Node ids given by the case or on the command line.
     ByHand,
+    /// Exchanges from the EfI set minimising the DWT flutter-speed error under shape noise (spillover.rs).
+    Spillover,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,7 +58,7 @@ fn target_columns(c: &Candidates, target_modes: usize) -> Result<DMatrix<f64>, P
     Ok(c.phi.columns(0, target_modes).into_owned())
 }
 
-fn build(
+pub(super) fn build(
     c: &Candidates,
     phi: &DMatrix<f64>,
     rows: &[usize],
