@@ -20,6 +20,7 @@ fn main() -> ExitCode {
         Command::Aero(a) => cli::aero::run(a),
         Command::Flutter(a) => cli::flutter::run(a),
         Command::Place(a) => cli::placement::run(a),
+        Command::Loop(a) => cli::dwt_loop::run(a),
         Command::AeroCoefficients(a) => cli::aero::coefficients(a),
     };
     match result {

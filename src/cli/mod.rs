@@ -3,7 +3,9 @@
 pub mod aero;
 pub mod controller;
 pub mod demo;
+pub mod dwt_loop;
 pub mod flutter;
+pub mod loop_study;
 pub mod modes;
 pub mod output;
 pub mod placement;
@@ -53,6 +55,8 @@ pub enum Command {
     Aero(CaseArgs),
     /// Reference flutter solution of a case: p-k, k and state-space sweeps, V-g / V-f diagrams.
     Flutter(flutter::FlutterArgs),
+    /// The DWT's flutter speed for j points against the reference (frequency domain, ideal actuation).
+    Loop(dwt_loop::LoopArgs),
     /// Where the j sensors/exciters go: effective independence (paper Sect. 3) or nodes by hand.
     Place(placement::PlaceArgs),
     /// Rigid pitch/plunge CL, CM of a case's aero mesh (for cross-checks against other codes).

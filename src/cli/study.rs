@@ -23,12 +23,21 @@ pub enum StudyKind {
     Tracking(CaseArgs),
     /// Fig. 12: each exciter parameter ±10 % in the plant, controller fixed; ∫|e| dt per parameter.
     Sensitivity(CaseArgs),
+    /// Table 2: DWT flutter-speed error for 2-5 points at 0, 5, 10 % shape noise (EfI and spillover-aware).
+    Table2(super::loop_study::LoopStudyArgs),
+    /// Fig. 8: error against points for both placements, and against a richer truth.
+    Points(super::loop_study::LoopStudyArgs),
+    /// Fig. 14: error against loop delay for several noise levels.
+    Delay(super::loop_study::DelayStudyArgs),
 }
 
 pub fn run(args: &StudyArgs) -> Result<()> {
     match &args.which {
         StudyKind::Tracking(a) => run_tracking(a),
         StudyKind::Sensitivity(a) => run_sensitivity(a),
+        StudyKind::Table2(a) => super::loop_study::run_table2(a),
+        StudyKind::Points(a) => super::loop_study::run_points(a),
+        StudyKind::Delay(a) => super::loop_study::run_delay(a),
     }
 }
 

@@ -1,8 +1,14 @@
 //! The DWT's flutter speed in the frequency domain (DESIGN.md §2): with ideal actuation the loop replaces
-//! the truth's Q(ik) by Q_dwt(ik) = P Q_mm(ik) T e^{−iωτ} (see `equivalence`), and the flutter stage's p-k
-//! solves it (no RFA, no time stepping). For studies that solve thousands of loops, `point` continues the
-//! reference flutter point to the loop's one directly.
+//! the truth's Q(ik) by Q_dwt(ik) = P Q_mm(ik) T e^{−iωτ} (see `equivalence`), which the flutter stage's p-k
+//! solves (no RFA, no time stepping). For studies that solve thousands of loops, `point` continues the
+//! reference flutter point to the loop's one directly; `truth` holds what the loop is measured against,
+//! `loops` solves one loop, `study` the paper's tables and figures.
 
+pub mod loops;
 pub mod point;
+pub mod study;
+pub mod truth;
 
+pub use loops::{LoopFlutter, LoopSpec};
 pub use point::{FlutterPoint, NeutralPointSolver};
+pub use truth::Truth;

@@ -1,0 +1,237 @@
+//! `dwt loop CASE`: the DWT's flutter speed for a set of points, against the reference on the same truth
+//! (paper Sects. 3-4; frequency domain, ideal actuation: Q_dwt = P Q_mm T e^{−iωτ}).
+
+use super::{output, CaseArgs};
+use anyhow::{anyhow, Result};
+use clap::{Args, ValueEnum};
+use dwt::dwt_flutter::{loops, LoopSpec, Truth};
+use dwt::placement::{
+    by_hand, efi_placement, spillover_placement, Candidates, FlutterTarget, Placement, SpilloverSettings,
+};
+use serde_json::json;
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+pub enum PlacementKind {
+    /// Kammer's effective independence over the aero model's modes (the paper's Sect. 3).
+    Efi,
+    /// Exchanges from the EfI set minimising the DWT flutter-speed error under 10 % shape noise.
+    Spillover,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+pub enum LoopMethod {
+    /// p-k on Q_dwt(ik) = P Q_mm(ik) T e^{−iωτ} (continuation from the reference; checked by a full p-k sweep without delay).
+    Frequency,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+pub enum NoiseModel {
+    /// Mode-shape error: Φ̂_j = Φ_j ∘ (1 + ε N), seeded (Fig. 9).
+    Shape,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+pub enum Actuation {
+    /// The exciters apply the force references exactly.
+    Ideal,
+}
+
+#[derive(Args)]
+pub struct LoopArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Number of points j (sensors = exciters).
+    #[arg(long, default_value_t = 4)]
+    pub points: usize,
+    /// Points by hand: comma-separated node ids (overrides --points and --placement).
+    #[arg(long, value_delimiter = ',')]
+    pub nodes: Option<Vec<u32>>,
+    #[arg(long, value_enum, default_value_t = PlacementKind::Efi)]
+    pub placement: PlacementKind,
+    /// Modes m of the loop's aerodynamic model (default min(j, aero.n_modes)).
+    #[arg(long)]
+    pub modes: Option<usize>,
+    /// Relative noise level ε in percent.
+    #[arg(long, default_value_t = 0.0)]
+    pub noise_percent: f64,
+    #[arg(long, value_enum, default_value_t = NoiseModel::Shape)]
+    pub noise_model: NoiseModel,
+    /// Pure delay between measurement and applied force (ms).
+    #[arg(long, default_value_t = 0.0)]
+    pub delay_ms: f64,
+    #[arg(long, value_enum, default_value_t = Actuation::Ideal)]
+    pub actuation: Actuation,
+    #[arg(long, value_enum, default_value_t = LoopMethod::Frequency)]
+    pub method: LoopMethod,
+    /// Seed of the noise draw.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// What every loop command starts from: the truth (every structural mode with its GAFs, and its reference
+/// flutter) and the candidate points.
+pub struct LoopSetup {
+    pub name: String,
+    pub truth: Truth,
+    pub candidates: Candidates,
+    /// aero.n_modes of the case (the default ceiling of m).
+    pub case_aero_modes: usize,
+}
+
+pub fn setup(lc: &dwt::case::LoadedCase) -> Result<LoopSetup> {
+    let modal = dwt::pipeline::modal_model(lc)?;
+    let settings = dwt::case::flutter_section::settings(lc)?;
+    let aero = dwt::pipeline::aero_section(lc)?;
+    let case_aero_modes = aero.n_modes.unwrap_or(modal.n_modes()).min(modal.n_modes());
+    // the truth carries every mode of the structure, with its GAFs
+    let mut truth_case = lc.clone();
+    if let Some(a) = truth_case.case.aero.as_mut() {
+        a.n_modes = Some(modal.n_modes());
+    }
+    let gaf = dwt::pipeline::gaf_set_for(&truth_case, &modal)?;
+    let candidates = Candidates::out_of_plane(&modal, None).map_err(|e| anyhow!("{e}"))?;
+    let truth = Truth::new(modal, gaf, &settings).map_err(|e| anyhow!("{e}"))?;
+    Ok(LoopSetup {
+        name: lc.case.case.name.clone(),
+        truth,
+        candidates,
+        case_aero_modes,
+    })
+}
+
+/// The points of a loop command: by hand, EfI, or the spillover-aware search seeded from EfI.
+pub fn choose_points(
+    s: &LoopSetup,
+    nodes: Option<&[u32]>,
+    j: usize,
+    m: usize,
+    kind: PlacementKind,
+) -> Result<Placement> {
+    let c = &s.candidates;
+    if m > s.truth.n_modes() {
+        return Err(anyhow!(
+            "--modes {m}: the structure carries only {} modes",
+            s.truth.n_modes()
+        ));
+    }
+    let p = match nodes {
+        Some(n) => by_hand(c, n, m),
+        None => efi_placement(c, j, m),
+    }
+    .map_err(|e| anyhow!("{e}"))?;
+    if nodes.is_some() || kind == PlacementKind::Efi {
+        return Ok(p);
+    }
+    let target = FlutterTarget {
+        solver: s.truth.solver(),
+        reference: s.truth.start,
+        n_modes: s.truth.n_modes(),
+    };
+    Ok(spillover_placement(c, &p, &target, &SpilloverSettings::default())
+        .map_err(|e| anyhow!("{e}"))?
+        .placement)
+}
+
+pub fn run(args: &LoopArgs) -> Result<()> {
+    if !(args.noise_percent.is_finite() && (0.0..100.0).contains(&args.noise_percent)) {
+        return Err(anyhow!("--noise-percent {}: must be in [0, 100)", args.noise_percent));
+    }
+    if !(args.delay_ms.is_finite() && args.delay_ms >= 0.0) {
+        return Err(anyhow!("--delay-ms {}: must be finite and >= 0", args.delay_ms));
+    }
+    let lc = args.case.load()?;
+    let s = setup(&lc)?;
+    let j = args.nodes.as_ref().map_or(args.points, |n| n.len());
+    let m = args.modes.unwrap_or(j.min(s.case_aero_modes));
+    let placement = choose_points(&s, args.nodes.as_deref(), j, m, args.placement)?;
+    let spec = LoopSpec {
+        points: placement.node_ids(),
+        aero_modes: m,
+        delay_s: args.delay_ms * 1e-3,
+        shape_noise: args.noise_percent / 100.0,
+        seed: args.seed,
+    };
+    let r = loops::solve(&s.truth, &s.candidates, &spec).map_err(|e| anyhow!("{e}"))?;
+    // without delay, the full p-k sweep on Q_dwt checks the continuation and sees every branch
+    let pk = if spec.delay_s == 0.0 {
+        let eq = loops::equivalence(&s.truth, &s.candidates, &spec).map_err(|e| anyhow!("{e}"))?;
+        let gaf = eq.dwt_gaf_set(&s.truth.gaf).map_err(|e| anyhow!("{e}"))?;
+        Some(s.truth.pk(&gaf).map_err(|e| anyhow!("{e}"))?)
+    } else {
+        None
+    };
+    let v_ref = s.truth.start.velocity_m_s;
+    // the headline: the p-k sweep's onset when there is one (it sees every branch), else the continuation
+    let (speed, freq) = match pk.as_ref().and_then(|p| p.flutter.as_ref()) {
+        Some(f) => (Some(f.velocity_m_s), Some(f.frequency_hz)),
+        None => (r.flutter_speed_m_s, r.flutter_frequency_hz),
+    };
+    let first = match (speed, r.divergence_speed_m_s) {
+        (Some(v), Some(d)) if d < v => "divergence",
+        (None, Some(_)) => "divergence",
+        (Some(_), _) => "flutter",
+        (None, None) => "none",
+    };
+    let out = json!({
+        "case": s.name,
+        "method": "frequency",
+        "actuation": "ideal",
+        "placement": match (args.nodes.is_some(), args.placement) { (true, _) => "by_hand", (_, PlacementKind::Efi) => "efi", _ => "spillover" },
+        "points": spec.points,
+        "modes": m,
+        "truth_modes": s.truth.n_modes(),
+        "cond_phi_hat": r.cond_phi_hat,
+        "delay_ms": args.delay_ms,
+        "noise_percent": args.noise_percent,
+        "noise_model": "shape",
+        "seed": args.seed,
+        "flutter_speed_m_s": speed,
+        "flutter_frequency_hz": freq,
+        "reference_speed_m_s": v_ref,
+        "reference_frequency_hz": s.truth.start.frequency_hz(),
+        "error_percent": speed.map(|v| 100.0 * (v / v_ref - 1.0)),
+        "continuation_speed_m_s": r.flutter_speed_m_s,
+        "pk_speed_m_s": pk.as_ref().and_then(|p| p.flutter.as_ref().map(|f| f.velocity_m_s)),
+        "divergence_speed_m_s": r.divergence_speed_m_s,
+        "first_instability": first,
+        "efi": placement.points.iter().map(|p| p.efi).collect::<Vec<_>>(),
+    });
+    let dir = output::out_dir(&args.case.out, &s.name)?;
+    output::write_json(&dir.join("loop.json"), &out)?;
+    if args.case.json {
+        output::print_json(&out);
+    } else {
+        println!(
+            "{}: {} points {:?} ({}), aero model in {m} of {} truth modes, cond(Φ̂_j) {:.2}",
+            s.name,
+            spec.points.len(),
+            spec.points,
+            out["placement"].as_str().unwrap_or(""),
+            s.truth.n_modes(),
+            r.cond_phi_hat
+        );
+        println!(
+            "reference (p-k on the {}-mode truth): {:.3} m/s, {:.3} Hz",
+            s.truth.n_modes(),
+            v_ref,
+            s.truth.start.frequency_hz()
+        );
+        match speed {
+            Some(v) => println!(
+                "DWT, ideal actuation, delay {} ms, {} % shape noise (seed {}): {:.3} m/s, {:.3} Hz, error {:+.3} %",
+                args.delay_ms,
+                args.noise_percent,
+                args.seed,
+                v,
+                freq.unwrap_or(f64::NAN),
+                100.0 * (v / v_ref - 1.0)
+            ),
+            None => println!("DWT: no flutter found near the reference"),
+        }
+        if let Some(d) = r.divergence_speed_m_s {
+            println!("loop static divergence: {d:.1} m/s");
+        }
+        println!("first instability: {first}; files in {}: loop.json", dir.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,494 @@
+//! `dwt study table2|points|delay CASE`: the paper's Table 2, Fig. 8 and Fig. 14 for the DWT loop in the
+//! frequency domain with ideal actuation, Monte Carlo over seeded mode-shape errors, in parallel over seeds.
+
+use super::dwt_loop::{choose_points, setup, LoopSetup, PlacementKind};
+use super::output::{out_dir, print_json, progress_bar, write_csv, write_json};
+use super::plot::{lines, Series};
+use super::CaseArgs;
+use anyhow::{anyhow, Result};
+use clap::Args;
+use dwt::dwt_flutter::study::{monte_carlo, NoiseCell, PAPER_TABLE2};
+use dwt::dwt_flutter::{loops, LoopSpec, Truth};
+use dwt::placement::Candidates;
+use serde_json::json;
+use std::fmt::Write as _;
+use std::time::Instant;
+
+#[derive(Args)]
+pub struct LoopStudyArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Seeds per noisy cell.
+    #[arg(long, default_value_t = 20)]
+    pub seeds: usize,
+    /// Point counts studied.
+    #[arg(long, value_delimiter = ',', default_value = "2,3,4,5")]
+    pub points: Vec<usize>,
+    /// Noise levels (percent).
+    #[arg(long, value_delimiter = ',', default_value = "0,5,10")]
+    pub noise_percent: Vec<f64>,
+}
+
+#[derive(Args)]
+pub struct DelayStudyArgs {
+    #[command(flatten)]
+    pub study: LoopStudyArgs,
+    /// Delays (ms).
+    #[arg(long, value_delimiter = ',', default_value = "0,0.5,1,2,3,5,8,12")]
+    pub delay_ms: Vec<f64>,
+    /// Points of the loop.
+    #[arg(long, default_value_t = 4)]
+    pub n_points: usize,
+}
+
+const PLACEMENTS: [(PlacementKind, &str); 2] = [(PlacementKind::Efi, "efi"), (PlacementKind::Spillover, "spillover")];
+
+struct Row {
+    placement: &'static str,
+    nodes: Vec<u32>,
+    cond: f64,
+    cells: Vec<NoiseCell>,
+}
+
+fn validate(a: &LoopStudyArgs) -> Result<()> {
+    if a.seeds == 0 {
+        return Err(anyhow!("--seeds 0: at least one seed per noisy cell"));
+    }
+    if let Some(e) = a
+        .noise_percent
+        .iter()
+        .find(|e| !(e.is_finite() && (0.0..100.0).contains(*e)))
+    {
+        return Err(anyhow!("--noise-percent {e}: each level must be in [0, 100)"));
+    }
+    if let Some(j) = a.points.iter().find(|&&j| j == 0) {
+        return Err(anyhow!("--points {j}: at least one point"));
+    }
+    Ok(())
+}
+
+fn rows(s: &LoopSetup, a: &LoopStudyArgs, placements: &[(PlacementKind, &'static str)]) -> Result<Vec<Row>> {
+    let total = (a.points.len() * placements.len()) as u64;
+    let pb = progress_bar(total, "loops");
+    let mut out = Vec::new();
+    for &j in &a.points {
+        let m = j.min(s.case_aero_modes);
+        for &(kind, name) in placements {
+            let pl = choose_points(s, None, j, m, kind)?;
+            let base = LoopSpec {
+                points: pl.node_ids(),
+                aero_modes: m,
+                delay_s: 0.0,
+                shape_noise: 0.0,
+                seed: 0,
+            };
+            // evaluation seeds start at 1000, away from the 0..24 the spillover search trains on
+            let cells = a
+                .noise_percent
+                .iter()
+                .map(|&e| monte_carlo(&s.truth, &s.candidates, &base, e, a.seeds, 1000))
+                .collect();
+            out.push(Row {
+                placement: name,
+                nodes: pl.node_ids(),
+                cond: pl.cond_phi_j,
+                cells,
+            });
+            pb.inc(1);
+        }
+    }
+    pb.finish_and_clear();
+    Ok(out)
+}
+
+fn cells_json(rows: &[Row]) -> serde_json::Value {
+    json!(rows
+        .iter()
+        .map(|r| json!({"placement": r.placement, "points": r.nodes.len(), "nodes": r.nodes, "cond_phi_hat": r.cond, "cells": r.cells}))
+        .collect::<Vec<_>>())
+}
+
+/// A richer truth (every mode of a larger FE modal analysis) to evaluate point sets against.
+fn richer_truth(lc: &dwt::case::LoadedCase, n: usize) -> Result<Option<(Truth, Candidates)>> {
+    if lc.case.fe.is_none() {
+        return Ok(None);
+    }
+    let mut rich = lc.clone();
+    rich.case.structure.n_modes = Some(n);
+    if let Some(a) = rich.case.aero.as_mut() {
+        a.n_modes = Some(n);
+    }
+    let modal = dwt::pipeline::modal_model(&rich)?;
+    let gaf = dwt::pipeline::gaf_set_for(&rich, &modal)?;
+    let settings = dwt::case::flutter_section::settings(lc)?;
+    let cand = Candidates::out_of_plane(&modal, None).map_err(|e| anyhow!("{e}"))?;
+    let truth = Truth::new(modal, gaf, &settings).map_err(|e| anyhow!("{e}"))?;
+    Ok(Some((truth, cand)))
+}
+
+pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
+    validate(a)?;
+    let t0 = Instant::now();
+    let lc = a.case.load()?;
+    let s = setup(&lc)?;
+    let rows = rows(&s, a, &PLACEMENTS)?;
+    let dir = out_dir(&a.case.out, &s.name)?;
+    let v_ref = s.truth.start.velocity_m_s;
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Table 2 equivalent: {} (M {}, {}-mode truth, reference {:.2} m/s)\n\nDWT flutter speed with ideal actuation (frequency domain), mean over {} seeded mode-shape draws per noisy cell; error = mean of 100 (V_dwt/V_ref - 1) ± its standard deviation. The paper's Table 2 (reference 259 m/s by NASTRAN) beside.\n",
+        s.name, s.truth.mach, s.truth.n_modes(), v_ref, a.seeds
+    );
+    let _ = write!(md, "| points | placement | nodes | cond |");
+    for e in &a.noise_percent {
+        let _ = write!(md, " {e} %: speed (m/s) | {e} %: error (%) |");
+    }
+    let _ = writeln!(md, " paper speeds 0/5/10 % | paper errors (%) |");
+    let _ = writeln!(md, "|{}", "---|".repeat(4 + 2 * a.noise_percent.len() + 2));
+    for r in &rows {
+        let _ = write!(
+            md,
+            "| {} | {} | {:?} | {:.2} |",
+            r.nodes.len(),
+            r.placement,
+            r.nodes,
+            r.cond
+        );
+        for c in &r.cells {
+            let _ = write!(
+                md,
+                " {:.1} | {:+.2} ± {:.2} |",
+                c.mean_speed_m_s, c.mean_error_percent, c.sd_error_percent
+            );
+        }
+        match PAPER_TABLE2.iter().find(|p| p.0 == r.nodes.len()) {
+            Some(p) => {
+                let _ = writeln!(md, " {:?} | {:?} |", p.1, p.2);
+            }
+            None => {
+                let _ = writeln!(md, " - | - |");
+            }
+        }
+    }
+    let mut header = vec!["points".to_string(), "placement".into(), "cond_phi_hat".into()];
+    for e in &a.noise_percent {
+        header.extend([
+            format!("speed_m_s_{e}pct"),
+            format!("mean_error_pct_{e}pct"),
+            format!("sd_error_pct_{e}pct"),
+            format!("mean_abs_error_pct_{e}pct"),
+        ]);
+    }
+    write_csv(
+        &dir.join("table2.csv"),
+        &header,
+        rows.iter().map(|r| {
+            let mut v = vec![
+                r.nodes.len() as f64,
+                if r.placement == "efi" { 0.0 } else { 1.0 },
+                r.cond,
+            ];
+            for c in &r.cells {
+                v.extend([
+                    c.mean_speed_m_s,
+                    c.mean_error_percent,
+                    c.sd_error_percent,
+                    c.mean_abs_error_percent,
+                ]);
+            }
+            v
+        }),
+    )?;
+    std::fs::write(dir.join("table2.md"), &md)?;
+    let mut series = Vec::new();
+    for (ci, e) in a.noise_percent.iter().enumerate() {
+        for (pi, (_, name)) in PLACEMENTS.iter().enumerate() {
+            series.push(Series {
+                name: format!("{name}, {e} % noise"),
+                points: rows
+                    .iter()
+                    .filter(|r| r.placement == *name)
+                    .map(|r| (r.nodes.len() as f64, r.cells[ci].mean_abs_error_percent))
+                    .collect(),
+                markers: false,
+                colour: Some(ci + 3 * pi),
+            });
+        }
+        if let Some(k) = [0.0, 5.0, 10.0].iter().position(|p| (p - e).abs() < 1e-9) {
+            series.push(Series {
+                name: format!("paper, {e} % noise"),
+                points: PAPER_TABLE2.iter().map(|p| (p.0 as f64, p.2[k])).collect(),
+                markers: true,
+                colour: Some(ci + 6),
+            });
+        }
+    }
+    lines(
+        &dir.join("table2.png"),
+        &format!("{}: mean |DWT flutter-speed error| over {} seeds", s.name, a.seeds),
+        "points j",
+        "mean |error| [%]",
+        &series,
+        false,
+        false,
+    )
+    .map_err(|e| anyhow!("table2.png: {e}"))?;
+    let elapsed = t0.elapsed().as_secs_f64();
+    let out = json!({
+        "case": s.name, "reference_speed_m_s": v_ref, "truth_modes": s.truth.n_modes(), "seeds": a.seeds,
+        "rows": cells_json(&rows), "elapsed_s": elapsed,
+        "files": ["table2.md", "table2.csv", "table2.png", "table2.json"],
+        "output_dir": dir.display().to_string(),
+    });
+    write_json(&dir.join("table2.json"), &out)?;
+    if a.case.json {
+        print_json(&out);
+    } else {
+        print!("{md}");
+        println!(
+            "\n{:.1} s; files in {}: table2.md, table2.csv, table2.png, table2.json",
+            elapsed,
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+pub fn run_points(a: &LoopStudyArgs) -> Result<()> {
+    validate(a)?;
+    let t0 = Instant::now();
+    let lc = a.case.load()?;
+    let s = setup(&lc)?;
+    let rows = rows(&s, a, &PLACEMENTS)?;
+    let rich_n = 2 * s.truth.n_modes();
+    let rich = richer_truth(&lc, rich_n)?;
+    let dir = out_dir(&a.case.out, &s.name)?;
+    let mut table = Vec::new();
+    for r in &rows {
+        let m = r.nodes.len().min(s.case_aero_modes);
+        let rich_err = rich.as_ref().and_then(|(t, c)| {
+            let spec = LoopSpec {
+                points: r.nodes.clone(),
+                aero_modes: m,
+                delay_s: 0.0,
+                shape_noise: 0.0,
+                seed: 0,
+            };
+            loops::solve(t, c, &spec).ok().and_then(|x| x.error_percent)
+        });
+        table.push(json!({
+            "placement": r.placement, "points": r.nodes.len(), "nodes": r.nodes, "cond_phi_hat": r.cond,
+            "nominal_error_percent": r.cells[0].mean_error_percent,
+            "noise": r.cells.iter().map(|c| json!({"noise_percent": c.noise_percent, "mean_error_percent": c.mean_error_percent, "sd_error_percent": c.sd_error_percent, "mean_abs_error_percent": c.mean_abs_error_percent})).collect::<Vec<_>>(),
+            "richer_truth_error_percent": rich_err,
+        }));
+    }
+    let mut md = format!(
+        "# Fig. 8 equivalent: {} — DWT flutter-speed error against points, EfI and spillover-aware placement\n\nTruth: {} modes (reference {:.2} m/s); richer truth: {} modes{}. Ideal actuation, no delay; noisy columns: mean |error| over {} seeds.\n\n| points | placement | nodes | cond | nominal (%) |",
+        s.name,
+        s.truth.n_modes(),
+        s.truth.start.velocity_m_s,
+        rich_n,
+        rich.as_ref().map_or(" (not available: modal-data case)".to_string(), |(t, _)| format!(" (reference {:.2} m/s)", t.start.velocity_m_s)),
+        a.seeds
+    );
+    for e in a.noise_percent.iter().filter(|e| **e > 0.0) {
+        md += &format!(" {e} % mean|e| (%) | {e} % sd (%) |");
+    }
+    md += " richer truth (%) |\n|---|---|---|---|---|";
+    md += &"---|---|".repeat(a.noise_percent.iter().filter(|e| **e > 0.0).count());
+    md += "---|\n";
+    for (r, t) in rows.iter().zip(&table) {
+        md += &format!(
+            "| {} | {} | {:?} | {:.2} | {:+.3} |",
+            r.nodes.len(),
+            r.placement,
+            r.nodes,
+            r.cond,
+            r.cells[0].mean_error_percent
+        );
+        for c in r.cells.iter().filter(|c| c.noise_percent > 0.0) {
+            md += &format!(" {:.2} | {:.2} |", c.mean_abs_error_percent, c.sd_error_percent);
+        }
+        md += &match t["richer_truth_error_percent"].as_f64() {
+            Some(v) => format!(" {v:+.3} |\n"),
+            None => " - |\n".into(),
+        };
+    }
+    std::fs::write(dir.join("points.md"), &md)?;
+    let mut series = Vec::new();
+    for (pi, (_, name)) in PLACEMENTS.iter().enumerate() {
+        let sel: Vec<(&Row, &serde_json::Value)> =
+            rows.iter().zip(&table).filter(|(r, _)| r.placement == *name).collect();
+        series.push(Series {
+            name: format!("{name}, nominal |error|"),
+            points: sel
+                .iter()
+                .map(|(r, _)| (r.nodes.len() as f64, r.cells[0].mean_error_percent.abs()))
+                .collect(),
+            markers: false,
+            colour: Some(pi),
+        });
+        series.push(Series {
+            name: format!("{name}, richer truth |error|"),
+            points: sel
+                .iter()
+                .filter_map(|(r, t)| {
+                    t["richer_truth_error_percent"]
+                        .as_f64()
+                        .map(|v| (r.nodes.len() as f64, v.abs()))
+                })
+                .collect(),
+            markers: true,
+            colour: Some(pi),
+        });
+    }
+    series.push(Series {
+        name: "paper, no noise".into(),
+        points: PAPER_TABLE2.iter().map(|p| (p.0 as f64, p.2[0])).collect(),
+        markers: true,
+        colour: Some(7),
+    });
+    lines(
+        &dir.join("points.png"),
+        &format!("{}: |DWT flutter-speed error| against points (no noise)", s.name),
+        "points j",
+        "|error| [%]",
+        &series,
+        false,
+        false,
+    )
+    .map_err(|e| anyhow!("points.png: {e}"))?;
+    let elapsed = t0.elapsed().as_secs_f64();
+    let out = json!({"case": s.name, "reference_speed_m_s": s.truth.start.velocity_m_s, "truth_modes": s.truth.n_modes(),
+        "richer_truth_modes": rich.as_ref().map(|(t, _)| t.n_modes()), "rows": table, "elapsed_s": elapsed,
+        "files": ["points.md", "points.png", "points.json"], "output_dir": dir.display().to_string()});
+    write_json(&dir.join("points.json"), &out)?;
+    if a.case.json {
+        print_json(&out);
+    } else {
+        print!("{md}");
+        println!(
+            "\n{:.1} s; files in {}: points.md, points.png, points.json",
+            elapsed,
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
+    validate(&a.study)?;
+    if let Some(t) = a.delay_ms.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
+        return Err(anyhow!("--delay-ms {t}: delays must be finite and >= 0"));
+    }
+    let t0 = Instant::now();
+    let lc = a.study.case.load()?;
+    let s = setup(&lc)?;
+    let j = a.n_points;
+    let m = j.min(s.case_aero_modes);
+    let pl = choose_points(&s, None, j, m, PlacementKind::Efi)?;
+    let pb = progress_bar((a.delay_ms.len() * a.study.noise_percent.len()) as u64, "delays");
+    let mut cells = Vec::new();
+    for &e in &a.study.noise_percent {
+        for &d in &a.delay_ms {
+            let base = LoopSpec {
+                points: pl.node_ids(),
+                aero_modes: m,
+                delay_s: d * 1e-3,
+                shape_noise: 0.0,
+                seed: 0,
+            };
+            cells.push(monte_carlo(&s.truth, &s.candidates, &base, e, a.study.seeds, 1000));
+            pb.inc(1);
+        }
+    }
+    pb.finish_and_clear();
+    let dir = out_dir(&a.study.case.out, &s.name)?;
+    write_csv(
+        &dir.join("delay.csv"),
+        &[
+            "noise_percent".into(),
+            "delay_ms".into(),
+            "mean_speed_m_s".into(),
+            "mean_error_pct".into(),
+            "sd_error_pct".into(),
+            "failures".into(),
+        ],
+        cells.iter().map(|c| {
+            vec![
+                c.noise_percent,
+                c.delay_s * 1e3,
+                c.mean_speed_m_s,
+                c.mean_error_percent,
+                c.sd_error_percent,
+                c.failures as f64,
+            ]
+        }),
+    )?;
+    let series: Vec<Series> = a
+        .study
+        .noise_percent
+        .iter()
+        .enumerate()
+        .map(|(i, e)| Series {
+            name: format!("{e} % shape noise"),
+            points: cells
+                .iter()
+                .filter(|c| (c.noise_percent - e).abs() < 1e-12 && c.mean_error_percent.is_finite())
+                .map(|c| (c.delay_s * 1e3, c.mean_error_percent))
+                .collect(),
+            markers: false,
+            colour: Some(i),
+        })
+        .collect();
+    lines(
+        &dir.join("delay.png"),
+        &format!(
+            "{}: DWT flutter-speed error against loop delay ({j} EfI points, ideal actuation)",
+            s.name
+        ),
+        "delay [ms]",
+        "mean error [%]",
+        &series,
+        false,
+        false,
+    )
+    .map_err(|e| anyhow!("delay.png: {e}"))?;
+    let elapsed = t0.elapsed().as_secs_f64();
+    let out = json!({"case": s.name, "points": pl.node_ids(), "modes": m, "reference_speed_m_s": s.truth.start.velocity_m_s,
+        "cells": cells, "elapsed_s": elapsed, "files": ["delay.csv", "delay.png", "delay.json"], "output_dir": dir.display().to_string()});
+    write_json(&dir.join("delay.json"), &out)?;
+    if a.study.case.json {
+        print_json(&out);
+    } else {
+        println!(
+            "{}: {j} EfI points {:?}, aero model in {m} modes, reference {:.2} m/s",
+            s.name,
+            pl.node_ids(),
+            s.truth.start.velocity_m_s
+        );
+        println!(
+            "{:>8} {:>10} {:>12} {:>14} {:>8}",
+            "noise %", "delay ms", "speed m/s", "error %", "failed"
+        );
+        for c in &cells {
+            println!(
+                "{:>8} {:>10} {:>12.2} {:>8.3} ± {:<5.3} {:>6}",
+                c.noise_percent,
+                c.delay_s * 1e3,
+                c.mean_speed_m_s,
+                c.mean_error_percent,
+                c.sd_error_percent,
+                c.failures
+            );
+        }
+        println!(
+            "{:.1} s; files in {}: delay.csv, delay.png, delay.json",
+            elapsed,
+            dir.display()
+        );
+    }
+    Ok(())
+}
