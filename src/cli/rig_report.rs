@@ -16,8 +16,9 @@ pub fn frf_grid() -> Vec<f64> {
 }
 
 /// Pole list as (frequency Hz, damping ratio), oscillatory ones first by frequency.
-pub fn pole_table(ss: &RigStateSpace) -> Vec<(f64, f64)> {
-    ss.poles()
+pub fn pole_table(ss: &RigStateSpace) -> Result<Vec<(f64, f64)>> {
+    Ok(ss
+        .poles()?
         .into_iter()
         .map(|p| {
             let wn = p.norm();
@@ -26,7 +27,7 @@ pub fn pole_table(ss: &RigStateSpace) -> Vec<(f64, f64)> {
                 if wn > 0.0 { -p.re / wn } else { 0.0 },
             )
         })
-        .collect()
+        .collect())
 }
 
 pub fn summary(design: &RigDesign, ss: &RigStateSpace) -> Result<serde_json::Value> {
@@ -39,7 +40,7 @@ pub fn summary(design: &RigDesign, ss: &RigStateSpace) -> Result<serde_json::Val
                 .collect()
         })
         .collect();
-    let poles: Vec<_> = pole_table(ss)
+    let poles: Vec<_> = pole_table(ss)?
         .into_iter()
         .map(|(f, z)| json!({"frequency_hz": f, "damping_ratio": z}))
         .collect();
@@ -133,7 +134,7 @@ pub fn write_force_frf(
         &ph_s,
     )
     .map_err(|e| anyhow!("plot: {e}"))?;
-    let poles = pole_table(ss);
+    let poles = pole_table(ss)?;
     write_csv(
         &dir.join("rig_poles.csv"),
         &["frequency_hz".into(), "damping_ratio".into()],

@@ -1,11 +1,13 @@
 //! From a velocity sweep to the V-g / V-f tables and the refined damping crossings.
 
 use super::atmosphere::Atmosphere;
+use super::error::FlutterError;
 use super::result::{Branch, Crossing, CrossingKind, VgPoint};
 use super::roots::null_vector;
 use super::structure::Structure;
 use super::tracking::{frequency_scale, refine_crossing, Root, RootProblem, Sweep};
 use crate::aero::C64;
+use crate::linalg::eigenvalues;
 use nalgebra::DMatrix;
 use std::f64::consts::PI;
 
@@ -113,9 +115,15 @@ pub fn crossings(
 }
 
 /// Static divergence: the lowest q∞ > 0 with (K − q∞ A0) x = 0, and its velocity.
-pub fn divergence(st: &Structure, a0: &DMatrix<f64>, atm: &Atmosphere) -> Option<super::result::Divergence> {
-    let kinv = st.k.clone().try_inverse()?;
-    let mu = (&kinv * a0).complex_eigenvalues();
+pub fn divergence(
+    st: &Structure,
+    a0: &DMatrix<f64>,
+    atm: &Atmosphere,
+) -> Result<Option<super::result::Divergence>, FlutterError> {
+    let Some(kinv) = st.k.clone().try_inverse() else {
+        return Ok(None);
+    };
+    let mu = eigenvalues(&(&kinv * a0), "divergence matrix K⁻¹ A0")?;
     let scale = mu.iter().map(|m| m.norm()).fold(0.0, f64::max);
     let best = mu
         .iter()
@@ -123,7 +131,7 @@ pub fn divergence(st: &Structure, a0: &DMatrix<f64>, atm: &Atmosphere) -> Option
         .map(|m| m.re)
         .fold(0.0, f64::max);
     if best <= 0.0 {
-        return None;
+        return Ok(None);
     }
     let q = 1.0 / best;
     let t = (&st.k - a0 * q).map(C64::from);
@@ -149,9 +157,9 @@ pub fn divergence(st: &Structure, a0: &DMatrix<f64>, atm: &Atmosphere) -> Option
             }
         }
     };
-    Some(super::result::Divergence {
+    Ok(Some(super::result::Divergence {
         dynamic_pressure_pa: q,
         velocity_m_s,
         participation,
-    })
+    }))
 }

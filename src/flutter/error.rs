@@ -10,6 +10,9 @@ pub enum FlutterError {
     },
     #[error("{what}: {reason}")]
     Numerical { what: String, reason: String },
+    /// An eigen or Schur decomposition had non-finite input or did not converge.
+    #[error("{0}")]
+    Eigen(#[from] crate::linalg::EigenError),
 }
 
 pub fn invalid(field: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> FlutterError {
@@ -18,6 +21,11 @@ pub fn invalid(field: impl Into<String>, value: impl ToString, reason: impl Into
         value: value.to_string(),
         reason: reason.into(),
     }
+}
+
+/// An eigen failure of `method` at velocity `v_m_s`, as one line naming both.
+pub fn at_velocity(e: crate::linalg::EigenError, method: &str, v_m_s: f64) -> FlutterError {
+    numerical(format!("{method} at V = {v_m_s} m/s"), e.to_string())
 }
 
 pub fn numerical(what: impl Into<String>, reason: impl Into<String>) -> FlutterError {

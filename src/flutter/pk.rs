@@ -5,6 +5,7 @@
 //! own frequency gives the k the GAFs were taken at. Q(ik) comes from the cubic spline through the
 //! tabulated GAFs; Q_I/k at k → 0 is the spline's slope of Im Q.
 
+use super::error::{at_velocity, FlutterError};
 use super::gaf_spline::GafSpline;
 use super::roots::{null_vector, quadratic_roots};
 use super::structure::Structure;
@@ -65,12 +66,13 @@ impl RootProblem for PkProblem<'_> {
         (t, dt)
     }
 
-    fn candidates(&self, v: f64, rho: f64, hint: C64) -> Vec<(C64, DVector<C64>)> {
+    fn candidates(&self, v: f64, rho: f64, hint: C64) -> Result<Vec<(C64, DVector<C64>)>, FlutterError> {
         let (c, k) = self.matrices(v, rho, self.k_of(v, hint));
-        quadratic_roots(&self.minv, &c, &k)
+        let roots = quadratic_roots(&self.minv, &c, &k).map_err(|e| at_velocity(e, "p-k", v))?;
+        Ok(roots
             .into_iter()
             .filter_map(|s| null_vector(&quadratic(&self.st.m, &c, &k, s)).map(|x| (s, x)))
-            .collect()
+            .collect())
     }
 
     fn k_in_list(&self, v: f64, s: C64) -> bool {

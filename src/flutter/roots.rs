@@ -3,16 +3,17 @@
 //! and the modal assurance criterion used to track branches.
 
 use crate::aero::C64;
+use crate::linalg::{eigenvalues, EigenError};
 use nalgebra::{DMatrix, DVector};
 
 /// Eigenvalues of the companion form [[0, I], [−M⁻¹K, −M⁻¹C]] with Im ≥ 0 (one of each pair).
-pub fn quadratic_roots(minv: &DMatrix<f64>, c: &DMatrix<f64>, k: &DMatrix<f64>) -> Vec<C64> {
+pub fn quadratic_roots(minv: &DMatrix<f64>, c: &DMatrix<f64>, k: &DMatrix<f64>) -> Result<Vec<C64>, EigenError> {
     let n = minv.nrows();
     let mut a = DMatrix::zeros(2 * n, 2 * n);
     a.view_mut((0, n), (n, n)).fill_with_identity();
     a.view_mut((n, 0), (n, n)).copy_from(&(-(minv * k)));
     a.view_mut((n, n), (n, n)).copy_from(&(-(minv * c)));
-    upper_half(a.complex_eigenvalues().iter().copied())
+    Ok(upper_half(eigenvalues(&a, "p-k companion matrix")?.into_iter()))
 }
 
 /// The roots of a real matrix with Im ≥ 0 (one of each conjugate pair; real roots kept).

@@ -150,8 +150,8 @@ pub fn solve(
                 Method::Pk => {
                     let p = PkProblem::new(&st, &spline, b);
                     let a0 = spline.eval(0.0).0.map(|z| z.re);
-                    let mut res = velocity_sweep(&p, &st, &atm, set, b, method, mach, &label, progress);
-                    res.divergence = divergence(&st, &a0, &atm);
+                    let mut res = velocity_sweep(&p, &st, &atm, set, b, method, mach, &label, progress)?;
+                    res.divergence = divergence(&st, &a0, &atm)?;
                     if spline.k_range().0 > 0.0 {
                         res.warnings.push(format!(
                             "the k list starts at {} > 0: Q(0) for divergence is extrapolated; add k = 0 to aero.reduced_frequencies",
@@ -172,8 +172,8 @@ pub fn solve(
                         .minimum_state;
                     let p = StateSpaceProblem::new(&st, fit, b, spline.k_range().1);
                     let a0 = p.a0().clone();
-                    let mut res = velocity_sweep(&p, &st, &atm, set, b, method, mach, &label, progress);
-                    res.divergence = divergence(&st, &a0, &atm);
+                    let mut res = velocity_sweep(&p, &st, &atm, set, b, method, mach, &label, progress)?;
+                    res.divergence = divergence(&st, &a0, &atm)?;
                     res
                 }
                 Method::K => k_sweep(&st, &spline, b, &atm, set, mach)?,
@@ -207,10 +207,10 @@ fn velocity_sweep(
     mach: f64,
     label: &str,
     progress: &(dyn Fn(&str, usize, usize) + Sync),
-) -> MethodResult {
+) -> Result<MethodResult, FlutterError> {
     let v = &set.velocities_m_s;
     let total = v.len();
-    let sw = sweep(p, st, v, atm, &|i| progress(label, i + 1, total));
+    let sw = sweep(p, st, v, atm, &|i| progress(label, i + 1, total))?;
     let mut warnings = Vec::new();
     let br = branches(p, st, &sw, b);
     let cr = crossings(p, st, atm, &sw, b, &mut warnings);
@@ -231,7 +231,7 @@ fn velocity_sweep(
             "{unconverged} points did not converge (marked converged = false); use more velocities"
         ));
     }
-    MethodResult {
+    Ok(MethodResult {
         method,
         mach,
         atmosphere: *atm,
@@ -243,7 +243,7 @@ fn velocity_sweep(
         unstable_at_start,
         warnings,
         solve_time_s: 0.0,
-    }
+    })
 }
 
 fn common_warnings(
@@ -330,13 +330,14 @@ fn k_sweep(
         .map(|i| k_hi * (k_lo / k_hi).powf(i as f64 / (n - 1) as f64))
         .collect();
     let km = KMethod::new(st, spline, b, density_kg_m3)?;
-    let roots = km.sweep(&grid);
-    let (mut branches, mut crossings, mut warnings) = km.analyse(&roots);
+    let roots = km.sweep(&grid)?;
+    let (mut branches, mut crossings, mut warnings) = km.analyse(&roots)?;
     crossings.retain(|c| c.velocity_m_s >= v_lo && c.velocity_m_s <= v_hi);
     // the k grid's reach in V
     let v_at = |i: usize| {
         roots
             .iter()
+            .filter(|r| !r[i].ended)
             .map(|r| r[i].omega * b / r[i].k)
             .fold(f64::INFINITY, f64::min)
     };
@@ -365,7 +366,7 @@ fn k_sweep(
         flutter: first_flutter(&crossings),
         branches,
         crossings,
-        divergence: divergence(st, &a0, atm),
+        divergence: divergence(st, &a0, atm)?,
         unstable_at_start,
         warnings,
         solve_time_s: 0.0,

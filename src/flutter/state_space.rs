@@ -4,12 +4,14 @@
 //! continuation as p-k on the equivalent T(s) = M s² + C s + K − q∞ Q̃(s b/V), which is
 //! analytic in s, with the full (2n + n_lags) spectrum for seeding.
 
+use super::error::{at_velocity, numerical, FlutterError};
 use super::roots::{null_vector, upper_half};
 use super::structure::Structure;
 use super::tracking::RootProblem;
 use crate::aero::gaf::from_real_rows;
 use crate::aero::rfa::minimum_state::MinimumStateFit;
 use crate::aero::C64;
+use crate::linalg::eigenvalues;
 use nalgebra::{DMatrix, DVector};
 
 pub struct StateSpaceProblem<'a> {
@@ -44,8 +46,10 @@ impl<'a> StateSpaceProblem<'a> {
         &self.a0
     }
 
-    /// The real state matrix over [q; q̇; x_a] at (V, ρ).
-    pub fn state_matrix(&self, v: f64, rho: f64) -> DMatrix<f64> {
+    /// The real state matrix over [q; q̇; x_a] at (V, ρ). An error when the aero-augmented mass
+    /// M − q∞ (b/V)² A2 = M − ½ρb² A2 cannot be inverted to working accuracy (the fitted A2
+    /// cancels the structural mass), rather than a matrix of NaN fed to the eigen solver.
+    pub fn state_matrix(&self, v: f64, rho: f64) -> Result<DMatrix<f64>, FlutterError> {
         let n = self.st.n();
         let nl = self.lags.len();
         let q = 0.5 * rho * v * v;
@@ -53,9 +57,15 @@ impl<'a> StateSpaceProblem<'a> {
         let ma = &self.st.m - &self.a2 * (q * tb * tb);
         let ca = &self.st.c - &self.a1 * (q * tb);
         let ka = &self.st.k - &self.a0 * q;
-        let mi = ma
-            .try_inverse()
-            .unwrap_or_else(|| DMatrix::from_element(n, n, f64::NAN));
+        let mi = invert_augmented_mass(&ma).map_err(|why| {
+            numerical(
+                format!("state_space at V = {v} m/s, density {rho} kg/m³"),
+                format!(
+                    "the aero-augmented mass matrix M - ½ρb²·A2 is {why}: the RFA's A2 term cancels the structural \
+                     mass; refit with aero.rfa.n_lags changed or check the modal masses"
+                ),
+            )
+        })?;
         let mut a = DMatrix::zeros(2 * n + nl, 2 * n + nl);
         a.view_mut((0, n), (n, n)).fill_with_identity();
         a.view_mut((n, 0), (n, n)).copy_from(&(-(&mi * ka)));
@@ -65,8 +75,23 @@ impl<'a> StateSpaceProblem<'a> {
         for (l, g) in self.lags.iter().enumerate() {
             a[(2 * n + l, 2 * n + l)] = -g / tb;
         }
-        a
+        Ok(a)
     }
+}
+
+/// Reciprocal 1-norm condition number below which M_a counts as singular: beyond it the inverse
+/// carries no correct digit.
+const MIN_RCOND: f64 = 1e-14;
+
+/// M_a⁻¹, or why it has none ("singular", "ill-conditioned (1-norm condition 3e16)").
+fn invert_augmented_mass(ma: &DMatrix<f64>) -> Result<DMatrix<f64>, String> {
+    let norm1 = |m: &DMatrix<f64>| m.column_iter().map(|c| c.lp_norm(1)).fold(0.0, f64::max);
+    let inv = ma.clone().try_inverse().ok_or_else(|| "singular".to_string())?;
+    let cond = norm1(ma) * norm1(&inv);
+    if !cond.is_finite() || cond * MIN_RCOND > 1.0 {
+        return Err(format!("singular to working precision (1-norm condition {cond:.3e})"));
+    }
+    Ok(inv)
 }
 
 impl RootProblem for StateSpaceProblem<'_> {
@@ -102,12 +127,13 @@ impl RootProblem for StateSpaceProblem<'_> {
         (t, dt)
     }
 
-    fn candidates(&self, v: f64, rho: f64, _hint: C64) -> Vec<(C64, DVector<C64>)> {
-        let a = self.state_matrix(v, rho);
-        upper_half(a.complex_eigenvalues().iter().copied())
+    fn candidates(&self, v: f64, rho: f64, _hint: C64) -> Result<Vec<(C64, DVector<C64>)>, FlutterError> {
+        let a = self.state_matrix(v, rho)?;
+        let ev = eigenvalues(&a, "state-space flutter matrix").map_err(|e| at_velocity(e, "state_space", v))?;
+        Ok(upper_half(ev.into_iter())
             .into_iter()
             .filter_map(|s| null_vector(&self.t(v, rho, s).0).map(|x| (s, x)))
-            .collect()
+            .collect())
     }
 
     fn k_in_list(&self, v: f64, s: C64) -> bool {

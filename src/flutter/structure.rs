@@ -29,17 +29,12 @@ pub struct Structure {
 impl StructuralMatrices {
     /// Diagonal matrices of the first `n` modes: m_j, 2 ζ_j ω_j m_j, ω_j² m_j.
     pub fn from_modal(modal: &ModalModel, n: usize) -> StructuralMatrices {
-        let diag = |f: &dyn Fn(usize) -> f64| -> Vec<Vec<f64>> {
-            (0..n)
-                .map(|i| (0..n).map(|j| if i == j { f(i) } else { 0.0 }).collect())
-                .collect()
-        };
-        let w = |i: usize| 2.0 * std::f64::consts::PI * modal.modes[i].frequency_hz;
-        let m = |i: usize| modal.modes[i].modal_mass_kg;
+        let g = modal.generalised_matrices(n);
+        let rows = |a: &DMatrix<f64>| -> Vec<Vec<f64>> { a.row_iter().map(|r| r.iter().copied().collect()).collect() };
         StructuralMatrices {
-            mass: diag(&|i| m(i)),
-            damping: diag(&|i| 2.0 * modal.modes[i].damping_ratio * w(i) * m(i)),
-            stiffness: diag(&|i| w(i) * w(i) * m(i)),
+            mass: rows(&g.mass),
+            damping: rows(&g.damping),
+            stiffness: rows(&g.stiffness),
         }
     }
 
@@ -87,7 +82,7 @@ impl StructuralMatrices {
             .ok_or_else(|| numerical("in-vacuo modes", "the mass matrix's Cholesky factor is singular"))?;
         let a = &linv * &k * linv.transpose();
         let a = (&a + a.transpose()) * 0.5;
-        let eig = a.symmetric_eigen();
+        let eig = crate::linalg::symmetric_eigen(a, "in-vacuo modes (L⁻¹ K L⁻ᵀ)")?;
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
         let mut vacuum_omega = Vec::with_capacity(n);

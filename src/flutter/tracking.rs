@@ -5,6 +5,7 @@
 //! correlation (MAC) against their previous eigenvector.
 
 use super::atmosphere::Atmosphere;
+use super::error::FlutterError;
 use super::roots::{illinois, mac, refine, BracketEnd};
 use super::structure::Structure;
 use crate::aero::C64;
@@ -19,7 +20,7 @@ pub trait RootProblem: Sync {
     fn t(&self, v: f64, rho: f64, s: C64) -> (DMatrix<C64>, DMatrix<C64>);
     /// Every root with Im s ≥ 0 at v and its eigenvector; `hint` is the root the caller looks for
     /// (the p-k method evaluates Q at the hint's reduced frequency).
-    fn candidates(&self, v: f64, rho: f64, hint: C64) -> Vec<(C64, DVector<C64>)>;
+    fn candidates(&self, v: f64, rho: f64, hint: C64) -> Result<Vec<(C64, DVector<C64>)>, FlutterError>;
     /// Is the reduced frequency of root s inside the tabulated/fitted k range?
     fn k_in_list(&self, v: f64, s: C64) -> bool;
 }
@@ -68,11 +69,19 @@ fn score(cand: &(C64, DVector<C64>), pred: C64, x_ref: &DVector<C64>, scale: f64
 }
 
 /// Assign candidates to branches greedily by score (each candidate once), then Newton from each.
-fn reseed(p: &dyn RootProblem, v: f64, rho: f64, preds: &[(C64, DVector<C64>)], scale: f64) -> Vec<Root> {
+fn reseed(
+    p: &dyn RootProblem,
+    v: f64,
+    rho: f64,
+    preds: &[(C64, DVector<C64>)],
+    scale: f64,
+) -> Result<Vec<Root>, FlutterError> {
     // p-k candidates differ per branch (Q at each branch's k), so each branch scores its own
     // list; two branches may not take roots closer than 1e-6.
-    let cands_per_branch: Vec<Vec<(C64, DVector<C64>)>> =
-        preds.iter().map(|(pred, _)| p.candidates(v, rho, *pred)).collect();
+    let cands_per_branch = preds
+        .iter()
+        .map(|(pred, _)| p.candidates(v, rho, *pred))
+        .collect::<Result<Vec<_>, _>>()?;
     let mut pairs = Vec::new();
     for (b, cands) in cands_per_branch.iter().enumerate() {
         for (ci, c) in cands.iter().enumerate() {
@@ -93,7 +102,7 @@ fn reseed(p: &dyn RootProblem, v: f64, rho: f64, preds: &[(C64, DVector<C64>)], 
         taken.push(c.0);
         chosen[b] = Some(c.clone());
     }
-    chosen
+    Ok(chosen
         .into_iter()
         .enumerate()
         .map(|(b, c)| {
@@ -111,7 +120,7 @@ fn reseed(p: &dyn RootProblem, v: f64, rho: f64, preds: &[(C64, DVector<C64>)], 
                 },
             }
         })
-        .collect()
+        .collect())
 }
 
 fn duplicated(roots: &[Root], scale: f64) -> bool {
@@ -134,7 +143,7 @@ pub fn sweep(
     velocities: &[f64],
     atm: &Atmosphere,
     progress: &(dyn Fn(usize) + Sync),
-) -> Sweep {
+) -> Result<Sweep, FlutterError> {
     let n = st.n();
     let scale = frequency_scale(st);
     let mut roots: Vec<Vec<Root>> = vec![Vec::with_capacity(velocities.len()); n];
@@ -163,7 +172,7 @@ pub fn sweep(
             })
             .collect();
         let mut now: Vec<Root> = if i == 0 {
-            reseed(p, v, rho, &preds, scale)
+            reseed(p, v, rho, &preds, scale)?
         } else {
             let stepped: Vec<Option<Root>> = preds
                 .iter()
@@ -173,25 +182,25 @@ pub fn sweep(
                 stepped.into_iter().map(|r| r.unwrap()).collect()
             } else {
                 reseeds += 1;
-                let fresh = reseed(p, v, rho, &preds, scale);
+                let fresh = reseed(p, v, rho, &preds, scale)?;
                 stepped.into_iter().zip(fresh).map(|(r, f)| r.unwrap_or(f)).collect()
             }
         };
         if duplicated(&now, scale) {
             reseeds += 1;
-            now = reseed(p, v, rho, &preds, scale);
+            now = reseed(p, v, rho, &preds, scale)?;
         }
         for (b, r) in now.into_iter().enumerate() {
             roots[b].push(r);
         }
         progress(i);
     }
-    Sweep {
+    Ok(Sweep {
         velocities: velocities.to_vec(),
         densities,
         roots,
         reseeds,
-    }
+    })
 }
 
 /// The velocity in [va, vb] where the branch's Re s crosses zero (Illinois regula falsi, each

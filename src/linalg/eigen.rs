@@ -75,6 +75,40 @@ pub fn eigenvalues(a: &DMatrix<f64>, what: &str) -> Result<Vec<Complex<f64>>, Ei
     Ok(schur(a.clone(), what)?.complex_eigenvalues().iter().copied().collect())
 }
 
+/// All eigenvalues of a complex square matrix (the k method's A(k, ω)), bounded.
+pub fn complex_eigenvalues(a: &DMatrix<Complex<f64>>, what: &str) -> Result<Vec<Complex<f64>>, EigenError> {
+    let n = a.nrows();
+    if n != a.ncols() {
+        return Err(EigenError::NotSquare {
+            what: what.to_string(),
+            rows: n,
+            cols: a.ncols(),
+        });
+    }
+    for c in 0..n {
+        for r in 0..n {
+            let v = a[(r, c)];
+            if !(v.re.is_finite() && v.im.is_finite()) {
+                return Err(EigenError::NonFinite {
+                    what: what.to_string(),
+                    n,
+                    row: r,
+                    col: c,
+                    value: if v.re.is_finite() { v.im } else { v.re },
+                });
+            }
+        }
+    }
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let s = Schur::try_new(a.clone(), f64::EPSILON, limit(n)).ok_or_else(|| no_convergence(what, n))?;
+    // a complex Schur form is triangular, so its diagonal is always available
+    s.eigenvalues()
+        .map(|e| e.iter().copied().collect())
+        .ok_or_else(|| no_convergence(what, n))
+}
+
 /// Eigenvalues and eigenvectors of a symmetric matrix (only the lower triangle is read), bounded.
 pub fn symmetric_eigen(a: DMatrix<f64>, what: &str) -> Result<SymmetricEigen<f64, nalgebra::Dyn>, EigenError> {
     let n = check(&a, what)?;
@@ -138,6 +172,27 @@ mod tests {
             let exact = 2.0 - 2.0 * (((j + 1) as f64) * std::f64::consts::PI / (n as f64 + 1.0)).cos();
             assert!((v - exact).abs() < 1e-13, "{j}: {v} vs {exact}");
         }
+    }
+
+    #[test]
+    fn complex_eigenvalues_of_a_triangular_plus_similarity() {
+        // S diag(1+i, 2, −3i) S⁻¹ with S = [[1, 1, 0], [0, 1, 1], [0, 0, 1]]
+        let c = |re: f64, im: f64| Complex::new(re, im);
+        let s = DMatrix::from_row_slice(3, 3, &[1.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0]).map(|v| c(v, 0.0));
+        let si = s.clone().try_inverse().unwrap();
+        let d = DMatrix::from_diagonal(&DVector::from_vec(vec![c(1.0, 1.0), c(2.0, 0.0), c(0.0, -3.0)]));
+        let a = &s * d * si;
+        let mut ev = complex_eigenvalues(&a, "c").unwrap();
+        ev.sort_by(|x, y| x.im.total_cmp(&y.im));
+        for (got, want) in ev.iter().zip([c(0.0, -3.0), c(2.0, 0.0), c(1.0, 1.0)]) {
+            assert!((got - want).norm() < 1e-12, "{got} vs {want}");
+        }
+        let mut bad = a.clone();
+        bad[(1, 2)] = c(0.0, f64::NAN);
+        assert!(matches!(
+            complex_eigenvalues(&bad, "c"),
+            Err(EigenError::NonFinite { row: 1, col: 2, .. })
+        ));
     }
 
     #[test]

@@ -8,4 +8,4 @@
 
 pub mod eigen;
 
-pub use eigen::{eigenvalues, schur, symmetric_eigen, symmetric_eigenvalues, EigenError};
+pub use eigen::{complex_eigenvalues, eigenvalues, schur, symmetric_eigen, symmetric_eigenvalues, EigenError};

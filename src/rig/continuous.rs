@@ -69,16 +69,9 @@ impl RigStateSpace {
         let j = design.n_exciters();
         let phi_m = design.point_mode_shapes();
 
-        // Modal matrices (eq 3), diagonal for modal data.
-        let mut M_t = DMatrix::<f64>::zeros(n, n);
-        let mut C_t = DMatrix::<f64>::zeros(n, n);
-        let mut K_t = DMatrix::<f64>::zeros(n, n);
-        for (r, mode) in design.modal.modes.iter().enumerate() {
-            let w = 2.0 * std::f64::consts::PI * mode.frequency_hz;
-            M_t[(r, r)] = mode.modal_mass_kg;
-            C_t[(r, r)] = 2.0 * mode.damping_ratio * w * mode.modal_mass_kg;
-            K_t[(r, r)] = w * w * mode.modal_mass_kg;
-        }
+        // Modal matrices (eq 3), shared with the flutter stage.
+        let g = design.modal.generalised_matrices(n);
+        let (mut M_t, mut C_t, mut K_t) = (g.mass, g.damping, g.stiffness);
         let diag = |f: &dyn Fn(&crate::exciters::ExciterParams) -> f64| {
             DMatrix::from_diagonal(&DVector::from_iterator(j, design.exciters.iter().map(|e| f(&e.params))))
         };
@@ -153,17 +146,13 @@ impl RigStateSpace {
     }
 
     /// Eigenvalues of A (coupled rig poles) in the upper half-plane, sorted by natural frequency
-    /// (real poles included).
-    pub fn poles(&self) -> Vec<nalgebra::Complex<f64>> {
-        let mut p: Vec<_> = self
-            .a
-            .clone()
-            .complex_eigenvalues()
-            .iter()
-            .copied()
+    /// (real poles included). An error, not a hang, when A is not finite or the QR iteration stalls.
+    pub fn poles(&self) -> Result<Vec<nalgebra::Complex<f64>>, crate::linalg::EigenError> {
+        let mut p: Vec<_> = crate::linalg::eigenvalues(&self.a, "rig state matrix A")?
+            .into_iter()
             .filter(|z| z.im >= 0.0)
             .collect();
         p.sort_by(|x, y| x.norm().total_cmp(&y.norm()));
-        p
+        Ok(p)
     }
 }

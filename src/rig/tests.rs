@@ -51,7 +51,7 @@ fn exciter_alone_resonates_at_sqrt_k_over_m() {
     let mut p = ExciterParams::default();
     p.force_constant_n_a = 1e-9;
     let ss = RigStateSpace::from_design(&design(single_mode(0.0, 1e-12, 0.0, 1.0), p)).unwrap();
-    let mech = ss.poles().into_iter().find(|z| z.im > 1.0).unwrap();
+    let mech = ss.poles().unwrap().into_iter().find(|z| z.im > 1.0).unwrap();
     let wn = (p.stiffness_n_m / p.mass_kg).sqrt();
     assert!(
         (mech.norm() - wn).abs() / wn < 1e-6,

@@ -56,6 +56,14 @@ pub struct Mode {
     pub shape: Vec<Vec<f64>>,
 }
 
+/// M, C, K over the modal coordinates: M q̈ + C q̇ + K q = f (SI).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralisedMatrices {
+    pub mass: nalgebra::DMatrix<f64>,
+    pub damping: nalgebra::DMatrix<f64>,
+    pub stiffness: nalgebra::DMatrix<f64>,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModalModel {
@@ -115,6 +123,24 @@ impl ModalModel {
 
     pub fn n_modes(&self) -> usize {
         self.modes.len()
+    }
+
+    /// The generalised mass, damping and stiffness of the first `n` modes (paper eq 3, diagonal
+    /// for modal data): m_r, 2 ζ_r ω_r m_r, ω_r² m_r. The one place both the rig and the flutter
+    /// stage take them from. Panics if `n` exceeds the number of modes (callers truncate first).
+    pub fn generalised_matrices(&self, n: usize) -> GeneralisedMatrices {
+        let mut g = GeneralisedMatrices {
+            mass: nalgebra::DMatrix::zeros(n, n),
+            damping: nalgebra::DMatrix::zeros(n, n),
+            stiffness: nalgebra::DMatrix::zeros(n, n),
+        };
+        for (r, mode) in self.modes[..n].iter().enumerate() {
+            let w = 2.0 * std::f64::consts::PI * mode.frequency_hz;
+            g.mass[(r, r)] = mode.modal_mass_kg;
+            g.damping[(r, r)] = 2.0 * mode.damping_ratio * w * mode.modal_mass_kg;
+            g.stiffness[(r, r)] = w * w * mode.modal_mass_kg;
+        }
+        g
     }
 
     pub fn n_nodes(&self) -> usize {
