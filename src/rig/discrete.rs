@@ -17,7 +17,7 @@ pub struct DiscreteStateSpace {
 pub enum DiscretiseError {
     #[error("internal step {0} s must be finite and > 0")]
     BadStep(f64),
-    #[error("matrix exponential of A·h is not finite (step {step_s} s too long for the rig's fastest pole?)")]
+    #[error("matrix exponential of A·h is not finite (step {step_s} s too long for the rig's fastest pole, or A not finite?)")]
     NotFinite { step_s: f64 },
 }
 
@@ -31,12 +31,13 @@ pub fn zoh(
     if !(step_s.is_finite() && step_s > 0.0) {
         return Err(DiscretiseError::BadStep(step_s));
     }
-    let n = a.nrows();
-    let m = b.ncols();
-    let mut aug = DMatrix::<f64>::zeros(n + m, n + m);
-    aug.view_mut((0, 0), (n, n)).copy_from(&(a * step_s));
-    aug.view_mut((0, n), (n, m)).copy_from(&(b * step_s));
-    let e = aug.exp();
+    let (n, m) = (a.nrows(), b.ncols());
+    let aug = augmented(a, b, step_s);
+    if aug.iter().any(|v| !v.is_finite()) {
+        return Err(DiscretiseError::NotFinite { step_s });
+    }
+    // balanced: the rig's states span many decades (see expm.rs)
+    let e = super::expm::balanced_exp(&aug);
     if e.iter().any(|v| !v.is_finite()) {
         return Err(DiscretiseError::NotFinite { step_s });
     }
@@ -46,6 +47,15 @@ pub fn zoh(
         bd: e.view((0, n), (n, m)).clone_owned(),
         c: c.clone(),
     })
+}
+
+/// [[A, B], [0, 0]] h, whose exponential holds A_d and B_d (Van Loan).
+pub fn augmented(a: &DMatrix<f64>, b: &DMatrix<f64>, step_s: f64) -> DMatrix<f64> {
+    let (n, m) = (a.nrows(), b.ncols());
+    let mut aug = DMatrix::<f64>::zeros(n + m, n + m);
+    aug.view_mut((0, 0), (n, n)).copy_from(&(a * step_s));
+    aug.view_mut((0, n), (n, m)).copy_from(&(b * step_s));
+    aug
 }
 
 /// How many steps of `step` make `t`, if `t` is a whole multiple of it (to a relative 1e-9).

@@ -4,6 +4,9 @@
 pub mod continuous;
 pub mod design;
 pub mod discrete;
+pub mod expm;
+#[cfg(test)]
+mod expm_reference;
 pub mod frf;
 pub mod matvec;
 pub mod simulator;

@@ -6,7 +6,7 @@ use super::design::{ExciterPlacement, RigDesign};
 use super::{discrete, frf, simulator_for};
 use crate::exciters::ExciterParams;
 use crate::structure::modal_model::{Component, ModalModel, Mode, Node, MODAL_MODEL_FORMAT};
-use nalgebra::Complex;
+use nalgebra::{Complex, DMatrix};
 
 /// One node, one mode: a single-DOF structure of modal mass `mass_kg` and frequency `f_hz`
 /// whose shape at the node is `phi`.
@@ -149,4 +149,43 @@ fn sampled_frf_tends_to_continuous_as_the_step_shrinks() {
         last = err;
     }
     assert!(last < 1e-4);
+}
+
+/// The worst relative error ‖E − R‖_max / ‖R‖_max over the blocks of [A_d B_d] between the state
+/// groups q̇ (n), q (n), I (j) and the inputs (j): each block holds one physical kind of
+/// coefficient, so a normwise error over the whole matrix would hide the small ones.
+fn exp_error(e: &DMatrix<f64>, r: &DMatrix<f64>, n_modes: usize, j: usize) -> f64 {
+    let groups = [(0, n_modes), (n_modes, n_modes), (2 * n_modes, j), (2 * n_modes + j, j)];
+    let mut worst = 0.0_f64;
+    for &(r0, nr) in &groups[..3] {
+        for &(c0, nc) in &groups {
+            let rb = r.view((r0, c0), (nr, nc));
+            if rb.amax() > 0.0 {
+                worst = worst.max((e.view((r0, c0), (nr, nc)) - rb).amax() / rb.amax());
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn step_matrices_match_a_double_double_exponential() {
+    // the FMU's step matrices for the built-in rigs against an exponential in ~32 digits
+    for name in ["paper-plate", "experimental-plate"] {
+        let lc = crate::case::load(name, &[]).unwrap();
+        let design = crate::pipeline::rig_design(&lc).unwrap();
+        let ss = RigStateSpace::from_design(&design).unwrap();
+        let h = design.internal_step_s;
+        let aug = super::discrete::augmented(&ss.a, &ss.b, h);
+        let reference = super::expm_reference::exp_double_double(&aug);
+        let plain = exp_error(&aug.clone().exp(), &reference, ss.n_modes, ss.n_exciters);
+        let zoh = super::discrete::zoh(&ss.a, &ss.b, &ss.c, h).unwrap();
+        let (n, m) = (ss.a.nrows(), ss.b.ncols());
+        let mut ours = DMatrix::zeros(n + m, n + m);
+        ours.view_mut((0, 0), (n, n)).copy_from(&zoh.ad);
+        ours.view_mut((0, n), (n, m)).copy_from(&zoh.bd);
+        let after = exp_error(&ours, &reference, ss.n_modes, ss.n_exciters);
+        println!("{name}: {n} states, h = {h} s: worst block error nalgebra exp {plain:.3e}, balanced {after:.3e}");
+        assert!(after < 1e-13, "{name}: {after:e}");
+    }
 }

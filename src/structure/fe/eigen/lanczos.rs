@@ -15,7 +15,8 @@
 //! random directions, so the iteration keeps going until the wanted pairs converge or the
 //! iteration limit is reached (an `Err`, never a silent wrong answer).
 
-use nalgebra::{DMatrix, SymmetricEigen};
+use crate::linalg::symmetric_eigen;
+use nalgebra::DMatrix;
 
 use super::factor::SparseCholesky;
 use super::{EigenPairs, EigenSettings};
@@ -102,7 +103,7 @@ fn svqb(
         let mw = op.mass(&w);
         let g = w.tr_mul(&mw);
         let g = (&g + g.transpose()) * 0.5;
-        let eig = SymmetricEigen::new(g);
+        let eig = symmetric_eigen(g, "Lanczos block Gram matrix Wᵀ M W").map_err(numerical)?;
         let own = eig.eigenvalues.max().max(0.0).sqrt();
         let floor = 1e-10 * scale.max(own);
         let bad: Vec<usize> = (0..p)
@@ -191,7 +192,7 @@ pub fn solve(k: &CscMatrix, m: &CscMatrix, n_modes: usize, settings: &EigenSetti
         let check = dim >= n_modes + p && (dim <= 150 || step % 3 == 0 || last);
         if check {
             let t = assemble_t(&diag, &off, p);
-            let eig = SymmetricEigen::new(t);
+            let eig = symmetric_eigen(t, "Lanczos projected matrix T").map_err(numerical)?;
             let mut order: Vec<usize> = (0..dim).collect();
             order.sort_by(|&x, &y| eig.eigenvalues[y].total_cmp(&eig.eigenvalues[x]));
             converged = 0;
@@ -243,6 +244,13 @@ pub fn solve(k: &CscMatrix, m: &CscMatrix, n_modes: usize, settings: &EigenSetti
 }
 
 /// T = [A_1 B_1ᵀ; B_1 A_2 B_2ᵀ; ...] from its blocks.
+fn numerical(e: crate::linalg::EigenError) -> FeError {
+    FeError::Numerical {
+        what: "Lanczos eigen solver".into(),
+        message: e.to_string(),
+    }
+}
+
 fn assemble_t(diag: &[DMatrix<f64>], off: &[DMatrix<f64>], p: usize) -> DMatrix<f64> {
     let k = diag.len();
     let mut t = DMatrix::zeros(k * p, k * p);
