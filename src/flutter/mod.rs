@@ -24,3 +24,6 @@ pub use error::FlutterError;
 pub use result::{Branch, Crossing, CrossingKind, Method, MethodResult, VgPoint, FLUTTER_FORMAT};
 pub use solve::{solve, DensitySpec, FlutterInput, FlutterReport, FlutterSettings};
 pub use structure::StructuralMatrices;
+
+#[cfg(test)]
+mod tests;
