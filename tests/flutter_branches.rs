@@ -56,7 +56,10 @@ fn paper_plate_branches_follow_distinct_roots_and_the_onset_is_unchanged() {
     for (method, key) in [("k", "reduced_frequency"), ("pk", "velocity_m_s")] {
         let r = by(method);
         let (d, a, b, x) = closest_pair(r, key);
-        assert!(d > 1e-6, "{method}: branches {a} and {b} follow one root at {key} = {x} (|Δs|/|s| = {d:e})");
+        assert!(
+            d > 1e-6,
+            "{method}: branches {a} and {b} follow one root at {key} = {x} (|Δs|/|s| = {d:e})"
+        );
         // every branch keeps its points (the k method may end one whose root leaves, not more)
         let counts: Vec<usize> = r["branches"]
             .as_array()
@@ -64,10 +67,16 @@ fn paper_plate_branches_follow_distinct_roots_and_the_onset_is_unchanged() {
             .iter()
             .map(|b| b["points"].as_array().unwrap().len())
             .collect();
-        assert!(counts.iter().filter(|&&c| c == counts[0]).count() >= counts.len() - 1, "{method}: {counts:?}");
+        assert!(
+            counts.iter().filter(|&&c| c == counts[0]).count() >= counts.len() - 1,
+            "{method}: {counts:?}"
+        );
         // p-k and k: 259.009 m/s at 8.746 Hz (bending-torsion, as before the fix)
         let f = &r["flutter"];
         let (vf, ff) = (f["velocity_m_s"].as_f64().unwrap(), f["frequency_hz"].as_f64().unwrap());
-        assert!((vf - 259.009).abs() < 1e-3 && (ff - 8.746).abs() < 1e-3, "{method}: {vf} m/s, {ff} Hz");
+        assert!(
+            (vf - 259.009).abs() < 1e-3 && (ff - 8.746).abs() < 1e-3,
+            "{method}: {vf} m/s, {ff} Hz"
+        );
     }
 }

@@ -27,6 +27,9 @@ pub struct KMethod<'a> {
     kinv: DMatrix<f64>,
 }
 
+/// V-g tables, refined crossings, and warnings of a k sweep.
+pub type Analysis = (Vec<Branch>, Vec<Crossing>, Vec<String>);
+
 /// One branch at one k.
 #[derive(Debug, Clone)]
 pub struct KRoot {
@@ -278,7 +281,7 @@ impl<'a> KMethod<'a> {
     }
 
     /// Tables, crossings, and warnings for sign changes that could not be refined.
-    pub fn analyse(&self, roots: &[Vec<KRoot>]) -> Result<(Vec<Branch>, Vec<Crossing>, Vec<String>), FlutterError> {
+    pub fn analyse(&self, roots: &[Vec<KRoot>]) -> Result<Analysis, FlutterError> {
         let branches = roots
             .iter()
             .enumerate()
@@ -361,5 +364,5 @@ fn same_root(a: &KRoot, b: &KRoot) -> bool {
 }
 
 fn has_duplicates(roots: &[&KRoot]) -> bool {
-    (0..roots.len()).any(|a| (a + 1..roots.len()).any(|b| same_root(&roots[a], &roots[b])))
+    (0..roots.len()).any(|a| (a + 1..roots.len()).any(|b| same_root(roots[a], roots[b])))
 }

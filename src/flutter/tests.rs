@@ -116,7 +116,10 @@ fn state_space_on_a_nan_rfa_is_an_error_naming_the_velocity() {
         settings: &set,
     };
     let e = solve(&input, &|_, _, _| {}).unwrap_err();
-    assert!(is_nan_error(&e) && e.to_string().contains("state_space at V = 40 m/s"), "{e}");
+    assert!(
+        is_nan_error(&e) && e.to_string().contains("state_space at V = 40 m/s"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -160,5 +163,8 @@ fn nearly_singular_aero_augmented_mass_is_an_error_too() {
         settings: &set,
     };
     let e = solve(&input, &|_, _, _| {}).unwrap_err().to_string();
-    assert!(e.contains("aero-augmented mass matrix") && e.contains("singular"), "{e}");
+    assert!(
+        e.contains("aero-augmented mass matrix") && e.contains("singular"),
+        "{e}"
+    );
 }

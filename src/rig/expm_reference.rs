@@ -68,7 +68,11 @@ impl Mat {
 pub fn exp_double_double(a: &DMatrix<f64>) -> DMatrix<f64> {
     let n = a.nrows();
     let norm1 = (0..n).map(|j| a.column(j).lp_norm(1)).fold(0.0, f64::max);
-    let s = if norm1 > 0.5 { (norm1 / 0.5).log2().ceil() as i32 } else { 0 };
+    let s = if norm1 > 0.5 {
+        (norm1 / 0.5).log2().ceil() as i32
+    } else {
+        0
+    };
     let scale = 2f64.powi(-s); // exact
     let x = Mat {
         n,
@@ -77,7 +81,9 @@ pub fn exp_double_double(a: &DMatrix<f64>) -> DMatrix<f64> {
     // Σ X^k / k!, term by term
     let mut sum = Mat {
         n,
-        v: (0..n * n).map(|k| if k / n == k % n { Dd(1.0, 0.0) } else { ZERO }).collect(),
+        v: (0..n * n)
+            .map(|k| if k / n == k % n { Dd(1.0, 0.0) } else { ZERO })
+            .collect(),
     };
     let mut term = Mat { n, v: sum.v.clone() };
     for k in 1..=40 {

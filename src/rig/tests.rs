@@ -192,7 +192,8 @@ fn step_matrices_match_a_double_double_exponential() {
 
 #[test]
 fn poles_and_step_matrices_of_a_nan_state_matrix_are_errors() {
-    let mut ss = RigStateSpace::from_design(&design(single_mode(10.0, 0.5, 0.02, 1.0), ExciterParams::default())).unwrap();
+    let mut ss =
+        RigStateSpace::from_design(&design(single_mode(10.0, 0.5, 0.02, 1.0), ExciterParams::default())).unwrap();
     ss.a[(1, 0)] = f64::NAN;
     let e = ss.poles().unwrap_err().to_string();
     assert!(e.contains("rig state matrix A") && e.contains("NaN"), "{e}");

@@ -286,9 +286,15 @@ impl FeModel {
                 ));
             }
             let i = &m.inertia_kg_m2;
-            let tensor = nalgebra::DMatrix::from_row_slice(3, 3, &[i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2]]);
-            let eig = crate::linalg::symmetric_eigenvalues(&tensor, &format!("{key}.inertia_kg_m2"))
-                .map_err(|e| invalid(format!("{key}.inertia_kg_m2"), format!("{:?}", m.inertia_kg_m2), e.to_string()))?;
+            let tensor =
+                nalgebra::DMatrix::from_row_slice(3, 3, &[i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2]]);
+            let eig = crate::linalg::symmetric_eigenvalues(&tensor, &format!("{key}.inertia_kg_m2")).map_err(|e| {
+                invalid(
+                    format!("{key}.inertia_kg_m2"),
+                    format!("{:?}", m.inertia_kg_m2),
+                    e.to_string(),
+                )
+            })?;
             if eig.iter().any(|&e| e < -1e-12 * (i[0].abs() + i[1].abs() + i[2].abs())) {
                 return Err(invalid(
                     format!("{key}.inertia_kg_m2"),
