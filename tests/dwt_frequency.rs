@@ -85,7 +85,11 @@ fn continuation_equals_the_pk_sweep_for_efi_loops_and_exact_shapes_give_the_refe
         let swept = pk(&t, &eq.dwt_gaf_set(&t.gaf).unwrap());
         let cont = solver.dwt_point(start, &eq, 0.0).unwrap();
         let rel = cont.velocity_m_s / swept.velocity_m_s - 1.0;
-        assert!(rel.abs() < 1e-6, "j = {j}: continuation {cont:?} vs p-k {} m/s", swept.velocity_m_s);
+        assert!(
+            rel.abs() < 1e-6,
+            "j = {j}: continuation {cont:?} vs p-k {} m/s",
+            swept.velocity_m_s
+        );
         assert!((cont.frequency_hz() / swept.frequency_hz - 1.0).abs() < 1e-6);
         println!(
             "j = {j} EfI points {:?}: DWT {:.3} m/s ({:+.3} % against the 10-mode reference {:.3} m/s)",

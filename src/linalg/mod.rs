@@ -9,5 +9,5 @@
 pub mod eigen;
 pub mod svd;
 
-pub use eigen::{eigenvalues, schur, symmetric_eigen, symmetric_eigenvalues, EigenError};
+pub use eigen::{complex_eigenvalues, eigenvalues, schur, symmetric_eigen, symmetric_eigenvalues, EigenError};
 pub use svd::{condition_number, pseudo_inverse, singular_values};
