@@ -61,21 +61,111 @@ fn wrong_guid_and_missing_resources_are_refused_with_a_message() {
 }
 
 #[test]
-fn illegal_call_sequence_is_logged_and_state_kept() {
+fn illegal_call_sequence_is_logged_and_leaves_the_error_state() {
+    // The documented policy: any fmi2Error, an illegal call included, leaves the instance in
+    // Error, where setup and steps are refused until fmi2Reset.
     let fd = fmu_dir("paper-plate", &[]);
     let sink = LogSink::default();
     let i = instantiate(&fd, &sink, &fd.guid).unwrap();
     assert_eq!(step(&i, 0.0, 1e-4), ERROR);
-    assert!(sink.contains("Illegal call sequence"), "{}", sink.dump());
-    // Still Instantiated: initialization goes on normally.
+    assert!(
+        sink.contains("fmi2DoStep: Illegal call sequence (the instance is in state Instantiated)"),
+        "{}",
+        sink.dump()
+    );
+    assert_eq!(unsafe { fmi2SetupExperiment(i.c, 0, 0.0, 0.0, 0, 0.0) }, ERROR);
+    assert!(
+        sink.contains("fmi2SetupExperiment: Illegal call sequence (the instance is in state Error)"),
+        "{}",
+        sink.dump()
+    );
+    assert_eq!(unsafe { fmi2Reset(i.c) }, OK);
     init(&i);
     assert_eq!(step(&i, 0.0, 1e-4), OK);
+}
+
+#[test]
+fn a_step_past_stop_time_is_an_error_naming_both_times() {
+    let fd = fmu_dir("paper-plate", &[]);
+    let sink = LogSink::default();
+    let i = instantiate(&fd, &sink, &fd.guid).unwrap();
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(i.c, 0, 0.0, 0.0, 1, 0.01), OK);
+        assert_eq!(fmi2EnterInitializationMode(i.c), OK);
+        assert_eq!(fmi2ExitInitializationMode(i.c), OK);
+    }
+    // Ten 1 ms steps end at 0.01 (to rounding: t + h accumulates 1e-3 ten times), which is legal.
+    let mut t = 0.0;
+    for _ in 0..10 {
+        assert_eq!(step(&i, t, 1e-3), OK, "{}", sink.dump());
+        t += 1e-3;
+    }
+    assert_eq!(step(&i, t, 1e-3), ERROR);
+    assert!(sink.contains("ends at 0.011"), "{}", sink.dump());
+    assert!(sink.contains("past stopTime = 0.01 s"), "{}", sink.dump());
+    // Without a defined stop time the same steps go on.
+    assert_eq!(unsafe { fmi2Reset(i.c) }, OK);
+    init(&i);
+    for k in 0..11 {
+        assert_eq!(step(&i, k as f64 * 1e-3, 1e-3), OK);
+    }
+}
+
+#[test]
+fn a_freed_or_foreign_instance_is_never_touched() {
+    let fd = fmu_dir("paper-plate", &[]);
+    let sink = LogSink::default();
+    let a = common::instantiate_raw(&fd, &sink, "a", &fd.guid);
+    unsafe { fmi2FreeInstance(a) };
+    let b = instantiate(&fd, &sink, &fd.guid).unwrap();
+    unsafe {
+        fmi2FreeInstance(a); // double free: refused, and b lives on
+        assert_eq!(fmi2DoStep(a, 0.0, 1e-3, 1), ERROR);
+        let mut garbage = [0xa5u8; 4096];
+        assert_eq!(fmi2Reset(garbage.as_mut_ptr().add(8) as fmi2Component), ERROR);
+        fmi2FreeInstance(garbage.as_mut_ptr() as fmi2Component);
+    }
+    init(&b);
+    assert_eq!(step(&b, 0.0, 1e-3), OK);
+}
+
+#[test]
+fn declared_min_values_are_accepted_and_zero_is_declared_only_where_accepted() {
+    let fd = fmu_dir("paper-plate", &[]);
+    let mut with_min = 0;
+    for v in fd.interface.variables.variables.iter() {
+        if v.causality != dwt::fmi::variables::Causality::Parameter {
+            continue;
+        }
+        let sink = LogSink::default();
+        let i = instantiate(&fd, &sink, &fd.guid).unwrap();
+        match v.min {
+            Some(min) => {
+                with_min += 1;
+                assert_eq!(
+                    set(&i, v.value_reference, min),
+                    OK,
+                    "{} = min {min}: {}",
+                    v.name,
+                    sink.dump()
+                );
+            }
+            None => {
+                // No min declared: the parameter must refuse 0, and say so in its description.
+                assert_eq!(set(&i, v.value_reference, 0.0), ERROR, "{}", v.name);
+                assert!(v.description.contains("> 0"), "{}: {}", v.name, v.description);
+            }
+        }
+    }
+    assert_eq!(with_min, 2 * 4, "damping and stiffness of 4 exciters");
 }
 
 #[test]
 fn bad_steps_and_values_get_fmi2error_naming_the_problem() {
     let fd = fmu_dir("paper-plate", &[]);
     let v1 = fd.vr("amplifier_voltage[1]");
+    let force1 = fd.vr("exciter_force[1]");
+    let step_vr = fd.vr("internal_step_s");
     type Call = Box<dyn Fn(&Inst) -> fmi2Status>;
     let cases: Vec<(&str, Call)> = vec![
         ("must be > 0 but was 0", Box::new(|i| step(i, 0.0, 0.0))),
@@ -94,8 +184,8 @@ fn bad_steps_and_values_get_fmi2error_naming_the_problem() {
             Box::new(move |i| set(i, v1, f64::INFINITY)),
         ),
         ("unknown value reference 9999", Box::new(|i| set(i, 9999, 1.0))),
-        ("exciter_force[1] is an output", Box::new(|i| set(i, 18, 1.0))),
-        ("fixed parameter", Box::new(|i| set(i, 1, 2e-4))),
+        ("exciter_force[1] is an output", Box::new(move |i| set(i, force1, 1.0))),
+        ("fixed parameter", Box::new(move |i| set(i, step_vr, 2e-4))),
     ];
     for (needle, call) in cases {
         let sink = LogSink::default();
@@ -223,4 +313,109 @@ fn null_and_foreign_instances_are_refused_without_a_crash() {
         fmi2FreeInstance(null_mut());
         assert!(fmi2Instantiate(null_mut(), 1, null_mut(), null_mut(), std::ptr::null(), 0, 0).is_null());
     }
+}
+
+fn serialized(i: &Inst, s: fmi2FMUstate) -> Vec<u8> {
+    let mut size = 0usize;
+    assert_eq!(unsafe { fmi2SerializedFMUstateSize(i.c, s, &mut size) }, OK);
+    let mut bytes = vec![0u8; size];
+    assert_eq!(
+        unsafe { fmi2SerializeFMUstate(i.c, s, bytes.as_mut_ptr() as *mut libc::c_char, size) },
+        OK
+    );
+    bytes
+}
+
+fn deserialize(i: &Inst, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+    let mut s: fmi2FMUstate = null_mut();
+    let st = unsafe { fmi2DeSerializeFMUstate(i.c, bytes.as_ptr() as *const libc::c_char, bytes.len(), &mut s) };
+    (st, s)
+}
+
+#[test]
+fn fmu_state_is_small_bit_exact_and_carries_the_parameters() {
+    let fd = fmu_dir("paper-plate", &["structure.n_modes=10"]);
+    let sink = LogSink::default();
+    let i = instantiate(&fd, &sink, &fd.guid).unwrap();
+    let r1 = fd.vr("exciter[1].resistance_ohm");
+    assert_eq!(set(&i, r1, 1.04), OK);
+    init(&i);
+    assert_eq!(set(&i, fd.vr("amplifier_voltage[1]"), 0.7), OK);
+    for k in 0..37 {
+        assert_eq!(step(&i, k as f64 * 1e-4, 1e-4), OK);
+    }
+    let mut s: fmi2FMUstate = null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(i.c, &mut s) }, OK);
+    let bytes = serialized(&i, s);
+    // 24 states, 4 inputs, 29 parameters, header: well under the 4 KB target.
+    assert!(bytes.len() < 1024, "{} bytes", bytes.len());
+    // Deserialize then serialize again: the same bytes.
+    let (st, s2) = deserialize(&i, &bytes);
+    assert_eq!(st, OK);
+    assert_eq!(serialized(&i, s2), bytes);
+
+    // Into a fresh instance with nominal parameters: R comes back with the state, outputs agree
+    // bit for bit with the instance it came from.
+    let sink_b = LogSink::default();
+    let b = instantiate(&fd, &sink_b, &fd.guid).unwrap();
+    init(&b);
+    let (st, sb) = deserialize(&b, &bytes);
+    assert_eq!(st, OK, "{}", sink_b.dump());
+    assert_eq!(unsafe { fmi2SetFMUstate(b.c, sb) }, OK, "{}", sink_b.dump());
+    assert_eq!(get(&b, r1).to_bits(), 1.04f64.to_bits());
+    for name in ["point_displacement[3]", "exciter_force[1]", "coil_current[1]"] {
+        assert_eq!(get(&b, fd.vr(name)).to_bits(), get(&i, fd.vr(name)).to_bits(), "{name}");
+    }
+    let t = 37.0 * 1e-4;
+    assert_eq!(step(&b, t, 1e-3), OK);
+    assert_eq!(step(&i, t, 1e-3), OK);
+    assert_eq!(
+        get(&b, fd.vr("point_velocity[2]")).to_bits(),
+        get(&i, fd.vr("point_velocity[2]")).to_bits()
+    );
+}
+
+#[test]
+fn corrupt_truncated_and_foreign_states_are_refused() {
+    let fd = fmu_dir("paper-plate", &[]);
+    let sink = LogSink::default();
+    let i = instantiate(&fd, &sink, &fd.guid).unwrap();
+    init(&i);
+    let mut s: fmi2FMUstate = null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(i.c, &mut s) }, OK);
+    let bytes = serialized(&i, s);
+    let cases: Vec<(Vec<u8>, &str)> = vec![
+        (
+            {
+                let mut b = bytes.clone();
+                let k = b.len() / 2;
+                b[k] ^= 1;
+                b
+            },
+            "checksum does not match",
+        ),
+        (bytes[..bytes.len() - 3].to_vec(), "checksum does not match"),
+        (
+            b"{\"format\":\"dwt-fmu-state/1\"}".to_vec(),
+            "not a serialized FMU state",
+        ),
+    ];
+    for (bad, needle) in cases {
+        let (st, h) = deserialize(&i, &bad);
+        assert_eq!(st, ERROR, "{needle}");
+        assert!(h.is_null());
+        assert!(sink.contains(needle), "expected '{needle}' in:\n{}", sink.dump());
+        assert_eq!(unsafe { fmi2Reset(i.c) }, OK);
+        init(&i);
+    }
+    // A state of another design (2 exciters) is refused by its GUID.
+    let fe = fmu_dir("experimental-plate", &[]);
+    let se = LogSink::default();
+    let e = instantiate(&fe, &se, &fe.guid).unwrap();
+    init(&e);
+    let mut s_e: fmi2FMUstate = null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(e.c, &mut s_e) }, OK);
+    let (st, _) = deserialize(&i, &serialized(&e, s_e));
+    assert_eq!(st, ERROR);
+    assert!(sink.contains("taken from another FMU"), "{}", sink.dump());
 }

@@ -1,12 +1,16 @@
 //! The FMI 2.0 co-simulation C ABI: all 34 functions. The only `unsafe` of the crate lives here.
 //! Every entry point is one line into `guard` (or `guard_free`/`instantiate`), which null-checks
 //! the instance, runs the body under `catch_unwind`, maps errors to fmi2Status and logs them
-//! through the importer's logger with the format "%s". No global state: all lives in the instance.
+//! through the importer's logger with the format "%s". No model state outside the instance; the
+//! one process-wide table is `registry`, the set of live handles, looked up before any pointer
+//! is trusted.
 
 #![allow(non_snake_case)]
 #![allow(clippy::missing_safety_doc)]
 
 use super::instance::{CallError, Instance, LogFn, INSTANCE_MAGIC};
+use super::registry;
+use super::state::{FmiFunction, FmiState};
 use super::types::*;
 use super::uri::resource_dir;
 use libc::{c_char, size_t};
@@ -52,13 +56,18 @@ unsafe fn read_str(p: fmi2String) -> Option<String> {
     }
 }
 
-/// The instance behind a component pointer: null and foreign pointers are refused.
+/// The instance behind a component handle. Null, freed, foreign and garbage handles are not in
+/// the registry and are refused without reading memory; the magic word is a second check.
 unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
-    if c.is_null() || !(c as usize).is_multiple_of(std::mem::align_of::<Instance>()) {
-        return None;
-    }
-    let inst = &mut *(c as *mut Instance);
+    let address = registry::lookup(c as usize)?;
+    // SAFETY: the registry holds only addresses of boxed instances not yet freed.
+    let inst = &mut *(address as *mut Instance);
     (inst.magic == INSTANCE_MAGIC).then_some(inst)
+}
+
+/// Box a new instance and hand out its registered handle.
+fn adopt(inst: Instance) -> fmi2Component {
+    registry::register(Box::into_raw(Box::new(inst)) as usize) as fmi2Component
 }
 
 unsafe fn slice<'a, T>(p: *const T, n: size_t, what: &str) -> Result<&'a [T], CallError> {
@@ -90,54 +99,53 @@ unsafe fn out<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, CallError> {
         .ok_or_else(|| CallError::Failed(super::model::fmi_error(format!("{what} is NULL"))))
 }
 
-/// Run one FMI call on an instance: state check, body under catch_unwind, errors logged.
+/// Run one FMI call on an instance: state check, body under catch_unwind, errors logged. Any
+/// failure leaves the instance in Error (the policy in `state.rs`); a panic leaves it Fatal, and
+/// a Fatal instance refuses everything but fmi2FreeInstance with fmi2Fatal.
 fn guard(
     c: fmi2Component,
-    function: &'static str,
+    function: FmiFunction,
     body: impl FnOnce(&mut Instance) -> Result<Status, CallError>,
 ) -> fmi2Status {
-    // SAFETY: `instance` checks null, alignment and the magic word of instances we made.
+    // SAFETY: `instance` returns only registered, live instances.
     let Some(inst) = (unsafe { instance(c) }) else {
         return Status::Error as fmi2Status;
     };
+    let name = function.name();
     let result = catch_unwind(AssertUnwindSafe(|| {
         inst.check_allowed(function)?;
-        inst.log_call(function);
+        inst.log_call(name);
         body(inst)
     }));
-    match result {
-        Ok(Ok(status)) => status as fmi2Status,
-        Ok(Err(CallError::IllegalCall(msg))) => {
-            inst.log(Status::Error, &msg);
-            Status::Error as fmi2Status
-        }
-        Ok(Err(CallError::Failed(e))) => {
-            let msg = if e.0.starts_with("fmi2") {
-                e.0
-            } else {
-                format!("{function}: {}", e.0)
-            };
-            inst.log(Status::Error, &msg);
-            inst.mark_error();
-            Status::Error as fmi2Status
-        }
+    let msg = match result {
+        Ok(Ok(status)) => return status as fmi2Status,
+        Ok(Err(CallError::IllegalCall(msg))) => msg,
+        Ok(Err(CallError::Failed(e))) if e.0.starts_with("fmi2") => e.0,
+        Ok(Err(CallError::Failed(e))) => format!("{name}: {}", e.0),
         Err(panic) => {
             let what = panic
                 .downcast_ref::<String>()
                 .map(String::as_str)
                 .or_else(|| panic.downcast_ref::<&str>().copied())
-                .unwrap_or("unknown");
-            let inst = AssertUnwindSafe(inst);
-            let _ = catch_unwind(move || {
-                let inst = inst;
-                inst.0.log(
-                    Status::Fatal,
-                    &format!("{function}: internal error ({what}); the instance cannot go on"),
-                );
-            });
-            Status::Fatal as fmi2Status
+                .unwrap_or("unknown")
+                .to_string();
+            inst.mark_fatal();
+            format!("{name}: internal error ({what}); the instance cannot go on, only fmi2FreeInstance is accepted")
         }
-    }
+    };
+    let status = if inst.state == FmiState::Fatal {
+        Status::Fatal
+    } else {
+        inst.mark_error();
+        Status::Error
+    };
+    // The logger is the importer's; should anything in formatting unwind, it stops here.
+    let inst = AssertUnwindSafe(inst);
+    let _ = catch_unwind(move || {
+        let inst = inst;
+        inst.0.log(status, &msg);
+    });
+    status as fmi2Status
 }
 
 // ---- Inquire platform and version ------------------------------------------------------------
@@ -159,7 +167,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     _n: size_t,
     _categories: *const fmi2String,
 ) -> fmi2Status {
-    guard(c, "fmi2SetDebugLogging", |i| {
+    guard(c, FmiFunction::SetDebugLogging, |i| {
         i.logging_on = logging_on != FMI2_FALSE;
         Ok(Status::Ok)
     })
@@ -205,7 +213,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             log,
             logging_on != FMI2_FALSE,
         ) {
-            Ok(inst) => Box::into_raw(Box::new(inst)) as fmi2Component,
+            Ok(inst) => adopt(inst),
             Err((log, msg)) => fail(&log, &msg),
         }
     })
@@ -214,14 +222,20 @@ pub unsafe extern "C" fn fmi2Instantiate(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    // A freed, foreign or null handle: nothing to free and no logger to tell.
     let Some(inst) = instance(c) else { return };
-    if let Err(CallError::IllegalCall(msg)) = inst.check_allowed("fmi2FreeInstance") {
+    if let Err(CallError::IllegalCall(msg)) = inst.check_allowed(FmiFunction::FreeInstance) {
         inst.log(Status::Error, &msg);
         return;
     }
+    // Unregister first: of two racing frees of one handle only one gets the address.
+    let Some(address) = registry::unregister(c as usize) else {
+        return;
+    };
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        inst.magic = 0; // a second free of the same pointer is refused, not a double free
-        drop(Box::from_raw(c as *mut Instance));
+        inst.magic = 0;
+        // SAFETY: the address came from Box::into_raw in `adopt` and left the registry just now.
+        drop(Box::from_raw(address as *mut Instance));
     }));
 }
 
@@ -236,29 +250,29 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
 ) -> fmi2Status {
-    guard(c, "fmi2SetupExperiment", |i| {
+    guard(c, FmiFunction::SetupExperiment, |i| {
         i.setup_experiment(start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time))
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    guard(c, "fmi2EnterInitializationMode", |i| i.enter_initialization())
+    guard(c, FmiFunction::EnterInitializationMode, |i| i.enter_initialization())
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    guard(c, "fmi2ExitInitializationMode", |i| i.exit_initialization())
+    guard(c, FmiFunction::ExitInitializationMode, |i| i.exit_initialization())
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    guard(c, "fmi2Terminate", |i| i.terminate())
+    guard(c, FmiFunction::Terminate, |i| i.terminate())
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    guard(c, "fmi2Reset", |i| i.reset())
+    guard(c, FmiFunction::Reset, |i| i.reset())
 }
 
 // ---- Getting and setting values ------------------------------------------------------------
@@ -270,7 +284,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: size_t,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    guard(c, "fmi2GetReal", |i| {
+    guard(c, FmiFunction::GetReal, |i| {
         i.get_real(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)
     })
 }
@@ -282,7 +296,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: size_t,
     _value: *mut fmi2Integer,
 ) -> fmi2Status {
-    guard(c, "fmi2GetInteger", |i| {
+    guard(c, FmiFunction::GetInteger, |i| {
         i.no_such_variables("Integer", slice(vr, nvr, "vr")?)
     })
 }
@@ -294,7 +308,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: size_t,
     _value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    guard(c, "fmi2GetBoolean", |i| {
+    guard(c, FmiFunction::GetBoolean, |i| {
         i.no_such_variables("Boolean", slice(vr, nvr, "vr")?)
     })
 }
@@ -306,7 +320,7 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: size_t,
     _value: *mut fmi2String,
 ) -> fmi2Status {
-    guard(c, "fmi2GetString", |i| {
+    guard(c, FmiFunction::GetString, |i| {
         i.no_such_variables("String", slice(vr, nvr, "vr")?)
     })
 }
@@ -318,7 +332,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: size_t,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    guard(c, "fmi2SetReal", |i| {
+    guard(c, FmiFunction::SetReal, |i| {
         i.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)
     })
 }
@@ -330,7 +344,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: size_t,
     _value: *const fmi2Integer,
 ) -> fmi2Status {
-    guard(c, "fmi2SetInteger", |i| {
+    guard(c, FmiFunction::SetInteger, |i| {
         i.no_such_variables("Integer", slice(vr, nvr, "vr")?)
     })
 }
@@ -342,7 +356,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: size_t,
     _value: *const fmi2Boolean,
 ) -> fmi2Status {
-    guard(c, "fmi2SetBoolean", |i| {
+    guard(c, FmiFunction::SetBoolean, |i| {
         i.no_such_variables("Boolean", slice(vr, nvr, "vr")?)
     })
 }
@@ -354,7 +368,7 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: size_t,
     _value: *const fmi2String,
 ) -> fmi2Status {
-    guard(c, "fmi2SetString", |i| {
+    guard(c, FmiFunction::SetString, |i| {
         i.no_such_variables("String", slice(vr, nvr, "vr")?)
     })
 }
@@ -364,7 +378,7 @@ pub unsafe extern "C" fn fmi2SetString(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    guard(c, "fmi2GetFMUstate", |i| {
+    guard(c, FmiFunction::GetFMUstate, |i| {
         let s = out(state, "FMUstate")?;
         *s = i.get_fmu_state(*s as usize)? as fmi2FMUstate;
         Ok(Status::Ok)
@@ -373,12 +387,12 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUst
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    guard(c, "fmi2SetFMUstate", |i| i.set_fmu_state(state as usize))
+    guard(c, FmiFunction::SetFMUstate, |i| i.set_fmu_state(state as usize))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    guard(c, "fmi2FreeFMUstate", |i| {
+    guard(c, FmiFunction::FreeFMUstate, |i| {
         let s = out(state, "FMUstate")?;
         let status = i.free_fmu_state(*s as usize)?;
         *s = null_mut();
@@ -392,7 +406,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: fmi2FMUstate,
     size: *mut size_t,
 ) -> fmi2Status {
-    guard(c, "fmi2SerializedFMUstateSize", |i| {
+    guard(c, FmiFunction::SerializedFMUstateSize, |i| {
         *out(size, "size")? = i.serialized_size(state as usize)?;
         Ok(Status::Ok)
     })
@@ -405,7 +419,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut fmi2Byte,
     size: size_t,
 ) -> fmi2Status {
-    guard(c, "fmi2SerializeFMUstate", |i| {
+    guard(c, FmiFunction::SerializeFMUstate, |i| {
         i.serialize(state as usize, slice_mut(bytes as *mut u8, size, "serializedState")?)
     })
 }
@@ -417,7 +431,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: size_t,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(c, "fmi2DeSerializeFMUstate", |i| {
+    guard(c, FmiFunction::DeSerializeFMUstate, |i| {
         let data = slice(bytes as *const u8, size, "serializedState")?;
         let s = out(state, "FMUstate")?;
         *s = i.deserialize(data, *s as usize)? as fmi2FMUstate;
@@ -441,7 +455,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dvk: *const fmi2Real,
     _dvu: *mut fmi2Real,
 ) -> fmi2Status {
-    guard(c, "fmi2GetDirectionalDerivative", |_| {
+    guard(c, FmiFunction::GetDirectionalDerivative, |_| {
         unsupported("directional derivatives are not provided (providesDirectionalDerivative=false)")
     })
 }
@@ -454,7 +468,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    guard(c, "fmi2SetRealInputDerivatives", |_| {
+    guard(c, FmiFunction::SetRealInputDerivatives, |_| {
         unsupported("inputs are held over a step, derivatives cannot be used (canInterpolateInputs=false)")
     })
 }
@@ -467,7 +481,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    guard(c, "fmi2GetRealOutputDerivatives", |_| {
+    guard(c, FmiFunction::GetRealOutputDerivatives, |_| {
         unsupported("output derivatives are not provided (maxOutputDerivativeOrder=0)")
     })
 }
@@ -481,12 +495,12 @@ pub unsafe extern "C" fn fmi2DoStep(
     h: fmi2Real,
     _no_set_prior: fmi2Boolean,
 ) -> fmi2Status {
-    guard(c, "fmi2DoStep", |i| i.do_step(t, h))
+    guard(c, FmiFunction::DoStep, |i| i.do_step(t, h))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    guard(c, "fmi2CancelStep", |_| Ok(Status::Ok))
+    guard(c, FmiFunction::CancelStep, |_| Ok(Status::Ok))
 }
 
 fn discard(i: &Instance, what: &str) -> Result<Status, CallError> {
@@ -499,12 +513,12 @@ fn discard(i: &Instance, what: &str) -> Result<Status, CallError> {
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut fmi2Status) -> fmi2Status {
-    guard(c, "fmi2GetStatus", |i| discard(i, "fmi2GetStatus"))
+    guard(c, FmiFunction::GetStatus, |i| discard(i, "fmi2GetStatus"))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
-    guard(c, "fmi2GetRealStatus", |i| {
+    guard(c, FmiFunction::GetRealStatus, |i| {
         if kind == FMI2_LAST_SUCCESSFUL_TIME {
             *out(value, "value")? = i.real_status_last_successful_time();
             Ok(Status::Ok)
@@ -520,7 +534,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     _kind: fmi2StatusKind,
     _value: *mut fmi2Integer,
 ) -> fmi2Status {
-    guard(c, "fmi2GetIntegerStatus", |i| discard(i, "fmi2GetIntegerStatus"))
+    guard(c, FmiFunction::GetIntegerStatus, |i| discard(i, "fmi2GetIntegerStatus"))
 }
 
 #[no_mangle]
@@ -529,7 +543,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     kind: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    guard(c, "fmi2GetBooleanStatus", |i| {
+    guard(c, FmiFunction::GetBooleanStatus, |i| {
         if kind == FMI2_TERMINATED {
             *out(value, "value")? = FMI2_FALSE;
             Ok(Status::Ok)
@@ -545,5 +559,98 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     _kind: fmi2StatusKind,
     _value: *mut fmi2String,
 ) -> fmi2Status {
-    guard(c, "fmi2GetStringStatus", |i| discard(i, "fmi2GetStringStatus"))
+    guard(c, FmiFunction::GetStringStatus, |i| discard(i, "fmi2GetStringStatus"))
+}
+
+#[cfg(test)]
+mod tests {
+    //! The guard's panic path, driven through the real entry points. Only a test can make the
+    //! body panic (a closure given to `guard` directly); nothing of it exists in a release build.
+    use super::*;
+    use std::sync::{Arc, Mutex};
+
+    type Log = Arc<Mutex<Vec<(Status, String, String)>>>;
+
+    fn live_instance() -> (fmi2Component, Log, tempfile::TempDir) {
+        let lc = crate::case::load("paper-plate", &[]).unwrap();
+        let res = crate::fmi::FmuResources::rig(crate::pipeline::rig_design(&lc).unwrap());
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join(crate::fmi::resources::RESOURCE_FILE), res.to_json()).unwrap();
+        let guid = res.interface().unwrap().guid;
+        let log: Log = Arc::default();
+        let sink = log.clone();
+        let logger: LogFn = Box::new(move |s, cat, msg| sink.lock().unwrap().push((s, cat.into(), msg.into())));
+        let inst = Instance::new("t".into(), true, guid, dir.path(), logger, false)
+            .map_err(|(_, m)| m)
+            .unwrap();
+        (adopt(inst), log, dir)
+    }
+
+    #[test]
+    fn after_a_panic_only_free_instance_is_accepted() {
+        let (c, log, _dir) = live_instance();
+        unsafe {
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
+            assert_eq!(fmi2EnterInitializationMode(c), 0);
+            assert_eq!(fmi2ExitInitializationMode(c), 0);
+        }
+        let status = guard(c, FmiFunction::DoStep, |_| panic!("injected by the test"));
+        assert_eq!(status, Status::Fatal as fmi2Status);
+        {
+            let log = log.lock().unwrap();
+            let (s, cat, msg) = log.last().unwrap();
+            assert_eq!(*s, Status::Fatal);
+            assert_eq!(cat, "logStatusFatal");
+            assert!(
+                msg.contains("fmi2DoStep: internal error (injected by the test)"),
+                "{msg}"
+            );
+        }
+        // Every other call is refused with fmi2Fatal and a message, and does not reach the model:
+        // the output buffer is left as it was.
+        let vr = 2u32;
+        let mut y = f64::NAN;
+        let mut st: fmi2FMUstate = null_mut();
+        let calls: Vec<(&str, fmi2Status)> = unsafe {
+            vec![
+                ("fmi2DoStep", fmi2DoStep(c, 0.0, 1e-4, 1)),
+                ("fmi2GetReal", fmi2GetReal(c, &vr, 1, &mut y)),
+                ("fmi2SetReal", fmi2SetReal(c, &vr, 1, &1.0)),
+                ("fmi2Reset", fmi2Reset(c)),
+                ("fmi2GetFMUstate", fmi2GetFMUstate(c, &mut st)),
+                ("fmi2Terminate", fmi2Terminate(c)),
+            ]
+        };
+        for (name, s) in calls {
+            assert_eq!(s, Status::Fatal as fmi2Status, "{name}");
+            let log = log.lock().unwrap();
+            assert!(
+                log.iter()
+                    .any(|(s, _, m)| *s == Status::Fatal && m.starts_with(name) && m.contains("Illegal call sequence")),
+                "{name} not logged"
+            );
+        }
+        assert!(y.is_nan(), "fmi2GetReal wrote {y} from a Fatal instance");
+        assert!(st.is_null());
+        unsafe { fmi2FreeInstance(c) };
+        assert_eq!(registry::lookup(c as usize), None, "freed");
+        assert_eq!(unsafe { fmi2DoStep(c, 0.0, 1e-4, 1) }, Status::Error as fmi2Status);
+    }
+
+    #[test]
+    fn a_stale_handle_never_frees_a_newer_instance() {
+        let (a, _la, _da) = live_instance();
+        unsafe { fmi2FreeInstance(a) };
+        let (b, _lb, _db) = live_instance();
+        unsafe {
+            fmi2FreeInstance(a); // second free of the first handle
+            assert_eq!(fmi2SetupExperiment(a, 0, 0.0, 0.0, 0, 0.0), Status::Error as fmi2Status);
+            assert_eq!(
+                fmi2SetupExperiment(b, 0, 0.0, 0.0, 0, 0.0),
+                0,
+                "b was freed by a's stale handle"
+            );
+            fmi2FreeInstance(b);
+        }
+    }
 }

@@ -3,9 +3,9 @@
 
 use super::model::{fmi_error, FmiError, FmuModel, Phase};
 use super::resources::FmuResources;
-use super::state::{is_allowed, FmiState};
+use super::state::{is_allowed, FmiFunction, FmiState};
+use super::state_bytes::{self, Header};
 use super::types::Status;
-use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Sent to the importer's logger: (status, category, message).
@@ -14,8 +14,20 @@ pub type LogFn = Box<dyn Fn(Status, &str, &str)>;
 /// Written at the head of every live instance, checked on every call.
 pub const INSTANCE_MAGIC: u64 = 0x4457_545f_464d_5532; // "DWT_FMU2"
 
-/// Why a call failed: an illegal call sequence leaves the state as it was; any other failure
-/// puts the instance into the Error state (FMI 2.0 §2.1.3: reset or restore a state to go on).
+/// The log category of a message with this status; every one is declared in the model
+/// description's <LogCategories> (a test holds the two together).
+pub fn log_category(status: Status) -> &'static str {
+    status.label()
+}
+
+/// Category of the call trace that fmi2SetDebugLogging switches on.
+pub const LOG_CALLS: &str = "logCalls";
+
+/// Relative tolerance on times: a step may end this far past stopTime (rounding of t + h).
+const TIME_TOLERANCE: f64 = 1e-9;
+
+/// Why a call failed. Either way the instance goes to the Error state (the policy in
+/// `state.rs`); a failure that is not an illegal call sequence names its cause.
 #[derive(Debug)]
 pub enum CallError {
     IllegalCall(String),
@@ -32,16 +44,6 @@ fn failed(msg: impl Into<String>) -> CallError {
     CallError::Failed(fmi_error(msg))
 }
 
-#[derive(Serialize, Deserialize)]
-struct StateFile {
-    format: String,
-    guid: String,
-    time: f64,
-    model: serde_json::Value,
-}
-
-const STATE_FORMAT: &str = "dwt-fmu-state/1";
-
 /// `repr(C)` keeps `magic` at offset 0, where `ffi.rs` checks it before trusting a pointer.
 #[repr(C)]
 pub struct Instance {
@@ -53,6 +55,8 @@ pub struct Instance {
     pub logging_on: bool,
     pub state: FmiState,
     pub time: f64,
+    /// From fmi2SetupExperiment when stopTimeDefined: no step may end past it (§2.1.6).
+    pub stop_time: Option<f64>,
     model: Box<dyn FmuModel>,
     /// FMU states handed out by fmi2GetFMUstate; the handle is the slot index + 1.
     saved: Vec<Option<Vec<u8>>>,
@@ -109,27 +113,29 @@ impl Instance {
             logging_on,
             state: FmiState::Instantiated,
             time: 0.0,
+            stop_time: None,
             model,
             saved: Vec::new(),
         })
     }
 
     pub fn log(&self, status: Status, message: &str) {
-        (self.log)(status, status.label(), message);
+        (self.log)(status, log_category(status), message);
     }
 
     pub fn log_call(&self, message: &str) {
         if self.logging_on {
-            (self.log)(Status::Ok, "logCalls", message);
+            (self.log)(Status::Ok, LOG_CALLS, message);
         }
     }
 
-    pub fn check_allowed(&self, function: &str) -> Result<(), CallError> {
+    pub fn check_allowed(&self, function: FmiFunction) -> Result<(), CallError> {
         if is_allowed(function, self.state) {
             Ok(())
         } else {
             Err(CallError::IllegalCall(format!(
-                "{function}: Illegal call sequence (the instance is in state {:?})",
+                "{}: Illegal call sequence (the instance is in state {:?})",
+                function.name(),
                 self.state
             )))
         }
@@ -156,6 +162,7 @@ impl Instance {
             }
         }
         self.time = start_time;
+        self.stop_time = stop_time;
         Ok(Status::Ok)
     }
 
@@ -178,6 +185,7 @@ impl Instance {
     pub fn reset(&mut self) -> Result<Status, CallError> {
         self.model.reset()?;
         self.time = 0.0;
+        self.stop_time = None;
         self.state = FmiState::Instantiated;
         Ok(Status::Ok)
     }
@@ -219,6 +227,14 @@ impl Instance {
                 self.time
             )));
         }
+        if let Some(stop) = self.stop_time {
+            let end = t + h;
+            if end > stop + TIME_TOLERANCE * stop.abs().max(h) {
+                return Err(failed(format!(
+                    "fmi2DoStep: the step from {t} s by {h} s ends at {end} s, past stopTime = {stop} s set by fmi2SetupExperiment"
+                )));
+            }
+        }
         self.model.do_step(h)?;
         self.time = t + h;
         Ok(Status::Ok)
@@ -228,30 +244,32 @@ impl Instance {
         self.time
     }
 
-    fn state_bytes(&self) -> Vec<u8> {
-        serde_json::to_vec(&StateFile {
-            format: STATE_FORMAT.into(),
-            guid: self.guid.clone(),
+    /// Encode the current state into `out`, reusing its allocation.
+    fn write_state(&self, out: &mut Vec<u8>) {
+        let header = Header {
             time: self.time,
-            model: self.model.snapshot(),
-        })
-        .expect("state serialises")
+            fmi_state: self.state as u16,
+        };
+        state_bytes::encode(out, &self.guid, header, |w| self.model.save_state(w));
+    }
+
+    /// The stored FMI state of a checked header (only states a state can be taken in).
+    fn stored_fmi_state(header: &Header) -> Result<FmiState, CallError> {
+        FmiState::from_bits(header.fmi_state)
+            .filter(|s| is_allowed(FmiFunction::GetFMUstate, *s))
+            .ok_or_else(|| failed(format!("FMU state holds an invalid FMI state {:#x}", header.fmi_state)))
     }
 
     fn restore_bytes(&mut self, bytes: &[u8]) -> Result<(), CallError> {
-        let s: StateFile = serde_json::from_slice(bytes)
-            .map_err(|e| failed(format!("not a serialized FMU state of this FMU: {e}")))?;
-        if s.format != STATE_FORMAT || s.guid != self.guid {
-            return Err(failed(format!(
-                "FMU state was taken from another FMU (GUID {})",
-                s.guid
-            )));
-        }
-        if !s.time.is_finite() {
+        let (header, mut r) = state_bytes::decode(bytes, &self.guid)?;
+        if !header.time.is_finite() {
             return Err(failed("FMU state holds a non-finite time"));
         }
-        self.model.restore(&s.model)?;
-        self.time = s.time;
+        let fmi_state = Self::stored_fmi_state(&header)?;
+        self.model.load_state(&mut r)?;
+        self.time = header.time;
+        // Back to where the state was taken (an Error is left behind, §2.1.8).
+        self.state = fmi_state;
         Ok(())
     }
 
@@ -269,13 +287,16 @@ impl Instance {
 
     /// fmi2GetFMUstate: fill `handle` (0 = new) and return it.
     pub fn get_fmu_state(&mut self, handle: usize) -> Result<usize, CallError> {
-        let bytes = self.state_bytes();
         if handle != 0 {
             self.slot(handle)?;
-            self.saved[handle - 1] = Some(bytes);
+            let mut buf = self.saved[handle - 1].take().unwrap_or_default();
+            self.write_state(&mut buf);
+            self.saved[handle - 1] = Some(buf);
             return Ok(handle);
         }
-        self.store(bytes)
+        let mut buf = Vec::new();
+        self.write_state(&mut buf);
+        self.store(buf)
     }
 
     fn store(&mut self, bytes: Vec<u8>) -> Result<usize, CallError> {
@@ -288,16 +309,12 @@ impl Instance {
     }
 
     pub fn set_fmu_state(&mut self, handle: usize) -> Result<Status, CallError> {
-        let bytes = self.slot(handle)?.clone();
-        self.restore_bytes(&bytes)?;
-        // A restored state is a consistent point to go on from (FMI 2.0 §2.1.8).
-        if matches!(
-            self.state,
-            FmiState::Error | FmiState::StepFailed | FmiState::StepCanceled
-        ) {
-            self.state = FmiState::StepComplete;
-        }
-        Ok(Status::Ok)
+        self.slot(handle)?;
+        // Out of its slot while restoring (no copy), put back whatever happens.
+        let bytes = self.saved[handle - 1].take().expect("slot checked");
+        let result = self.restore_bytes(&bytes);
+        self.saved[handle - 1] = Some(bytes);
+        result.map(|_| Status::Ok)
     }
 
     pub fn free_fmu_state(&mut self, handle: usize) -> Result<Status, CallError> {
@@ -327,18 +344,11 @@ impl Instance {
     }
 
     pub fn deserialize(&mut self, bytes: &[u8], handle: usize) -> Result<usize, CallError> {
-        // Check it parses and belongs here before handing out a handle.
-        let s: StateFile = serde_json::from_slice(bytes).map_err(|e| {
-            failed(format!(
-                "fmi2DeSerializeFMUstate: not a serialized state of this FMU: {e}"
-            ))
-        })?;
-        if s.guid != self.guid {
-            return Err(failed(format!(
-                "fmi2DeSerializeFMUstate: state was serialized by another FMU (GUID {})",
-                s.guid
-            )));
-        }
+        // Check it all before handing out a handle: header, checksum, GUID, the model's payload.
+        let (header, mut r) =
+            state_bytes::decode(bytes, &self.guid).map_err(|e| failed(format!("fmi2DeSerializeFMUstate: {e}")))?;
+        Self::stored_fmi_state(&header)?;
+        self.model.check_state(&mut r)?;
         if handle != 0 && self.slot(handle).is_ok() {
             self.saved[handle - 1] = Some(bytes.to_vec());
             return Ok(handle);
@@ -346,8 +356,15 @@ impl Instance {
         self.store(bytes.to_vec())
     }
 
-    /// Leaves the instance after a failed call.
+    /// Leaves the instance after a failed call (a Fatal instance stays Fatal).
     pub fn mark_error(&mut self) {
-        self.state = FmiState::Error;
+        if self.state != FmiState::Fatal {
+            self.state = FmiState::Error;
+        }
+    }
+
+    /// After a caught panic: nothing is trusted any more, only fmi2FreeInstance is accepted.
+    pub fn mark_fatal(&mut self) {
+        self.state = FmiState::Fatal;
     }
 }

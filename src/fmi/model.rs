@@ -1,6 +1,7 @@
 //! What the FMI layer asks of a model: FMI-shaped calls on plain Rust types, every failure a
 //! `Result`. The ABI in `ffi.rs` knows no model; `instance.rs` drives one through this trait.
 
+use super::state_bytes::{StateReader, StateWriter};
 use super::variables::VariableTable;
 
 /// A failed call, with the message the importer's logger receives.
@@ -43,8 +44,14 @@ pub trait FmuModel {
     /// Back to the state right after instantiation (start values, zero state).
     fn reset(&mut self) -> Result<(), FmiError>;
 
-    /// Everything that changes while running, as JSON (FMU state snapshots and serialization).
-    fn snapshot(&self) -> serde_json::Value;
+    /// Write what changes while running (states, inputs, settable parameters) into an FMU
+    /// state; the design itself stays out (masters that roll back call this every step).
+    fn save_state(&self, w: &mut StateWriter);
 
-    fn restore(&mut self, snapshot: &serde_json::Value) -> Result<(), FmiError>;
+    /// Read a payload written by `save_state` without applying it (fmi2DeSerializeFMUstate
+    /// refuses a bad one before handing out a handle).
+    fn check_state(&self, r: &mut StateReader) -> Result<(), FmiError>;
+
+    /// Apply a payload written by `save_state`; nothing changes if it is refused.
+    fn load_state(&mut self, r: &mut StateReader) -> Result<(), FmiError>;
 }

@@ -23,6 +23,14 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
         "Errors: a call failed; the message says which value and why",
     ),
     ("logStatusWarning", "Warnings"),
+    (
+        "logStatusDiscard",
+        "Discarded calls: a status this FMU cannot report (steps run synchronously)",
+    ),
+    (
+        "logStatusFatal",
+        "Fatal: an internal error; the instance accepts only fmi2FreeInstance afterwards",
+    ),
     ("logCalls", "Each FMI call (debug logging)"),
 ];
 
@@ -291,4 +299,21 @@ pub fn to_xml(fi: &FmuInterface) -> String {
     ser.indent(' ', 2);
     md.serialize(ser).expect("the model description always serialises");
     format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::LOG_CATEGORIES;
+    use crate::fmi::instance::{log_category, LOG_CALLS};
+    use crate::fmi::types::Status;
+
+    #[test]
+    fn every_category_the_fmu_logs_with_is_declared() {
+        let declared: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
+        // Instance::log is called with these statuses (OK messages go to logCalls only).
+        for s in [Status::Warning, Status::Discard, Status::Error, Status::Fatal] {
+            assert!(declared.contains(&log_category(s)), "{} not declared", log_category(s));
+        }
+        assert!(declared.contains(&LOG_CALLS));
+    }
 }

@@ -3,10 +3,10 @@
 //! every exciter parameter are fixed parameters that may be set before initialization ends.
 
 use super::model::{fmi_error, FmiError, FmuModel, Phase};
+use super::state_bytes::{StateReader, StateWriter};
 use super::variables::{Causality, Variability, VariableTable};
 use crate::exciters::ExciterParam;
 use crate::rig::{discrete::whole_steps, simulator::SimState, OutputKind, RigDesign, Simulator};
-use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Role {
@@ -48,9 +48,10 @@ fn rig_variables(design: &RigDesign) -> (VariableTable, Vec<Role>) {
         Causality::Parameter,
         Variability::Fixed,
         "s",
-        "fixed internal step of the exact zero-order-hold discretisation; communication steps must be whole multiples of it",
+        "fixed internal step of the exact zero-order-hold discretisation, > 0; communication steps must be whole multiples of it",
         Some(design.internal_step_s),
-        Some(0.0),
+        // No `min`: the XML's min is inclusive and 0 is refused; the description says "> 0".
+        None,
     );
     roles.push(Role::InternalStep);
     for i in 0..j {
@@ -86,14 +87,21 @@ fn rig_variables(design: &RigDesign) -> (VariableTable, Vec<Role>) {
     }
     for (i, e) in design.exciters.iter().enumerate() {
         for p in ExciterParam::ALL {
+            // `min` is inclusive in the XML: declared 0 only where 0 is accepted; the
+            // strictly positive ones say "> 0" in their description instead.
+            let (rule, min) = if p.zero_allowed() {
+                (">= 0", Some(0.0))
+            } else {
+                ("> 0", None)
+            };
             t.push(
                 format!("exciter[{}].{}", i + 1, p.field_name()),
                 Causality::Parameter,
                 Variability::Fixed,
                 p.unit(),
-                format!("exciter {}: {}", i + 1, p.description()),
+                format!("exciter {}: {}, {rule}", i + 1, p.description()),
                 Some(p.get(&e.params)),
-                Some(0.0),
+                min,
             );
             roles.push(Role::Param(i, p));
         }
@@ -101,9 +109,11 @@ fn rig_variables(design: &RigDesign) -> (VariableTable, Vec<Role>) {
     (t, roles)
 }
 
-#[derive(Serialize, Deserialize)]
-struct RigSnapshot {
-    design: RigDesign,
+/// An FMU state of the rig, decoded: the settable parameters and the simulator's running part.
+struct RigState {
+    internal_step_s: f64,
+    /// ExciterParam::ALL of each exciter in turn.
+    params: Vec<f64>,
     sim: SimState,
 }
 
@@ -244,24 +254,87 @@ impl FmuModel for RigFmu {
         self.rebuild()
     }
 
-    fn snapshot(&self) -> serde_json::Value {
-        serde_json::to_value(RigSnapshot {
-            design: self.current.clone(),
-            sim: self.sim.snapshot(),
-        })
-        .expect("snapshot serialises")
+    fn save_state(&self, w: &mut StateWriter) {
+        w.f64(self.current.internal_step_s);
+        w.u32((self.current.exciters.len() * ExciterParam::ALL.len()) as u32);
+        for e in &self.current.exciters {
+            for p in ExciterParam::ALL {
+                w.f64(p.get(&e.params));
+            }
+        }
+        w.f64s(self.sim.state());
+        w.u32(self.sim.n_inputs() as u32);
+        for i in 0..self.sim.n_inputs() {
+            w.f64(self.sim.input(i));
+        }
+        w.u64(self.sim.steps_taken());
     }
 
-    fn restore(&mut self, snapshot: &serde_json::Value) -> Result<(), FmiError> {
-        let s: RigSnapshot = serde_json::from_value(snapshot.clone())
-            .map_err(|e| fmi_error(format!("FMU state is not a DwtRig state: {e}")))?;
-        if s.design.n_exciters() != self.nominal.n_exciters() || s.design.n_modes() != self.nominal.n_modes() {
-            return Err(fmi_error("FMU state belongs to a rig of another size"));
-        }
-        if s.design != self.current || self.dirty {
-            self.current = s.design;
-            self.rebuild()?;
+    fn check_state(&self, r: &mut StateReader) -> Result<(), FmiError> {
+        self.parse_state(r).map(|_| ())
+    }
+
+    fn load_state(&mut self, r: &mut StateReader) -> Result<(), FmiError> {
+        let s = self.parse_state(r)?;
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let unchanged = same(s.internal_step_s, self.current.internal_step_s)
+            && self
+                .current
+                .exciters
+                .iter()
+                .flat_map(|e| ExciterParam::ALL.map(|p| p.get(&e.params)))
+                .zip(&s.params)
+                .all(|(a, b)| same(a, *b));
+        // Rebuild the discretised matrices only when the parameters differ (milliseconds);
+        // otherwise restoring is copying a few hundred numbers.
+        if !unchanged || self.dirty {
+            let mut design = self.current.clone();
+            design.internal_step_s = s.internal_step_s;
+            for (e, values) in design.exciters.iter_mut().zip(s.params.chunks(ExciterParam::ALL.len())) {
+                for (p, v) in ExciterParam::ALL.into_iter().zip(values) {
+                    p.set(&mut e.params, *v);
+                }
+            }
+            let (_, sim) = crate::rig::simulator_for(&design).map_err(fmi_error)?;
+            self.current = design;
+            self.sim = sim;
+            self.dirty = false;
         }
         self.sim.restore(&s.sim).map_err(fmi_error)
+    }
+}
+
+impl RigFmu {
+    /// Decode and check a state payload against this rig's sizes and parameter rules.
+    fn parse_state(&self, r: &mut StateReader) -> Result<RigState, FmiError> {
+        let internal_step_s = r.f64("internal_step_s")?;
+        if !(internal_step_s.is_finite() && internal_step_s > 0.0) {
+            return Err(fmi_error(format!(
+                "FMU state holds internal_step_s = {internal_step_s}, which must be finite and > 0"
+            )));
+        }
+        let n_params = self.current.exciters.len() * ExciterParam::ALL.len();
+        let params = r.f64s(n_params, "exciter parameters")?;
+        for (k, v) in params.iter().enumerate() {
+            let p = ExciterParam::ALL[k % ExciterParam::ALL.len()];
+            p.check(*v).map_err(|msg| {
+                fmi_error(format!(
+                    "FMU state holds exciter[{}].{msg}",
+                    k / ExciterParam::ALL.len() + 1
+                ))
+            })?;
+        }
+        let x = r.f64s(self.sim.state().len(), "rig states")?;
+        let u = r.f64s(self.sim.n_inputs(), "inputs")?;
+        let steps_taken = r.u64("steps taken")?;
+        r.finish()?;
+        if x.iter().chain(&u).any(|v| !v.is_finite()) {
+            return Err(fmi_error("FMU state holds non-finite states or inputs"));
+        }
+        Ok(RigState {
+            internal_step_s,
+            params,
+            sim: SimState { x, u, steps_taken },
+        })
     }
 }
