@@ -1,6 +1,8 @@
 //! doStep of DwtRig through the C ABI, as a master calls it: 10 modes, 4 exciters, 10 kHz
 //! internal step. Prints the real-time factor and the flops per internal step, so the achieved
-//! rate can be held against the machine's.
+//! rate can be held against the machine's. Also fmi2GetFMUstate + fmi2SetFMUstate, which masters
+//! that roll back call every step. Every status is checked (assert, not debug_assert): a call that
+//! failed would otherwise look like a speed-up.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -50,18 +52,26 @@ fn rig() -> Rig {
 }
 
 impl Rig {
-    /// One master cycle: set the 4 voltages, step, read all 20 outputs.
-    fn cycle(&mut self, h: f64) -> f64 {
+    /// One master cycle: set the 4 voltages, step, read all 20 outputs. Returns the three
+    /// statuses beside an output, so the timed loop checks them at a cost of one compare.
+    fn cycle(&mut self, h: f64) -> (fmi2Status, f64) {
         let u = [0.3 * (self.t * 60.0).sin(), 0.1, -0.2, 0.05];
-        let mut y = [0.0; 20];
-        unsafe {
-            fmi2SetReal(self.c, self.inputs.as_ptr(), 4, u.as_ptr());
-            let s = fmi2DoStep(self.c, self.t, h, 1);
-            debug_assert_eq!(s, 0);
-            fmi2GetReal(self.c, self.outputs.as_ptr(), self.outputs.len(), y.as_mut_ptr());
-        }
+        let mut y = [f64::NAN; 20];
+        let s = unsafe {
+            fmi2SetReal(self.c, self.inputs.as_ptr(), 4, u.as_ptr())
+                | fmi2DoStep(self.c, self.t, h, 1)
+                | fmi2GetReal(self.c, self.outputs.as_ptr(), self.outputs.len(), y.as_mut_ptr())
+        };
         self.t += h;
-        y[12]
+        (s, y[12])
+    }
+
+    /// A cycle whose statuses must all be fmi2OK (OK = 0, so their OR is 0 only if all are).
+    fn checked_cycle(&mut self, h: f64) -> f64 {
+        let (s, y) = self.cycle(h);
+        assert_eq!(s, 0, "a call failed at t = {}", self.t);
+        assert!(y.is_finite());
+        y
     }
 }
 
@@ -76,12 +86,12 @@ fn real_time_factor(h: f64) -> (f64, f64) {
     let mut r = rig();
     let warm = Instant::now();
     while warm.elapsed().as_secs_f64() < 0.5 {
-        black_box(r.cycle(h));
+        black_box(r.checked_cycle(h));
     }
     let n = 2_000_000usize;
     let t0 = Instant::now();
     for _ in 0..n {
-        black_box(r.cycle(h));
+        black_box(r.checked_cycle(h));
     }
     let per = t0.elapsed().as_secs_f64() / n as f64;
     (per, h / per)
@@ -98,17 +108,39 @@ fn bench(c: &mut Criterion) {
         ("h = 1 ms (10 internal steps)", 1e-3),
     ] {
         let mut r = rig();
-        g.bench_function(label, |b| b.iter(|| black_box(r.cycle(h))));
+        g.bench_function(label, |b| b.iter(|| black_box(r.checked_cycle(h))));
     }
     {
         let mut r = rig();
         g.bench_function("doStep alone, h = 0.1 ms", |b| {
             b.iter(|| {
                 let s = unsafe { fmi2DoStep(r.c, r.t, 1e-4, 1) };
+                assert_eq!(s, 0, "fmi2DoStep failed at t = {}", r.t);
                 r.t += 1e-4;
                 black_box(s)
             })
         });
+    }
+    {
+        // A rolling-back master: take the state into one reused handle, then restore it.
+        let mut r = rig();
+        for _ in 0..100 {
+            r.checked_cycle(1e-4);
+        }
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(unsafe { fmi2GetFMUstate(r.c, &mut state) }, 0);
+        let mut size = 0usize;
+        assert_eq!(unsafe { fmi2SerializedFMUstateSize(r.c, state, &mut size) }, 0);
+        eprintln!("DwtRig FMU state: {size} bytes serialized");
+        g.bench_function("fmi2GetFMUstate + fmi2SetFMUstate", |b| {
+            b.iter(|| {
+                let s = unsafe { fmi2GetFMUstate(r.c, &mut state) | fmi2SetFMUstate(r.c, state) };
+                assert_eq!(s, 0, "get/set FMU state failed");
+                black_box(s)
+            })
+        });
+        // The restored state goes on stepping from where it was taken.
+        r.checked_cycle(1e-4);
     }
     g.finish();
     for h in [1e-4, 1e-3] {

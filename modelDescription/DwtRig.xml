@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DwtRig" guid="{473fdb4f-dce8-970c-24bb-e705ccb4f437}" description="DWT rig 'paper-plate': 10 modes of 'paper-plate' coupled with 4 electromagnetic exciters (amplifier voltages in, point motions and exciter forces out)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DwtRig" guid="{7f0e92e2-0da5-3b17-6423-cfe144e9a207}" description="DWT rig 'paper-plate': 10 modes of 'paper-plate' coupled with 4 electromagnetic exciters (amplifier voltages in, point motions and exciter forces out)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DwtRig" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -48,12 +48,14 @@
   <LogCategories>
     <Category name="logStatusError" description="Errors: a call failed; the message says which value and why"/>
     <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logStatusDiscard" description="Discarded calls: a status this FMU cannot report (steps run synchronously)"/>
+    <Category name="logStatusFatal" description="Fatal: an internal error; the instance accepts only fmi2FreeInstance afterwards"/>
     <Category name="logCalls" description="Each FMI call (debug logging)"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="internal_step_s" valueReference="1" description="fixed internal step of the exact zero-order-hold discretisation; communication steps must be whole multiples of it" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.0001" min="0"/>
+    <ScalarVariable name="internal_step_s" valueReference="1" description="fixed internal step of the exact zero-order-hold discretisation, &gt; 0; communication steps must be whole multiples of it" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.0001"/>
     </ScalarVariable>
     <ScalarVariable name="amplifier_voltage[1]" valueReference="2" description="input voltage of power amplifier 1 (held over a communication step)" causality="input" variability="continuous">
       <Real unit="V" start="0"/>
@@ -127,89 +129,89 @@
     <ScalarVariable name="coil_current[4]" valueReference="25" description="coil current of exciter 4 (node 69, tz)" causality="output" variability="continuous">
       <Real unit="A"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[1].mass_kg" valueReference="26" description="exciter 1: moving coil and rod mass m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0.66" min="0"/>
+    <ScalarVariable name="exciter[1].mass_kg" valueReference="26" description="exciter 1: moving coil and rod mass m, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="0.66"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[1].damping_n_s_m" valueReference="27" description="exciter 1: suspension damping c" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter[1].damping_n_s_m" valueReference="27" description="exciter 1: suspension damping c, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" start="20.3" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[1].stiffness_n_m" valueReference="28" description="exciter 1: suspension stiffness k" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter[1].stiffness_n_m" valueReference="28" description="exciter 1: suspension stiffness k, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" start="6077.6" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[1].force_constant_n_a" valueReference="29" description="exciter 1: force constant K_f (= back-EMF constant)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/A" start="7.3" min="0"/>
+    <ScalarVariable name="exciter[1].force_constant_n_a" valueReference="29" description="exciter 1: force constant K_f (= back-EMF constant), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/A" start="7.3"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[1].resistance_ohm" valueReference="30" description="exciter 1: coil resistance R" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" start="0.52" min="0"/>
+    <ScalarVariable name="exciter[1].resistance_ohm" valueReference="30" description="exciter 1: coil resistance R, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Ohm" start="0.52"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[1].inductance_h" valueReference="31" description="exciter 1: coil inductance L" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" start="0.000586" min="0"/>
+    <ScalarVariable name="exciter[1].inductance_h" valueReference="31" description="exciter 1: coil inductance L, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="H" start="0.000586"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[1].amplifier_gain" valueReference="32" description="exciter 1: power amplifier voltage gain G_V" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1" min="0"/>
+    <ScalarVariable name="exciter[1].amplifier_gain" valueReference="32" description="exciter 1: power amplifier voltage gain G_V, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[2].mass_kg" valueReference="33" description="exciter 2: moving coil and rod mass m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0.66" min="0"/>
+    <ScalarVariable name="exciter[2].mass_kg" valueReference="33" description="exciter 2: moving coil and rod mass m, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="0.66"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[2].damping_n_s_m" valueReference="34" description="exciter 2: suspension damping c" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter[2].damping_n_s_m" valueReference="34" description="exciter 2: suspension damping c, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" start="20.3" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[2].stiffness_n_m" valueReference="35" description="exciter 2: suspension stiffness k" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter[2].stiffness_n_m" valueReference="35" description="exciter 2: suspension stiffness k, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" start="6077.6" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[2].force_constant_n_a" valueReference="36" description="exciter 2: force constant K_f (= back-EMF constant)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/A" start="7.3" min="0"/>
+    <ScalarVariable name="exciter[2].force_constant_n_a" valueReference="36" description="exciter 2: force constant K_f (= back-EMF constant), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/A" start="7.3"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[2].resistance_ohm" valueReference="37" description="exciter 2: coil resistance R" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" start="0.52" min="0"/>
+    <ScalarVariable name="exciter[2].resistance_ohm" valueReference="37" description="exciter 2: coil resistance R, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Ohm" start="0.52"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[2].inductance_h" valueReference="38" description="exciter 2: coil inductance L" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" start="0.000586" min="0"/>
+    <ScalarVariable name="exciter[2].inductance_h" valueReference="38" description="exciter 2: coil inductance L, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="H" start="0.000586"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[2].amplifier_gain" valueReference="39" description="exciter 2: power amplifier voltage gain G_V" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1" min="0"/>
+    <ScalarVariable name="exciter[2].amplifier_gain" valueReference="39" description="exciter 2: power amplifier voltage gain G_V, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[3].mass_kg" valueReference="40" description="exciter 3: moving coil and rod mass m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0.66" min="0"/>
+    <ScalarVariable name="exciter[3].mass_kg" valueReference="40" description="exciter 3: moving coil and rod mass m, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="0.66"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[3].damping_n_s_m" valueReference="41" description="exciter 3: suspension damping c" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter[3].damping_n_s_m" valueReference="41" description="exciter 3: suspension damping c, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" start="20.3" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[3].stiffness_n_m" valueReference="42" description="exciter 3: suspension stiffness k" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter[3].stiffness_n_m" valueReference="42" description="exciter 3: suspension stiffness k, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" start="6077.6" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[3].force_constant_n_a" valueReference="43" description="exciter 3: force constant K_f (= back-EMF constant)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/A" start="7.3" min="0"/>
+    <ScalarVariable name="exciter[3].force_constant_n_a" valueReference="43" description="exciter 3: force constant K_f (= back-EMF constant), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/A" start="7.3"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[3].resistance_ohm" valueReference="44" description="exciter 3: coil resistance R" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" start="0.52" min="0"/>
+    <ScalarVariable name="exciter[3].resistance_ohm" valueReference="44" description="exciter 3: coil resistance R, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Ohm" start="0.52"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[3].inductance_h" valueReference="45" description="exciter 3: coil inductance L" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" start="0.000586" min="0"/>
+    <ScalarVariable name="exciter[3].inductance_h" valueReference="45" description="exciter 3: coil inductance L, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="H" start="0.000586"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[3].amplifier_gain" valueReference="46" description="exciter 3: power amplifier voltage gain G_V" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1" min="0"/>
+    <ScalarVariable name="exciter[3].amplifier_gain" valueReference="46" description="exciter 3: power amplifier voltage gain G_V, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[4].mass_kg" valueReference="47" description="exciter 4: moving coil and rod mass m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0.66" min="0"/>
+    <ScalarVariable name="exciter[4].mass_kg" valueReference="47" description="exciter 4: moving coil and rod mass m, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="0.66"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[4].damping_n_s_m" valueReference="48" description="exciter 4: suspension damping c" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter[4].damping_n_s_m" valueReference="48" description="exciter 4: suspension damping c, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" start="20.3" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[4].stiffness_n_m" valueReference="49" description="exciter 4: suspension stiffness k" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter[4].stiffness_n_m" valueReference="49" description="exciter 4: suspension stiffness k, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" start="6077.6" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[4].force_constant_n_a" valueReference="50" description="exciter 4: force constant K_f (= back-EMF constant)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/A" start="7.3" min="0"/>
+    <ScalarVariable name="exciter[4].force_constant_n_a" valueReference="50" description="exciter 4: force constant K_f (= back-EMF constant), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/A" start="7.3"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[4].resistance_ohm" valueReference="51" description="exciter 4: coil resistance R" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" start="0.52" min="0"/>
+    <ScalarVariable name="exciter[4].resistance_ohm" valueReference="51" description="exciter 4: coil resistance R, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Ohm" start="0.52"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[4].inductance_h" valueReference="52" description="exciter 4: coil inductance L" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" start="0.000586" min="0"/>
+    <ScalarVariable name="exciter[4].inductance_h" valueReference="52" description="exciter 4: coil inductance L, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="H" start="0.000586"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter[4].amplifier_gain" valueReference="53" description="exciter 4: power amplifier voltage gain G_V" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1" min="0"/>
+    <ScalarVariable name="exciter[4].amplifier_gain" valueReference="53" description="exciter 4: power amplifier voltage gain G_V, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -399,6 +399,53 @@ CHILD = textwrap.dedent(
 )
 
 
+STALE_CHILD = textwrap.dedent(
+    r"""
+    import ctypes, json, sys
+    sys.path.insert(0, sys.argv[1])
+    import fmpy
+    from dwt_reference import RigInstance
+    unzip, fmu = sys.argv[2], sys.argv[3]
+    md = fmpy.read_model_description(fmu)
+    a = RigInstance(unzip, md, name="A").instantiate()
+    lib, ca = a.fmu.dll, a.fmu.component
+    lib.fmi2FreeInstance.argtypes = [ctypes.c_void_p]
+    lib.fmi2DoStep.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+    lib.fmi2Reset.argtypes = [ctypes.c_void_p]
+    lib.fmi2FreeInstance(ca)
+    b = RigInstance(unzip, md, name="B").instantiate().initialize()
+    cb = b.fmu.component
+    garbage = (ctypes.c_uint8 * 4096)(*([0xA5] * 4096))
+    lib.fmi2FreeInstance(ca)  # second free of A: must not free B, even at A's old address
+    lib.fmi2FreeInstance(ctypes.addressof(garbage))
+    out = {
+        "doStep on freed A": lib.fmi2DoStep(ca, 0.0, 1e-4, 1),
+        "reset on garbage": lib.fmi2Reset(ctypes.addressof(garbage) + 8),
+        "doStep on B": lib.fmi2DoStep(cb, 0.0, 1e-4, 1),
+    }
+    lib.fmi2FreeInstance(cb)
+    out["doStep on freed B"] = lib.fmi2DoStep(cb, 1e-4, 1e-4, 1)
+    print(json.dumps(out))
+    """
+)
+
+
+def test_double_free_and_stale_pointers_are_refused(extracted, scratch):
+    """A freed handle is never dereferenced again (a registry of live handles, never reused)."""
+    unzip, _ = extracted(CASE)
+    script = scratch / "stale_child.py"
+    script.write_text(STALE_CHILD)
+    p = subprocess.run(
+        [sys.executable, str(script), str(Path(__file__).parent), unzip, str(ref.case_fmu(CASE))],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert p.returncode == 0, f"child died (rc {p.returncode}): {p.stderr[-2000:]}"
+    res = json.loads(p.stdout.strip().splitlines()[-1])
+    assert res == {"doStep on freed A": 3, "reset on garbage": 3, "doStep on B": 0, "doStep on freed B": 3}
+
+
 def test_null_and_foreign_pointers_are_refused(extracted, scratch):
     unzip, _ = extracted(CASE)
     script = scratch / "null_child.py"
@@ -506,8 +553,8 @@ def _inputs(n, j, seed):
 
 
 def same(a, b):
-    # Replays agree to rounding; bit-exactness is checked (and currently fails) separately below.
-    np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-18)
+    # A replay from a restored state repeats the same arithmetic: equal bit for bit.
+    assert np.array_equal(np.asarray(a).view(np.uint64), np.asarray(b).view(np.uint64))
 
 
 def test_fmu_state_round_trip(rig, extracted):
@@ -526,9 +573,10 @@ def test_fmu_state_round_trip(rig, extracted):
     same(y2, y1)
 
     blob = inst.fmu.serializeFMUstate(state)
-    assert isinstance(blob, bytes) and len(blob) > 0
+    assert isinstance(blob, bytes) and 0 < len(blob) < 4096  # what runs, not the design
     inst.fmu.freeFMUstate(state)
     state2 = inst.fmu.deSerializeFMUstate(blob)
+    assert inst.fmu.serializeFMUstate(state2) == blob  # deserialize + serialize: the same bytes
     inst.fmu.setFMUstate(state2)
     same(inst.run(U2, H, outs, k0=100), y1)
     inst.fmu.freeFMUstate(state2)
@@ -586,6 +634,169 @@ def test_foreign_or_garbage_state_is_refused(rig):
     inst.fmu.reset()
     inst.initialize()
     expect_error(log, lambda: inst.fmu.deSerializeFMUstate(b"not a state at all"), "not a serialized")
+    # One flipped bit anywhere in a good state: refused by its checksum, never applied.
+    inst.fmu.reset()  # out of the Error state the garbage left
+    inst.initialize()
+    blob = inst.fmu.serializeFMUstate(inst.fmu.getFMUstate())
+    for k in (0, 7, len(blob) // 2, len(blob) - 9, len(blob) - 1):
+        inst.fmu.reset()
+        inst.initialize()
+        bad = bytearray(blob)
+        bad[k] ^= 0x04
+        expect_error(log, lambda: inst.fmu.deSerializeFMUstate(bytes(bad)), "fmi2DeSerializeFMUstate")
+
+
+# ---- stopTime, the Error-state policy, log categories ------------------------------------------------
+
+
+def test_step_past_stop_time_is_an_error(rig):
+    """FMI 2.0 §2.1.6: with stopTimeDefined, a doStep that ends past stopTime is an error."""
+    log = LogCapture()
+    inst = rig(CASE, log=log)
+    inst.fmu.setupExperiment(startTime=0.0, stopTime=10 * H)
+    inst.fmu.enterInitializationMode()
+    inst.fmu.exitInitializationMode()
+    for k in range(10):
+        inst.fmu.doStep(k * H, H)  # the last one ends at stopTime (to rounding): legal
+    expect_error(log, lambda: inst.fmu.doStep(10 * H, H), "ends at 0.0011", "past stopTime = 0.001 s")
+    # Without a stop time the eleventh step is fine.
+    inst.fmu.reset()
+    inst.initialize()
+    for k in range(11):
+        inst.fmu.doStep(k * H, H)
+
+
+def test_error_state_policy_as_documented(rig):
+    """README: any fmi2Error (an illegal call included) leaves the instance in Error, where only
+    reading values and status, restoring a stored state, reset and free are accepted."""
+    log = LogCapture()
+    inst = rig(CASE, log=log)
+    reach(inst, "running")
+    state = inst.fmu.getFMUstate()
+    y = inst.get("coil_current[1]")
+    expect_error(log, lambda: inst.fmu.exitInitializationMode(), "Illegal call sequence", "StepComplete")
+    # Error: values can be read, nothing can be changed or stepped, no state taken.
+    assert inst.get("coil_current[1]") == y
+    assert inst.fmu.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(2 * H)
+    expect_error(log, lambda: inst.fmu.doStep(2 * H, H), "fmi2DoStep", "Illegal call sequence", "Error")
+    expect_error(log, lambda: inst.set(**{V1: 1.0}), "fmi2SetReal", "Error")
+    expect_error(log, lambda: inst.fmu.getFMUstate(), "fmi2GetFMUstate", "Error")
+    expect_error(log, lambda: inst.fmu.terminate(), "fmi2Terminate", "Error")
+    # A stored state brings it back to where the state was taken: stepping goes on.
+    inst.fmu.setFMUstate(state)
+    inst.fmu.doStep(2 * H, H)
+    inst.fmu.freeFMUstate(state)
+    # An illegal call before initialization is an error too; reset recovers.
+    inst.fmu.reset()
+    expect_error(log, lambda: inst.fmu.doStep(0.0, H), "Illegal call sequence", "Instantiated")
+    expect_error(log, lambda: inst.fmu.setupExperiment(startTime=0.0), "Illegal call sequence", "Error")
+    inst.fmu.reset()
+    inst.initialize()
+    inst.fmu.doStep(0.0, H)
+
+
+def test_every_logged_category_is_declared(rig, extracted):
+    _, md = extracted(CASE)
+    declared = {c.name for c in md.logCategories}
+    log = LogCapture()
+    inst = rig(CASE, log=log)
+    inst.fmu.setDebugLogging(True, [])
+    reach(inst, "running")
+    with pytest.raises(FMICallException):
+        inst.fmu.doStep(0.0, H)
+    inst.fmu.reset()
+    inst.initialize()
+    with pytest.raises(FMICallException) as e:
+        inst.fmu.getStatus(0)  # fmi2Discard, logged
+    assert e.value.status == 2
+    used = {r.category for r in log.records}
+    assert {"logCalls", "logStatusError", "logStatusDiscard"} <= used, used
+    assert used <= declared, used - declared
+
+
+# ---- random call sequences against an independent model of the state machine ----------------
+
+# The documented table (README, FMUs): in which states each call is legal, and where it leads.
+LIVE = {"instantiated", "init", "stepComplete", "terminated", "error"}
+LEGAL = {
+    "setupExperiment": {"instantiated"},
+    "enterInit": {"instantiated"},
+    "exitInit": {"init"},
+    "doStep": {"stepComplete"},
+    "terminate": {"stepComplete"},
+    "reset": LIVE,
+    "getReal": {"init", "stepComplete", "terminated", "error"},
+    "setInput": {"instantiated", "init", "stepComplete"},
+    "getFMUstate": {"instantiated", "init", "stepComplete", "terminated"},
+    "setFMUstate": LIVE,
+}
+WEIGHT = {"doStep": 8.0, "getReal": 2.0, "setInput": 2.0, "reset": 0.3, "setFMUstate": 0.5}
+NEXT = {"enterInit": "init", "exitInit": "stepComplete", "terminate": "terminated", "reset": "instantiated"}
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_random_call_sequences_follow_the_documented_state_machine(seed, rig):
+    rng = np.random.default_rng(seed)
+    log = LogCapture()
+    inst = rig(CASE, name=f"R{seed}", log=log)
+    state, t, stored = "instantiated", 0.0, None  # stored: (handle, state, time)
+    calls = list(LEGAL)
+    counts = {}  # legal calls made, by kind
+    for n in range(600):
+        # Mostly legal calls (to get deep into the machine), one in five drawn from all.
+        pool = calls if rng.random() < 0.2 else [c for c in calls if state in LEGAL[c]]
+        w = np.array([WEIGHT.get(c, 1.0) for c in pool])
+        call = pool[rng.choice(len(pool), p=w / w.sum())]
+        if call == "setFMUstate" and stored is None:
+            continue
+        legal = state in LEGAL[call]
+        log.clear()
+        try:
+            if call == "setupExperiment":
+                inst.fmu.setupExperiment(startTime=0.0)
+            elif call == "enterInit":
+                inst.fmu.enterInitializationMode()
+            elif call == "exitInit":
+                inst.fmu.exitInitializationMode()
+            elif call == "doStep":
+                inst.fmu.doStep(t, H)
+            elif call == "terminate":
+                inst.fmu.terminate()
+            elif call == "reset":
+                inst.fmu.reset()
+            elif call == "getReal":
+                inst.get("point_velocity[1]")
+            elif call == "setInput":
+                inst.set(**{V1: float(rng.uniform(-1, 1))})
+            elif call == "getFMUstate":
+                handle = inst.fmu.getFMUstate()
+            elif call == "setFMUstate":
+                inst.fmu.setFMUstate(stored[0])
+            status = 0
+        except FMICallException as e:
+            status = e.status
+        where = f"call {n}: {call} in {state}"
+        assert status == (0 if legal else 3), f"{where}: status {status}\n{log.text()}"
+        if not legal:
+            errors = [r for r in log.records if r.status >= 3]
+            assert len(errors) == 1 and "Illegal call sequence" in errors[0].message, f"{where}\n{log.text()}"
+            state = "error"
+            continue
+        if call in NEXT:
+            state = NEXT[call]
+        if call == "reset":
+            t = 0.0
+        elif call == "doStep":
+            t += H
+        elif call == "getFMUstate":
+            if stored is not None:
+                inst.fmu.freeFMUstate(stored[0])
+            stored = (handle, state, t)
+        elif call == "setFMUstate":
+            _, state, t = stored
+        counts[call] = counts.get(call, 0) + 1
+    # The walk went through the interesting paths, not only through Error and reset.
+    assert counts.get("doStep", 0) >= 20 and counts.get("terminate", 0) >= 3, counts
 
 
 # ---- parameters: DC coil current ----------------------------------------------------------------
