@@ -65,13 +65,24 @@ unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
     (inst.magic == INSTANCE_MAGIC).then_some(inst)
 }
 
-/// Box a new instance and hand out its registered handle (the instance back if the registry is
-/// full, so the caller can log through it).
-fn adopt(inst: Instance) -> Result<fmi2Component, Instance> {
+/// Box a new instance and hand out its registered handle; NULL, logged through the instance,
+/// if the registry is full.
+fn adopt(inst: Instance) -> fmi2Component {
     let mut inst = Some(inst);
-    registry::register_with(|| Box::into_raw(Box::new(inst.take().expect("boxed once"))) as usize)
-        .map(|handle| handle as fmi2Component)
-        .ok_or_else(|| inst.take().expect("not boxed when the registry is full"))
+    match registry::register_with(|| Box::into_raw(Box::new(inst.take().expect("boxed once"))) as usize) {
+        Some(handle) => handle as fmi2Component,
+        None => {
+            let inst = inst.take().expect("not boxed when the registry is full");
+            inst.log(
+                Status::Error,
+                &format!(
+                    "fmi2Instantiate: {} instances are live in this process, the most it serves; free one first",
+                    registry::MAX_LIVE
+                ),
+            );
+            null_mut()
+        }
+    }
 }
 
 unsafe fn slice<'a, T>(p: *const T, n: size_t, what: &str) -> Result<&'a [T], CallError> {
@@ -217,19 +228,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             log,
             logging_on != FMI2_FALSE,
         ) {
-            Ok(inst) => match adopt(inst) {
-                Ok(c) => c,
-                Err(inst) => {
-                    inst.log(
-                        Status::Error,
-                        &format!(
-                            "fmi2Instantiate: {} instances are live in this process, the most it serves; free one first",
-                            registry::MAX_LIVE
-                        ),
-                    );
-                    null_mut()
-                }
-            },
+            Ok(inst) => adopt(inst),
             Err((log, msg)) => fail(&log, &msg),
         }
     })
@@ -599,7 +598,9 @@ mod tests {
         let inst = Instance::new("t".into(), true, guid, dir.path(), logger, false)
             .map_err(|(_, m)| m)
             .unwrap();
-        (adopt(inst).map_err(|_| "registry full").unwrap(), log, dir)
+        let c = adopt(inst);
+        assert!(!c.is_null(), "registry full");
+        (c, log, dir)
     }
 
     #[test]
