@@ -55,6 +55,7 @@ fn settings(methods: Vec<Method>) -> FlutterSettings {
         mach: vec![0.0],
         methods,
         k_points: 300,
+        delay_s: 0.0,
     }
 }
 

@@ -128,5 +128,6 @@ pub fn settings(lc: &super::LoadedCase) -> Result<FlutterSettings, super::CaseEr
         mach,
         methods: f.methods.clone(),
         k_points: f.k_points,
+        delay_s: 0.0,
     })
 }

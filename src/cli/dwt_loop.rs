@@ -152,13 +152,11 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         seed: args.seed,
     };
     let r = loops::solve(&s.truth, &s.candidates, &spec).map_err(|e| anyhow!("{e}"))?;
-    // without delay, the full p-k sweep on Q_dwt checks the continuation and sees every branch
-    let pk = if spec.delay_s == 0.0 {
+    // the full p-k sweep on Q_dwt e^{−iωτ} checks the continuation and sees every branch
+    let pk = {
         let eq = loops::equivalence(&s.truth, &s.candidates, &spec).map_err(|e| anyhow!("{e}"))?;
         let gaf = eq.dwt_gaf_set(&s.truth.gaf).map_err(|e| anyhow!("{e}"))?;
-        Some(s.truth.pk(&gaf).map_err(|e| anyhow!("{e}"))?)
-    } else {
-        None
+        Some(s.truth.pk(&gaf, spec.delay_s).map_err(|e| anyhow!("{e}"))?)
     };
     let v_ref = s.truth.start.velocity_m_s;
     // the headline: the p-k sweep's onset when there is one (it sees every branch), else the continuation
@@ -192,6 +190,7 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         "error_percent": speed.map(|v| 100.0 * (v / v_ref - 1.0)),
         "continuation_speed_m_s": r.flutter_speed_m_s,
         "pk_speed_m_s": pk.as_ref().and_then(|p| p.flutter.as_ref().map(|f| f.velocity_m_s)),
+        "pk_flutter_mode": pk.as_ref().and_then(|p| p.flutter.as_ref().map(|f| f.mode)),
         "divergence_speed_m_s": r.divergence_speed_m_s,
         "first_instability": first,
         "efi": placement.points.iter().map(|p| p.efi).collect::<Vec<_>>(),

@@ -405,6 +405,33 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
         }
     }
     pb.finish_and_clear();
+    // the full p-k sweep of the nominal loop at each delay sees every branch: a delay destabilises modes far
+    // above the flutter frequency (the sudden jump of the paper's Fig. 14)
+    let eq = loops::equivalence(
+        &s.truth,
+        &s.candidates,
+        &LoopSpec {
+            points: pl.node_ids(),
+            aero_modes: m,
+            delay_s: 0.0,
+            shape_noise: 0.0,
+            seed: 0,
+        },
+    )
+    .map_err(|e| anyhow!("{e}"))?;
+    let gaf = eq.dwt_gaf_set(&s.truth.gaf).map_err(|e| anyhow!("{e}"))?;
+    let mut sweeps = Vec::new();
+    for &d in &a.delay_ms {
+        let r = s.truth.pk(&gaf, d * 1e-3).map_err(|e| anyhow!("{e}"))?;
+        sweeps.push(json!({
+            "delay_ms": d,
+            "first_flutter_speed_m_s": r.flutter.as_ref().map(|f| f.velocity_m_s),
+            "first_flutter_frequency_hz": r.flutter.as_ref().map(|f| f.frequency_hz),
+            "first_flutter_mode": r.flutter.as_ref().map(|f| f.mode),
+            "error_percent": r.flutter.as_ref().map(|f| 100.0 * (f.velocity_m_s / s.truth.start.velocity_m_s - 1.0)),
+            "k_in_list": r.flutter.as_ref().map(|f| f.k_in_list),
+        }));
+    }
     let dir = out_dir(&a.study.case.out, &s.name)?;
     write_csv(
         &dir.join("delay.csv"),
@@ -427,7 +454,7 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
             ]
         }),
     )?;
-    let series: Vec<Series> = a
+    let mut series: Vec<Series> = a
         .study
         .noise_percent
         .iter()
@@ -443,6 +470,15 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
             colour: Some(i),
         })
         .collect();
+    series.push(Series {
+        name: "no noise, every branch (p-k sweep)".into(),
+        points: sweeps
+            .iter()
+            .filter_map(|w| Some((w["delay_ms"].as_f64()?, w["error_percent"].as_f64()?)))
+            .collect(),
+        markers: true,
+        colour: Some(7),
+    });
     lines(
         &dir.join("delay.png"),
         &format!(
@@ -458,7 +494,7 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
     .map_err(|e| anyhow!("delay.png: {e}"))?;
     let elapsed = t0.elapsed().as_secs_f64();
     let out = json!({"case": s.name, "points": pl.node_ids(), "modes": m, "reference_speed_m_s": s.truth.start.velocity_m_s,
-        "cells": cells, "elapsed_s": elapsed, "files": ["delay.csv", "delay.png", "delay.json"], "output_dir": dir.display().to_string()});
+        "cells": cells, "sweeps": sweeps, "elapsed_s": elapsed, "files": ["delay.csv", "delay.png", "delay.json"], "output_dir": dir.display().to_string()});
     write_json(&dir.join("delay.json"), &out)?;
     if a.study.case.json {
         print_json(&out);
@@ -483,6 +519,25 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
                 c.sd_error_percent,
                 c.failures
             );
+        }
+        println!("every branch, no noise (p-k sweep of the loop):");
+        for w in &sweeps {
+            match w["first_flutter_speed_m_s"].as_f64() {
+                Some(v) => println!(
+                    "  delay {:>5} ms: {:.2} m/s ({:+.2} %), {:.1} Hz, branch of mode {}{}",
+                    w["delay_ms"],
+                    v,
+                    w["error_percent"].as_f64().unwrap_or(f64::NAN),
+                    w["first_flutter_frequency_hz"].as_f64().unwrap_or(f64::NAN),
+                    w["first_flutter_mode"],
+                    if w["k_in_list"].as_bool() == Some(false) {
+                        " (k beyond aero.reduced_frequencies: Q extrapolated)"
+                    } else {
+                        ""
+                    }
+                ),
+                None => println!("  delay {:>5} ms: no flutter in range", w["delay_ms"]),
+            }
         }
         println!(
             "{:.1} s; files in {}: delay.csv, delay.png, delay.json",

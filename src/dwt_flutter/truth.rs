@@ -91,13 +91,16 @@ impl Truth {
         }
     }
 
-    /// Full p-k sweep of a loop's GAF set (no delay) over the truth's velocity range.
-    pub fn pk(&self, gaf: &GafSet) -> Result<crate::flutter::MethodResult, FlutterError> {
+    /// Full p-k sweep of a loop's GAF set with the loop's delay over the truth's velocity range: every branch,
+    /// so an instability of another mode (a delay destabilises high-frequency modes) is seen too.
+    pub fn pk(&self, gaf: &GafSet, delay_s: f64) -> Result<crate::flutter::MethodResult, FlutterError> {
+        let mut settings = self.settings.clone();
+        settings.delay_s = delay_s;
         let input = FlutterInput {
             structure: &self.structure,
             gaf,
             rfa: None,
-            settings: &self.settings,
+            settings: &settings,
         };
         Ok(crate::flutter::solve(&input, &|_, _, _| {})?.results.remove(0))
     }

@@ -17,6 +17,8 @@ pub struct PkProblem<'a> {
     pub st: &'a Structure,
     pub gaf: &'a GafSpline,
     pub b_ref_m: f64,
+    /// Pure delay τ on the aerodynamic forces (s): Q(ik) e^{−iωτ}, ω = kV/b (a DWT loop's delay).
+    pub delay_s: f64,
     minv: DMatrix<f64>,
 }
 
@@ -26,19 +28,36 @@ impl<'a> PkProblem<'a> {
             st.m.clone()
                 .try_inverse()
                 .expect("M is positive definite (checked in Structure::build)");
-        PkProblem { st, gaf, b_ref_m, minv }
+        PkProblem {
+            st,
+            gaf,
+            b_ref_m,
+            delay_s: 0.0,
+            minv,
+        }
     }
 
     /// The effective damping and stiffness at (V, ρ, k).
     pub fn matrices(&self, v: f64, rho: f64, k: f64) -> (DMatrix<f64>, DMatrix<f64>) {
         let q = 0.5 * rho * v * v;
         let kmax = self.gaf.k_range().1;
+        // the delay's phase e^{−ikc}, c = Vτ/b
+        let c_delay = v * self.delay_s / self.b_ref_m;
         let (qk, qi_over_k) = if k > 1e-9 * kmax {
-            let qk = self.gaf.value(k);
+            let mut qk = self.gaf.value(k);
+            if c_delay != 0.0 {
+                qk *= C64::from_polar(1.0, -k * c_delay);
+            }
             let qi = qk.map(|z| z.im / k);
             (qk, qi)
         } else {
-            let (qk, dqk) = self.gaf.eval(k);
+            let (mut qk, mut dqk) = self.gaf.eval(k);
+            if c_delay != 0.0 {
+                // d/dk [Q e^{−ikc}] = (dQ − i c Q) e^{−ikc}
+                let ph = C64::from_polar(1.0, -k * c_delay);
+                dqk = (&dqk - &qk * C64::new(0.0, c_delay)) * ph;
+                qk *= ph;
+            }
             (qk, dqk.map(|z| z.im))
         };
         let c = &self.st.c - qi_over_k * (q * self.b_ref_m / v);

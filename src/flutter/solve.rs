@@ -35,6 +35,10 @@ pub struct FlutterSettings {
     pub methods: Vec<Method>,
     /// Points of the k method's k grid.
     pub k_points: usize,
+    /// Pure delay on the aerodynamic forces, Q(ik) e^{−iωτ} (s): a DWT loop's measurement-to-force delay.
+    /// p-k only; 0 for a flight vehicle.
+    #[serde(default)]
+    pub delay_s: f64,
 }
 
 /// What the flutter stage reads.
@@ -94,6 +98,16 @@ impl FlutterSettings {
                 "name at least one of \"pk\", \"k\", \"state_space\"",
             ));
         }
+        if !(self.delay_s.is_finite() && self.delay_s >= 0.0) {
+            return Err(invalid("loop.delay_s", self.delay_s, "must be finite and >= 0"));
+        }
+        if self.delay_s > 0.0 && self.methods.iter().any(|m| *m != Method::Pk) {
+            return Err(invalid(
+                "flutter.methods",
+                format!("{:?}", self.methods.iter().map(|m| m.name()).collect::<Vec<_>>()),
+                "a delayed loop is solved by p-k only",
+            ));
+        }
         if self.k_points < 2 {
             return Err(invalid("flutter.k_points", self.k_points, "must be >= 2"));
         }
@@ -148,7 +162,8 @@ pub fn solve(
             let t0 = Instant::now();
             let mut r = match method {
                 Method::Pk => {
-                    let p = PkProblem::new(&st, &spline, b);
+                    let mut p = PkProblem::new(&st, &spline, b);
+                    p.delay_s = set.delay_s;
                     let a0 = spline.eval(0.0).0.map(|z| z.re);
                     let mut res = velocity_sweep(&p, &st, &atm, set, b, method, mach, &label, progress)?;
                     res.divergence = divergence(&st, &a0, &atm)?;

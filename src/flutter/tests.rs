@@ -63,6 +63,7 @@ fn settings(method: Method) -> FlutterSettings {
         mach: vec![0.0],
         methods: vec![method],
         k_points: 100,
+        delay_s: 0.0,
     }
 }
 
