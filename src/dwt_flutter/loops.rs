@@ -43,7 +43,7 @@ pub fn point_shapes(c: &Candidates, points: &[u32], n: usize) -> Result<DMatrix<
             c.index_of(id).ok_or_else(|| EquivalenceError::Invalid {
                 field: format!("points[{}]", i + 1),
                 value: id.to_string(),
-                reason: "not a candidate point (no such node, or its tz is constrained)".into(),
+                reason: c.why_not(id).into(),
             })
         })
         .collect::<Result<_, _>>()?;

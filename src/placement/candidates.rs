@@ -16,6 +16,9 @@ pub struct Candidates {
     pub coordinates_m: Vec<[f64; 3]>,
     /// Φ restricted to the candidates: row i is node_ids[i]'s tz in every mode of the model.
     pub phi: DMatrix<f64>,
+    /// Nodes of the structure whose tz does not move in any mode (clamped or constrained there).
+    #[serde(default)]
+    pub clamped_node_ids: Vec<u32>,
 }
 
 impl Candidates {
@@ -65,6 +68,10 @@ impl Candidates {
             }
         };
         let n_modes = model.n_modes();
+        let clamped_node_ids = (0..model.n_nodes())
+            .filter(|&i| !moves(i))
+            .map(|i| model.nodes[i].id)
+            .collect();
         let phi = DMatrix::from_fn(indices.len(), n_modes, |r, c| model.modes[c].shape[indices[r]][tz]);
         Ok(Candidates {
             node_ids: indices.iter().map(|&i| model.nodes[i].id).collect(),
@@ -76,7 +83,17 @@ impl Candidates {
                 })
                 .collect(),
             phi,
+            clamped_node_ids,
         })
+    }
+
+    /// Why `id` is no candidate: clamped in tz, or not a node of the structure at all.
+    pub fn why_not(&self, id: u32) -> &'static str {
+        if self.clamped_node_ids.contains(&id) {
+            "the node does not move out of plane (tz is constrained there): an exciter would push on ground"
+        } else {
+            "no such node in the structure"
+        }
     }
 
     pub fn len(&self) -> usize {

@@ -120,13 +120,7 @@ pub fn by_hand(c: &Candidates, nodes: &[u32], target_modes: usize) -> Result<Pla
         if nodes[..k].contains(&id) {
             return Err(invalid(&field, id, "node given twice"));
         }
-        let r = c.index_of(id).ok_or_else(|| {
-            invalid(
-                &field,
-                id,
-                "not a candidate: no such node, or it does not move out of plane (constrained tz)",
-            )
-        })?;
+        let r = c.index_of(id).ok_or_else(|| invalid(&field, id, c.why_not(id)))?;
         rows.push(r);
     }
     build(c, &phi, &rows, PlacementMethod::ByHand, target_modes)

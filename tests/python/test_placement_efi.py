@@ -67,7 +67,9 @@ def test_points_by_hand_are_checked(tmp_path):
     assert r.returncode != 0 and "node given twice" in r.stderr and "91" in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
     r = run("--nodes", "91,100,99999")
-    assert r.returncode != 0 and "99999" in r.stderr and "not a candidate" in r.stderr
+    assert r.returncode != 0 and "99999" in r.stderr and "no such node" in r.stderr
+    r = run("--nodes", "91,100,4")
+    assert r.returncode != 0 and "points[3] = 4" in r.stderr and "constrained" in r.stderr
     r = run("--points", "500")
     assert r.returncode != 0 and "candidate" in r.stderr
     r = run("--points", "3", "--modes", "4")

@@ -1,0 +1,153 @@
+//! `dwt loop` and `dwt study points|delay` through the real binary on the paper plate: the frequency-domain
+//! DWT flutter speed (continuation and full p-k sweep agree: two solvers of one equation), the placements
+//! against the targets on a richer truth, the delay's high-frequency instability, and bad input.
+
+mod common;
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn dwt(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dwt")).args(args).output().unwrap()
+}
+
+fn json_of(args: &[&str]) -> Value {
+    let dir = tempfile::tempdir().unwrap();
+    let mut a: Vec<&str> = args.to_vec();
+    let d = dir.path().to_str().unwrap().to_string();
+    a.extend(["--json", "-o", &d]);
+    let out = dwt(&a);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn loop_json_has_the_headline_keys_and_both_solvers_agree() {
+    let v = json_of(&["loop", "paper-plate", "--points", "4"]);
+    for key in [
+        "flutter_speed_m_s",
+        "flutter_frequency_hz",
+        "reference_speed_m_s",
+        "error_percent",
+        "points",
+        "modes",
+        "placement",
+        "method",
+        "actuation",
+        "delay_ms",
+        "noise_percent",
+    ] {
+        assert!(!v[key].is_null(), "{key} missing: {v}");
+    }
+    assert_eq!(v["points"].as_array().unwrap().len(), 4);
+    assert_eq!(v["modes"], 4);
+    assert_eq!(v["truth_modes"], 10);
+    let (pk, cont) = (
+        v["pk_speed_m_s"].as_f64().unwrap(),
+        v["continuation_speed_m_s"].as_f64().unwrap(),
+    );
+    assert!((pk / cont - 1.0).abs() < 1e-6, "p-k {pk} vs continuation {cont}");
+    let r = v["reference_speed_m_s"].as_f64().unwrap();
+    let e = v["error_percent"].as_f64().unwrap();
+    assert!((e - 100.0 * (pk / r - 1.0)).abs() < 1e-9);
+    // the 10-mode truth's reference is the 6-mode one of `dwt flutter` (259.009 m/s) within 0.1 %
+    assert!((r / 259.009 - 1.0).abs() < 1e-3, "{r}");
+}
+
+#[test]
+fn spillover_placement_meets_the_targets_on_a_richer_truth_and_under_noise() {
+    let v = json_of(&[
+        "study",
+        "points",
+        "paper-plate",
+        "--seeds",
+        "20",
+        "--noise-percent",
+        "0,10",
+    ]);
+    assert_eq!(v["richer_truth_modes"], 20);
+    let rows = v["rows"].as_array().unwrap();
+    let row = |placement: &str, j: u64| {
+        rows.iter()
+            .find(|r| r["placement"] == placement && r["points"] == j)
+            .unwrap_or_else(|| panic!("{placement} {j}"))
+    };
+    let abs10 = |r: &Value| r["noise"][1]["mean_abs_error_percent"].as_f64().unwrap();
+    let mut best_rich = f64::INFINITY;
+    for j in 2..=5 {
+        let (e, s) = (row("efi", j), row("spillover", j));
+        println!(
+            "j = {j}: EfI {} nominal {:+.3} %, richer {:+.3} %, 10 % mean|e| {:.2} %; spillover {} nominal {:+.3} %, richer {:+.3} %, 10 % mean|e| {:.2} %",
+            e["nodes"], e["nominal_error_percent"].as_f64().unwrap(), e["richer_truth_error_percent"].as_f64().unwrap(), abs10(e),
+            s["nodes"], s["nominal_error_percent"].as_f64().unwrap(), s["richer_truth_error_percent"].as_f64().unwrap(), abs10(s)
+        );
+        // beats EfI's mean |error| at 10 % shape noise for every j from 2 to 5
+        assert!(
+            abs10(s) < abs10(e),
+            "j = {j}: spillover {} vs EfI {}",
+            abs10(s),
+            abs10(e)
+        );
+        assert!(s["cond_phi_hat"].as_f64().unwrap() <= 10.0);
+        best_rich = best_rich.min(s["richer_truth_error_percent"].as_f64().unwrap().abs());
+    }
+    // under 1 % against the 20-mode truth with at most 5 points, without noise
+    assert!(best_rich < 1.0, "{best_rich}");
+}
+
+#[test]
+fn a_two_millisecond_delay_destabilises_a_high_frequency_branch() {
+    let v = json_of(&[
+        "study",
+        "delay",
+        "paper-plate",
+        "--seeds",
+        "2",
+        "--noise-percent",
+        "0",
+        "--delay-ms",
+        "0,1,2",
+    ]);
+    let sweeps = v["sweeps"].as_array().unwrap();
+    let reference = v["reference_speed_m_s"].as_f64().unwrap();
+    let at = |i: usize| &sweeps[i];
+    // up to 1 ms the loop flutters on the flutter branch (below 20 Hz); at 2 ms a branch far above it
+    // goes unstable at a much lower speed: the sudden jump of the paper's Fig. 14
+    for i in 0..2 {
+        assert!(
+            at(i)["first_flutter_frequency_hz"].as_f64().unwrap() < 20.0,
+            "{}",
+            at(i)
+        );
+    }
+    let f2 = at(2)["first_flutter_frequency_hz"].as_f64().unwrap();
+    let v2 = at(2)["first_flutter_speed_m_s"].as_f64().unwrap();
+    assert!(f2 > 100.0 && v2 < 0.8 * reference, "{}", at(2));
+    // the continuation follows the flutter branch: at 1 ms it equals the sweep's onset there
+    let cont_1ms = v["cells"][1]["mean_speed_m_s"].as_f64().unwrap();
+    assert!((cont_1ms / at(1)["first_flutter_speed_m_s"].as_f64().unwrap() - 1.0).abs() < 1e-6);
+}
+
+#[test]
+fn bad_loop_input_gets_one_line() {
+    let d = tempfile::tempdir().unwrap();
+    let o = d.path().to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut a = vec!["loop", "paper-plate", "-o", o];
+        a.extend_from_slice(extra);
+        dwt(&a)
+    };
+    common::assert_one_line_error(&run(&["--points", "500"]), &["points = 500", "99 candidate"]);
+    common::assert_one_line_error(&run(&["--nodes", "91,100,4"]), &["points[3] = 4", "constrained"]);
+    common::assert_one_line_error(
+        &run(&["--nodes", "91,100,99999"]),
+        &["points[3] = 99999", "no such node"],
+    );
+    common::assert_one_line_error(&run(&["--nodes", "91,100,91"]), &["points[3] = 91", "twice"]);
+    common::assert_one_line_error(
+        &run(&["--points", "3", "--modes", "4"]),
+        &["4 target modes need at least 4 points"],
+    );
+    common::assert_one_line_error(&run(&["--delay-ms=-1"]), &["--delay-ms -1"]);
+    common::assert_one_line_error(&run(&["--noise-percent", "150"]), &["--noise-percent 150"]);
+}
