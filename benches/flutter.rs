@@ -11,7 +11,7 @@ fn pk_sweep(c: &mut Criterion) {
     let modal = dwt::pipeline::modal_model(&lc).unwrap();
     let gaf = dwt::pipeline::gaf_set_for(&lc, &modal).unwrap();
     let structure = StructuralMatrices::from_modal(&modal, gaf.n_modes);
-    let mut settings = dwt::case::flutter_section::settings(&lc).unwrap();
+    let mut settings = dwt::pipeline::flutter_settings(&lc).unwrap();
     settings.methods = vec![Method::Pk];
     assert_eq!((settings.velocities_m_s.len(), gaf.n_modes), (200, 10));
     let input = FlutterInput {

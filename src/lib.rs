@@ -5,6 +5,7 @@ pub mod exciters;
 pub mod flutter;
 pub mod fmi;
 pub mod fmu_package;
+pub mod limits;
 pub mod linalg;
 pub mod pipeline;
 pub mod rig;

@@ -79,6 +79,19 @@ impl AeroSection {
     }
 }
 
+impl super::LoadedCase {
+    /// The case's `[aero]` section (an error naming the section when it has none).
+    pub fn aero_section(&self) -> Result<&AeroSection, super::CaseError> {
+        self.case.aero.as_ref().ok_or_else(|| {
+            self.invalid(
+                "aero",
+                "(none)",
+                "this case has no [aero] section (lifting surfaces, mach, reduced_frequencies)",
+            )
+        })
+    }
+}
+
 /// An aero error as a case error at the `aero.` key it names.
 pub fn case_error(lc: &super::LoadedCase, e: crate::aero::AeroError) -> super::CaseError {
     match e {

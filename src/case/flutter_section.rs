@@ -1,7 +1,7 @@
 //! The `[flutter]` section of a case: flight density (fixed or ISA matched point), the velocity
 //! sweep, the Mach numbers and the methods.
 
-use crate::flutter::{DensitySpec, FlutterSettings, Method};
+use crate::flutter::{DensitySpec, Method};
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -49,22 +49,16 @@ fn d_k_points() -> usize {
     300
 }
 
-/// The solver settings of a case's `[flutter]`, every error at the key it names.
-pub fn settings(lc: &super::LoadedCase) -> Result<FlutterSettings, super::CaseError> {
-    let Some(f) = &lc.case.flutter else {
-        return Err(lc.invalid(
-            "flutter",
-            "(none)",
-            "this case has no [flutter] section (density_kg_m3, velocity_range_m_s)",
-        ));
-    };
-    let aero = crate::pipeline::aero_section(lc)?;
-    let density = match (f.atmosphere, f.density_kg_m3) {
+/// Check a case's `[flutter]` against its `[aero]` section, every error at the key it names
+/// (`crate::pipeline::flutter_settings` builds the solver settings from the checked values).
+pub fn validate(lc: &super::LoadedCase) -> Result<(), super::CaseError> {
+    let f = section(lc)?;
+    let aero = lc.aero_section()?;
+    match (f.atmosphere, f.density_kg_m3) {
         (AtmosphereKind::Fixed, Some(rho)) => {
             if !(rho.is_finite() && rho > 0.0) {
                 return Err(lc.invalid("flutter.density_kg_m3", rho, "must be finite and > 0"));
             }
-            DensitySpec::Fixed(rho)
         }
         (AtmosphereKind::Fixed, None) => {
             return Err(lc.invalid(
@@ -73,13 +67,13 @@ pub fn settings(lc: &super::LoadedCase) -> Result<FlutterSettings, super::CaseEr
                 "give the flight density, or atmosphere = \"matched\" for the ISA matched point",
             ))
         }
-        (AtmosphereKind::Matched, None) => DensitySpec::Matched,
+        (AtmosphereKind::Matched, None) => {}
         (AtmosphereKind::Matched, Some(rho)) => return Err(lc.invalid(
             "flutter.density_kg_m3",
             rho,
             "a matched-point sweep takes its density from the ISA; remove density_kg_m3 or use atmosphere = \"fixed\"",
         )),
-    };
+    }
     let [v0, v1] = f.velocity_range_m_s;
     if !(v0.is_finite() && v0 > 0.0) {
         return Err(lc.invalid(
@@ -108,7 +102,7 @@ pub fn settings(lc: &super::LoadedCase) -> Result<FlutterSettings, super::CaseEr
             "name at least one of \"pk\", \"k\", \"state_space\"",
         ));
     }
-    let mach = f.mach.clone().unwrap_or_else(|| aero.mach.clone());
+    let mach = f.mach_list(aero);
     for (i, m) in mach.iter().enumerate() {
         if !aero.mach.iter().any(|a| (a - m).abs() < 1e-12) {
             return Err(lc.invalid(
@@ -121,12 +115,38 @@ pub fn settings(lc: &super::LoadedCase) -> Result<FlutterSettings, super::CaseEr
     if mach.is_empty() {
         return Err(lc.invalid("flutter.mach", "[]", "name at least one Mach number of aero.mach"));
     }
-    let n = f.n_velocities;
-    Ok(FlutterSettings {
-        density,
-        velocities_m_s: (0..n).map(|i| v0 + (v1 - v0) * i as f64 / (n - 1) as f64).collect(),
-        mach,
-        methods: f.methods.clone(),
-        k_points: f.k_points,
+    Ok(())
+}
+
+/// The case's `[flutter]` section, or an error saying it has none.
+pub fn section(lc: &super::LoadedCase) -> Result<&FlutterSection, super::CaseError> {
+    lc.case.flutter.as_ref().ok_or_else(|| {
+        lc.invalid(
+            "flutter",
+            "(none)",
+            "this case has no [flutter] section (density_kg_m3, velocity_range_m_s)",
+        )
     })
+}
+
+impl FlutterSection {
+    /// `mach`, else every Mach number of `[aero]`.
+    pub fn mach_list(&self, aero: &super::AeroSection) -> Vec<f64> {
+        self.mach.clone().unwrap_or_else(|| aero.mach.clone())
+    }
+
+    /// The density rule (after `validate`).
+    pub fn density(&self) -> DensitySpec {
+        match (self.atmosphere, self.density_kg_m3) {
+            (AtmosphereKind::Fixed, Some(rho)) => DensitySpec::Fixed(rho),
+            _ => DensitySpec::Matched,
+        }
+    }
+
+    /// `n_velocities` evenly spaced speeds over `velocity_range_m_s`.
+    pub fn velocities_m_s(&self) -> Vec<f64> {
+        let [v0, v1] = self.velocity_range_m_s;
+        let n = self.n_velocities.max(2);
+        (0..n).map(|i| v0 + (v1 - v0) * i as f64 / (n - 1) as f64).collect()
+    }
 }

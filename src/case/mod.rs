@@ -8,7 +8,9 @@ pub mod error;
 pub mod flutter_section;
 pub mod locate;
 pub mod overrides;
+pub mod ranges;
 pub mod sections;
+pub mod sizes;
 
 pub use error::CaseError;
 pub use sections::*;
@@ -29,6 +31,8 @@ pub struct LoadedCase {
     pub source: CaseSource,
     /// The case text after `--set` overrides (what `case` was read from).
     pub effective_text: String,
+    /// Values outside the ranges real hardware has (`ranges`), one line each.
+    pub warnings: Vec<String>,
     original_text: String,
     overridden: Vec<(String, String)>,
 }
@@ -124,14 +128,16 @@ pub fn load_text(source: CaseSource, text: String, sets: &[String]) -> Result<Lo
             message: msg,
         }
     })?;
-    let loaded = LoadedCase {
+    let mut loaded = LoadedCase {
         case,
         source,
         effective_text,
+        warnings: Vec::new(),
         original_text: text,
         overridden,
     };
     validate(&loaded)?;
+    loaded.warnings = ranges::warnings(&loaded);
     Ok(loaded)
 }
 
@@ -139,7 +145,18 @@ fn finite_positive(lc: &LoadedCase, key: &str, v: f64) -> Result<(), CaseError> 
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(lc.invalid(key, v, "must be finite and > 0"))
+        Err(lc.invalid(key, num(v), "must be finite and > 0"))
+    }
+}
+
+/// A number as a message shows it: as written when short, else in exponent form (1e-300, not
+/// three hundred zeros).
+pub fn num(v: f64) -> String {
+    let plain = v.to_string();
+    if plain.len() <= 12 {
+        plain
+    } else {
+        format!("{v:e}")
     }
 }
 
@@ -247,9 +264,10 @@ fn validate(lc: &LoadedCase) -> Result<(), CaseError> {
         a.validate().map_err(|e| aero_section::case_error(lc, e))?;
     }
     if c.flutter.is_some() {
-        flutter_section::settings(lc)?;
+        flutter_section::validate(lc)?;
     }
-    control::validate(lc)
+    control::validate(lc)?;
+    sizes::check(lc)
 }
 
 /// "resistance_ohm = -0.5 must be > 0" → "must be > 0" (the key and value are printed already).

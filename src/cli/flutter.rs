@@ -47,7 +47,7 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
     if !args.methods.is_empty() {
         // a case without [flutter] says so, rather than "--set flutter.methods: missing field"
         let plain = args.case.load()?;
-        dwt::case::flutter_section::settings(&plain)?;
+        dwt::case::flutter_section::validate(&plain)?;
         let list: Vec<String> = args.methods.iter().map(|m| format!("\"{}\"", m.name())).collect();
         sets.push(format!("flutter.methods=[{}]", list.join(", ")));
     }

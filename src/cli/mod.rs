@@ -74,8 +74,14 @@ pub struct CaseArgs {
 }
 
 impl CaseArgs {
+    /// Load and check the case; its warnings (values outside the ranges real hardware has) go
+    /// to stderr, one line each.
     pub fn load(&self) -> Result<dwt::case::LoadedCase> {
-        Ok(dwt::case::load(&self.case, &self.sets)?)
+        let lc = dwt::case::load(&self.case, &self.sets)?;
+        for w in &lc.warnings {
+            eprintln!("dwt: warning: {w}");
+        }
+        Ok(lc)
     }
 }
 
@@ -156,22 +162,24 @@ pub fn cases(json: bool) -> Result<()> {
 
 pub fn check(args: &CaseArgs) -> Result<()> {
     let lc = args.load()?;
-    let design = dwt::pipeline::rig_design(&lc)?;
+    // Only a case with exciters has a rig to check; modes, aero and flutter need none.
+    let (n_modes, n_exciters) = if lc.case.exciters.is_empty() {
+        (dwt::pipeline::modal_model(&lc)?.n_modes(), 0)
+    } else {
+        let design = dwt::pipeline::rig_design(&lc)?;
+        (design.n_modes(), design.n_exciters())
+    };
     if args.json {
         output::print_json(&serde_json::json!({
             "case": lc.case,
             "origin": lc.origin(),
-            "n_modes": design.n_modes(),
-            "n_exciters": design.n_exciters(),
+            "n_modes": n_modes,
+            "n_exciters": n_exciters,
+            "warnings": lc.warnings,
         }));
     } else {
         print!("{}", lc.effective_text);
-        eprintln!(
-            "{}: ok ({} modes, {} exciters)",
-            lc.origin(),
-            design.n_modes(),
-            design.n_exciters()
-        );
+        eprintln!("{}: ok ({n_modes} modes, {n_exciters} exciters)", lc.origin());
     }
     Ok(())
 }

@@ -58,6 +58,10 @@ pub fn run(design: &RigDesign, spec: &SweepSpec, mut progress: impl FnMut(u64, u
     let total = ((spec.duration_s + spec.tail_s) / h).round() as u64;
     let j = design.n_exciters();
     let rows: Vec<usize> = (0..j).map(|i| ss.output_row(OutputKind::ExciterForce, i)).collect();
+    // Refuse a record that cannot fit before reserving it (the case check says which key).
+    crate::limits::sweep_record(total as f64, j)
+        .check(&crate::limits::MemoryLimit::from_env())
+        .map_err(|reason| format!("sweep of {} s at {h} s steps: {reason}", spec.duration_s + spec.tail_s))?;
     let mut voltage_v = Vec::with_capacity(total as usize);
     let mut forces_n = vec![Vec::with_capacity(total as usize); j];
     for k in 0..total {

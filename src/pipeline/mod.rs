@@ -4,17 +4,27 @@ use crate::case::{builtin, CaseError, LoadedCase};
 use crate::rig::{ExciterPlacement, RigDesign};
 use crate::structure::modal_model::ModalModel;
 
+mod flutter;
+mod rig;
+pub use flutter::{flutter, flutter_settings, FlutterRun};
+
 /// The modal model a case names, truncated to `n_modes` and with its damping override.
 pub fn modal_model(lc: &LoadedCase) -> Result<ModalModel, CaseError> {
+    Ok(modal_and_fe(lc)?.0)
+}
+
+/// The modal model and, for an `[fe]` case, the FE analysis it came from (its constraints).
+pub fn modal_and_fe(lc: &LoadedCase) -> Result<(ModalModel, Option<FeAnalysis>), CaseError> {
     let s = &lc.case.structure;
     if lc.case.fe.is_some() {
-        let mut model = fe_analysis(lc, None)?.modal;
+        let fe = fe_analysis(lc, None)?;
+        let mut model = fe.modal.clone();
         if let Some(z) = s.damping_ratio {
             for m in &mut model.modes {
                 m.damping_ratio = z;
             }
         }
-        return Ok(model);
+        return Ok((model, Some(fe)));
     }
     let spec = s.modal_model.as_deref().unwrap_or_default();
     let looks_like_path = spec.ends_with(".json") || spec.contains('/');
@@ -56,7 +66,7 @@ pub fn modal_model(lc: &LoadedCase) -> Result<ModalModel, CaseError> {
             m.damping_ratio = z;
         }
     }
-    Ok(model)
+    Ok((model, None))
 }
 
 /// Modes computed from a case's `[fe]` section (`n_modes` from `[structure]`, default 12, or
@@ -109,30 +119,11 @@ pub struct FeAnalysis {
 
 /// The rig design: modes, exciter placements and parameters, internal step.
 pub fn rig_design(lc: &LoadedCase) -> Result<RigDesign, CaseError> {
-    let modal = modal_model(lc)?;
+    let (modal, fe) = modal_and_fe(lc)?;
     let c = &lc.case;
     let mut exciters = Vec::new();
     for (i, e) in c.exciters.iter().enumerate() {
-        let Some(node) = modal.node_index(e.node) else {
-            return Err(lc.invalid(
-                &format!("exciters[{}].node", i + 1),
-                e.node,
-                format!(
-                    "modal model '{}' has no such node (ids {}..={})",
-                    modal.name,
-                    min_id(&modal),
-                    max_id(&modal)
-                ),
-            ));
-        };
-        if modal.component_index(e.component).is_none() {
-            return Err(lc.invalid(
-                &format!("exciters[{}].component", i + 1),
-                e.component.name(),
-                format!("modal model '{}' holds no such component", modal.name),
-            ));
-        }
-        let _ = node;
+        rig::check_exciter(lc, i, &modal, fe.as_ref())?;
         exciters.push(ExciterPlacement {
             node_id: e.node,
             component: e.component,
@@ -154,14 +145,6 @@ pub fn rig_design(lc: &LoadedCase) -> Result<RigDesign, CaseError> {
 /// Rig-design field names map onto case keys ("exciters[2].node" is the same in both).
 fn design_key(field: &str) -> String {
     field.replace(".params", "")
-}
-
-fn min_id(m: &ModalModel) -> u32 {
-    m.nodes.iter().map(|n| n.id).min().unwrap_or(0)
-}
-
-fn max_id(m: &ModalModel) -> u32 {
-    m.nodes.iter().map(|n| n.id).max().unwrap_or(0)
 }
 
 /// The H∞ force-controller spec of a case (`[control]`, paper defaults when absent). With
@@ -200,13 +183,7 @@ pub fn control_spec(lc: &LoadedCase) -> Result<crate::control::ControlSpec, Case
 
 /// The case's `[aero]` section (an error naming the section when it has none).
 pub fn aero_section(lc: &LoadedCase) -> Result<&crate::case::AeroSection, CaseError> {
-    lc.case.aero.as_ref().ok_or_else(|| {
-        lc.invalid(
-            "aero",
-            "(none)",
-            "this case has no [aero] section (lifting surfaces, mach, reduced_frequencies)",
-        )
-    })
+    lc.aero_section()
 }
 
 /// The generalised aerodynamic forces of the case over its Mach and k lists.
@@ -246,60 +223,4 @@ pub fn rfa_set(lc: &LoadedCase) -> Result<(crate::aero::GafSet, crate::aero::rfa
     let a = aero_section(lc)?;
     let rfa = crate::aero::rfa::fit_gaf_set(&gaf, &a.rfa).map_err(|e| crate::case::aero_section::case_error(lc, e))?;
     Ok((gaf, rfa))
-}
-
-/// Everything a flutter run produced: the inputs it was solved from and the report.
-pub struct FlutterRun {
-    pub modal: ModalModel,
-    pub gaf: crate::aero::GafSet,
-    pub rfa: Option<crate::aero::rfa::RfaSet>,
-    pub settings: crate::flutter::FlutterSettings,
-    pub structure: crate::flutter::StructuralMatrices,
-    pub report: crate::flutter::FlutterReport,
-    /// Seconds spent in modes, aerodynamics (GAFs + RFA) and the flutter solution.
-    pub timing_s: [f64; 3],
-}
-
-/// The case's flutter solution (`[flutter]`): modes, GAFs, the RFA when the state-space method
-/// is asked for, then every method at every Mach number. The structure is the GAF set's modes
-/// (the first `aero.n_modes`).
-pub fn flutter(lc: &LoadedCase, progress: &(dyn Fn(&str, usize, usize) + Sync)) -> Result<FlutterRun, CaseError> {
-    use std::time::Instant;
-    let settings = crate::case::flutter_section::settings(lc)?;
-    let t0 = Instant::now();
-    let modal = modal_model(lc)?;
-    let t1 = Instant::now();
-    let gaf = gaf_set_for(lc, &modal)?;
-    let rfa = if settings.methods.contains(&crate::flutter::Method::StateSpace) {
-        let a = aero_section(lc)?;
-        Some(crate::aero::rfa::fit_gaf_set(&gaf, &a.rfa).map_err(|e| crate::case::aero_section::case_error(lc, e))?)
-    } else {
-        None
-    };
-    let t2 = Instant::now();
-    let structure = crate::flutter::StructuralMatrices::from_modal(&modal, gaf.n_modes);
-    let input = crate::flutter::FlutterInput {
-        structure: &structure,
-        gaf: &gaf,
-        rfa: rfa.as_ref(),
-        settings: &settings,
-    };
-    let report = crate::flutter::solve(&input, progress).map_err(|e| match e {
-        crate::flutter::FlutterError::Invalid { field, value, reason } => lc.invalid(&field, value, reason),
-        other => lc.invalid("flutter", "[flutter]", other.to_string()),
-    })?;
-    let t3 = Instant::now();
-    Ok(FlutterRun {
-        modal,
-        gaf,
-        rfa,
-        settings,
-        structure,
-        report,
-        timing_s: [
-            (t1 - t0).as_secs_f64(),
-            (t2 - t1).as_secs_f64(),
-            (t3 - t2).as_secs_f64(),
-        ],
-    })
 }
