@@ -24,9 +24,25 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            // One line: the error chain joined, so a malformed case reads as one message.
-            eprintln!("dwt: error: {e:#}");
+            eprintln!("dwt: error: {}", one_line(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// The error chain joined on one line, each cause once: a cause whose text its parent already
+/// prints (an OS error inside "cannot read x: <error>") is not repeated.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if out.contains(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out.replace('\n', " ")
 }

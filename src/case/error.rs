@@ -2,8 +2,15 @@
 
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
-    #[error("cannot read case file {path}: {source}")]
-    Io { path: String, source: std::io::Error },
+    /// `error` is printed here and is not the `source()`, so a chain printer shows it once.
+    #[error("cannot read case file {path}: {error}")]
+    Io { path: String, error: std::io::Error },
+    #[error("{path} is {what}, not a case file (give a .toml file or a built-in name: {available})")]
+    NotACaseFile {
+        path: String,
+        what: &'static str,
+        available: String,
+    },
     #[error("'{name}' is neither a case file nor a built-in case (built-in: {available})")]
     UnknownCase { name: String, available: String },
     #[error("{origin}:{line}:{column}: {message} (at `{snippet}`)")]
@@ -14,7 +21,8 @@ pub enum CaseError {
         snippet: String,
         message: String,
     },
-    #[error("--set {arg}: {message}")]
+    /// `arg` is what the user typed: `--set key=value`, or a flag such as `--n-modes 5`.
+    #[error("{arg}: {message}")]
     Override { arg: String, message: String },
     #[error("{origin}{}: {key} = {value}: {reason}", line.map(|l| format!(":{l}")).unwrap_or_default())]
     Invalid {

@@ -53,11 +53,18 @@ impl LoadedCase {
         }
     }
 
+    /// Record that a command-line flag (e.g. `--n-modes 5`) sets `key`, so errors at that key
+    /// blame the flag rather than a line of the file.
+    pub fn set_by_flag(&mut self, key: &str, flag: impl Into<String>) {
+        self.overridden.push((key.to_string(), flag.into()));
+    }
+
     /// An error about the value at `key`, pointing at its line (or at the `--set` that made it).
     pub fn invalid(&self, key: &str, value: impl ToString, reason: impl Into<String>) -> CaseError {
         if let Some((_, arg)) = self
             .overridden
             .iter()
+            .rev()
             .find(|(p, _)| key == p || key.starts_with(&format!("{p}.")))
         {
             return CaseError::Override {
@@ -78,18 +85,36 @@ impl LoadedCase {
 /// Load a case by path or built-in name, apply `--set` overrides and check every value.
 pub fn load(spec: &str, sets: &[String]) -> Result<LoadedCase, CaseError> {
     let path = Path::new(spec);
-    let (source, text) = if path.is_file() {
-        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io {
+    let (source, text) = if let Ok(meta) = std::fs::metadata(path) {
+        let what = if meta.is_dir() {
+            Some("a directory")
+        } else if !meta.is_file() {
+            Some("a device or other special file")
+        } else {
+            None
+        };
+        if let Some(what) = what {
+            return Err(CaseError::NotACaseFile {
+                path: spec.to_string(),
+                what,
+                available: builtin::case_names(),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(|error| CaseError::Io {
             path: spec.to_string(),
-            source,
+            error,
         })?;
         (CaseSource::File(path.to_path_buf()), text)
     } else if let Some(b) = builtin::case(spec) {
         (CaseSource::Builtin(b.name), b.text.to_string())
     } else if spec.ends_with(".toml") || spec.contains('/') {
+        // metadata failed: say why (missing, permission, ...) once
+        let error = std::fs::metadata(path)
+            .err()
+            .unwrap_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound));
         return Err(CaseError::Io {
             path: spec.to_string(),
-            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+            error,
         });
     } else {
         return Err(CaseError::UnknownCase {
@@ -118,13 +143,13 @@ pub fn load_text(source: CaseSource, text: String, sets: &[String]) -> Result<Lo
     let mut overridden = Vec::new();
     for arg in sets {
         let path = overrides::apply(&mut doc, arg)?;
-        overridden.push((path, arg.clone()));
+        overridden.push((path, format!("--set {arg}")));
     }
     let effective_text = doc.to_string();
     let case: Case = toml::from_str(&effective_text).map_err(|e| {
         let msg = e.message().lines().next().unwrap_or("invalid value").to_string();
         CaseError::Override {
-            arg: sets.join(" --set "),
+            arg: format!("--set {}", sets.join(" --set ")),
             message: msg,
         }
     })?;

@@ -8,7 +8,7 @@ use toml_edit::{DocumentMut, Item, Table, Value};
 /// Parse one `--set` argument into its canonical path and value.
 pub fn parse_arg(arg: &str) -> Result<(Vec<Seg>, Value), CaseError> {
     let err = |message: String| CaseError::Override {
-        arg: arg.to_string(),
+        arg: format!("--set {arg}"),
         message,
     };
     let (path, raw) = arg
@@ -63,7 +63,7 @@ pub fn path_text(segs: &[Seg]) -> String {
 pub fn apply(doc: &mut DocumentMut, arg: &str) -> Result<String, CaseError> {
     let (segs, value) = parse_arg(arg)?;
     let err = |message: String| CaseError::Override {
-        arg: arg.to_string(),
+        arg: format!("--set {arg}"),
         message,
     };
     let mut table: &mut Table = doc.as_table_mut();

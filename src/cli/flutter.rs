@@ -51,7 +51,7 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
         let list: Vec<String> = args.methods.iter().map(|m| format!("\"{}\"", m.name())).collect();
         sets.push(format!("flutter.methods=[{}]", list.join(", ")));
     }
-    let lc = dwt::case::load(&args.case.case, &sets)?;
+    let lc = args.case.load_with(&sets)?;
     let bar = Mutex::new(None::<(String, indicatif::ProgressBar)>);
     let progress = |label: &str, done: usize, total: usize| {
         let mut b = bar.lock().unwrap_or_else(|e| e.into_inner());

@@ -77,7 +77,12 @@ impl CaseArgs {
     /// Load and check the case; its warnings (values outside the ranges real hardware has) go
     /// to stderr, one line each.
     pub fn load(&self) -> Result<dwt::case::LoadedCase> {
-        let lc = dwt::case::load(&self.case, &self.sets)?;
+        self.load_with(&self.sets)
+    }
+
+    /// `load` with these `--set` arguments instead of the command line's.
+    pub fn load_with(&self, sets: &[String]) -> Result<dwt::case::LoadedCase> {
+        let lc = dwt::case::load(&self.case, sets)?;
         for w in &lc.warnings {
             eprintln!("dwt: warning: {w}");
         }

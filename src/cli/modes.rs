@@ -30,7 +30,10 @@ pub struct ModesArgs {
 }
 
 pub fn run(args: &ModesArgs) -> Result<()> {
-    let lc = args.case.load()?;
+    let mut lc = args.case.load()?;
+    if let Some(n) = args.n_modes {
+        lc.set_by_flag("structure.n_modes", format!("--n-modes {n}"));
+    }
     let name = lc.case.case.name.clone();
     let dir = output::out_dir(&args.case.out, &name)?;
     let mut files = Vec::new();

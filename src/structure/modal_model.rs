@@ -151,17 +151,17 @@ impl ModalModel {
         }
         for (i, c) in self.components.iter().enumerate() {
             if self.components[..i].contains(c) {
-                return Err(invalid(format!("components[{i}]"), c.name(), "listed twice"));
+                return Err(invalid(format!("components[{}]", i + 1), c.name(), "listed twice"));
             }
         }
         for (i, n) in self.nodes.iter().enumerate() {
             for (name, v) in [("x_m", n.x_m), ("y_m", n.y_m), ("z_m", n.z_m)] {
                 if !v.is_finite() {
-                    return Err(invalid(format!("nodes[{i}].{name}"), v, "must be finite"));
+                    return Err(invalid(format!("nodes[{}].{name}", i + 1), v, "must be finite"));
                 }
             }
             if self.nodes[..i].iter().any(|m| m.id == n.id) {
-                return Err(invalid(format!("nodes[{i}].id"), n.id, "node id used twice"));
+                return Err(invalid(format!("nodes[{}].id", i + 1), n.id, "node id used twice"));
             }
         }
         if self.modes.is_empty() {
@@ -169,7 +169,8 @@ impl ModalModel {
         }
         let mut previous_hz = 0.0;
         for (k, m) in self.modes.iter().enumerate() {
-            let f = format!("modes[{k}]");
+            // 1-based, as case keys and `--set` count entries
+            let f = format!("modes[{}]", k + 1);
             if !(m.frequency_hz.is_finite() && m.frequency_hz >= 0.0) {
                 return Err(invalid(
                     format!("{f}.frequency_hz"),
@@ -210,14 +211,14 @@ impl ModalModel {
             for (i, row) in m.shape.iter().enumerate() {
                 if row.len() != self.components.len() {
                     return Err(invalid(
-                        format!("{f}.shape[{i}]"),
+                        format!("{f}.shape[{}]", i + 1),
                         format!("{} values", row.len()),
                         format!("needs one value per component ({})", self.components.len()),
                     ));
                 }
                 for (c, v) in row.iter().enumerate() {
                     if !v.is_finite() {
-                        return Err(invalid(format!("{f}.shape[{i}][{c}]"), v, "must be finite"));
+                        return Err(invalid(format!("{f}.shape[{}][{}]", i + 1, c + 1), v, "must be finite"));
                     }
                     norm += v * v;
                 }
