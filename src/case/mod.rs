@@ -141,17 +141,28 @@ pub fn load_text(source: CaseSource, text: String, sets: &[String]) -> Result<Lo
         message: e.message().to_string(),
     })?;
     let mut overridden = Vec::new();
+    let mut made = Vec::new();
+    let defaults = overrides::default_sections();
     for arg in sets {
-        let path = overrides::apply(&mut doc, arg)?;
-        overridden.push((path, format!("--set {arg}")));
+        let applied = overrides::apply_with_defaults(&mut doc, arg, &defaults)?;
+        if let Some(section) = applied.made_section {
+            made.push((section, arg.clone()));
+        }
+        overridden.push((applied.path, format!("--set {arg}")));
     }
     let effective_text = doc.to_string();
     let case: Case = toml::from_str(&effective_text).map_err(|e| {
-        let msg = e.message().lines().next().unwrap_or("invalid value").to_string();
-        CaseError::Override {
-            arg: format!("--set {}", sets.join(" --set ")),
-            message: msg,
+        let mut msg = e.message().lines().next().unwrap_or("invalid value").to_string();
+        // A section made by --set holds only its keys: say so, rather than a bare "missing field".
+        let mut arg = format!("--set {}", sets.join(" --set "));
+        if let Some((section, a)) = made.first() {
+            msg = format!(
+                "{msg}: the case has no [{section}] section, and --set can add keys to a section but not make one \
+                 that has required fields; add [{section}] to the case file"
+            );
+            arg = format!("--set {a}");
         }
+        CaseError::Override { arg, message: msg }
     })?;
     let mut loaded = LoadedCase {
         case,

@@ -59,14 +59,73 @@ pub fn path_text(segs: &[Seg]) -> String {
     s
 }
 
+/// What one `--set` did: the canonical path it changed, and the first section it had to make
+/// from nothing (no default exists for it, so the section holds only this key).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Applied {
+    pub path: String,
+    pub made_section: Option<String>,
+}
+
+/// The sections that have defaults (`[rig]`, `[demo]`, `[exciter_defaults]`, `[control]`,
+/// `[study.tracking]`, `[study.sensitivity]`) as TOML: a `--set` into one the case lacks starts
+/// from these, so `control.w_p.band_hz` alone gives a whole W_P rather than one without `kind`.
+pub fn default_sections() -> DocumentMut {
+    use super::control::{ControlSection, SensitivitySection, TrackingSection};
+    #[derive(serde::Serialize)]
+    struct Study {
+        tracking: TrackingSection,
+        sensitivity: SensitivitySection,
+    }
+    #[derive(serde::Serialize)]
+    struct Defaults {
+        exciter_defaults: super::ExciterDefaults,
+        rig: super::RigSection,
+        demo: super::DemoSection,
+        control: ControlSection,
+        study: Study,
+    }
+    let d = Defaults {
+        exciter_defaults: Default::default(),
+        rig: Default::default(),
+        demo: Default::default(),
+        control: Default::default(),
+        study: Study {
+            tracking: Default::default(),
+            sensitivity: Default::default(),
+        },
+    };
+    toml::to_string(&d)
+        .ok()
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_default()
+}
+
+/// The table at `keys` of the defaults, if there is one.
+fn default_table(defaults: &DocumentMut, keys: &[&str]) -> Option<Table> {
+    let mut t = defaults.as_table();
+    for k in keys {
+        t = t.get(k)?.as_table()?;
+    }
+    Some(t.clone())
+}
+
 /// Apply one `--set` to the document; returns the canonical path it changed.
 pub fn apply(doc: &mut DocumentMut, arg: &str) -> Result<String, CaseError> {
+    Ok(apply_with_defaults(doc, arg, &DocumentMut::new())?.path)
+}
+
+/// `apply`, filling a missing section from `defaults` (see `default_sections`) before setting.
+pub fn apply_with_defaults(doc: &mut DocumentMut, arg: &str, defaults: &DocumentMut) -> Result<Applied, CaseError> {
     let (segs, value) = parse_arg(arg)?;
     let err = |message: String| CaseError::Override {
         arg: format!("--set {arg}"),
         message,
     };
     let mut table: &mut Table = doc.as_table_mut();
+    let mut made_section = None;
+    // Key path of `table` when every step so far was a plain key (defaults have no arrays).
+    let mut keys: Option<Vec<&str>> = Some(Vec::new());
     let mut i = 0;
     while i + 1 < segs.len() {
         let Seg::Key(k) = &segs[i] else {
@@ -82,12 +141,22 @@ pub fn apply(doc: &mut DocumentMut, arg: &str) -> Result<String, CaseError> {
                 .get_mut(*idx)
                 .ok_or_else(|| err(format!("'{k}' has {len} entries, there is no entry {}", idx + 1)))?;
             i += 2;
+            keys = None;
         } else {
-            let entry = table.entry(k).or_insert_with(|| {
-                let mut t = Table::new();
-                t.set_implicit(true);
-                Item::Table(t)
-            });
+            if let Some(ks) = keys.as_mut() {
+                ks.push(k.as_str());
+            }
+            if !table.contains_key(k) {
+                let filled = keys.as_deref().and_then(|ks| default_table(defaults, ks));
+                let t = filled.unwrap_or_else(|| {
+                    made_section.get_or_insert_with(|| path_text(&segs[..=i]));
+                    let mut t = Table::new();
+                    t.set_implicit(true);
+                    t
+                });
+                table.insert(k, Item::Table(t));
+            }
+            let entry = table.entry(k).or_insert(Item::None);
             table = entry
                 .as_table_mut()
                 .ok_or_else(|| err(format!("'{k}' is a value, not a section")))?;
@@ -98,7 +167,10 @@ pub fn apply(doc: &mut DocumentMut, arg: &str) -> Result<String, CaseError> {
         return Err(err("the path must end in a key".into()));
     };
     table.insert(last, Item::Value(value));
-    Ok(path_text(&segs))
+    Ok(Applied {
+        path: path_text(&segs),
+        made_section,
+    })
 }
 
 #[cfg(test)]
@@ -123,6 +195,27 @@ mod tests {
         assert!(t.contains("internal_step_s = 2e-4"), "{t}");
         assert!(t.contains("resistance_ohm = 0.6"), "{t}");
         assert!(t.contains("name = \"hello\""), "{t}");
+    }
+
+    #[test]
+    fn a_missing_section_starts_from_its_defaults() {
+        let defaults = default_sections();
+        let mut doc: DocumentMut = "[case]\nname = \"x\"\n".parse().unwrap();
+        let a = apply_with_defaults(&mut doc, "control.w_p.band_hz=[4, 18]", &defaults).unwrap();
+        assert_eq!(a.made_section, None);
+        // the rest of W_P is the paper's (its kind and order), the band is the override
+        let text = doc.to_string();
+        let c: super::super::control::ControlSection = toml::from_str(
+            &text[text.find("[control]").unwrap()..].replacen("[control]", "", 1).replace("[control.", "["),
+        )
+        .unwrap();
+        let paper = crate::control::weights::WeightSpec::paper_performance();
+        assert_eq!(c.w_p.kind, paper.kind);
+        assert_eq!(c.w_p.order, paper.order);
+        assert_eq!(c.w_p.band_hz, Some([4.0, 18.0]));
+        // a section without defaults is made with the one key, and said so
+        let a = apply_with_defaults(&mut doc, "flutter.n_velocities=10", &defaults).unwrap();
+        assert_eq!(a.made_section.as_deref(), Some("flutter"));
     }
 
     #[test]
