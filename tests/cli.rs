@@ -149,3 +149,241 @@ fn fe_case_errors_name_the_key() {
         &["structure", "give structure.modal_model"],
     );
 }
+
+// ---- issue 10: sizes, checks without a rig, constrained exciters, ranges, messages ----
+
+use std::time::Duration;
+
+/// The kill deadline of the size tests: refusing at case-check time takes milliseconds, while
+/// the runs they refuse would allocate hundreds of GB or run for hours.
+const QUICK: Duration = Duration::from_secs(60);
+
+/// 4 GiB whatever the machine, so the estimates below exceed it everywhere.
+const LIMIT_4_GIB: [(&str, &str); 1] = [("DWT_MEMORY_LIMIT_MB", "4096")];
+
+fn refused(args: &[&str], needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let mut a = args.to_vec();
+    a.extend(["-o", dir.path().to_str().unwrap()]);
+    let out = common::dwt_within(&a, &LIMIT_4_GIB, QUICK);
+    common::assert_one_line_error(&out, needles);
+}
+
+#[test]
+fn a_demo_with_a_nanosecond_step_is_refused_with_its_estimate() {
+    // (4 s sweep + 12 s tail) / 1e-9 s = 1.6e10 samples of 1 voltage + 4 forces, 8 B each.
+    refused(
+        &[
+            "demo",
+            "--set",
+            "rig.internal_step_s=1e-9",
+            "--set",
+            "demo.communication_step_s=1e-9",
+        ],
+        &[
+            "demo.communication_step_s = 1e-9",
+            "6.4e11 bytes",
+            "1.6e10 samples x 5 signals",
+            "4.0 GiB limit (DWT_MEMORY_LIMIT_MB)",
+        ],
+    );
+}
+
+#[test]
+fn a_demo_sweep_of_1e7_s_is_refused_with_its_estimate() {
+    // (1e7 + 12) s / 1e-4 s = 1.0e11 samples x 5 signals x 8 B = 4.0e12 B.
+    refused(
+        &["demo", "--set", "demo.sweep_duration_s=1e7"],
+        &["--set demo.sweep_duration_s=1e7", "demo.sweep_duration_s = 1e7", "4.0e12 bytes"],
+    );
+}
+
+#[test]
+fn flutter_grids_beyond_the_cap_are_refused() {
+    refused(
+        &["flutter", "goland-wing", "--set", "flutter.n_velocities=10000000"],
+        &["flutter.n_velocities = 10000000", "more than 100000 velocities"],
+    );
+    refused(
+        &["flutter", "goland-wing", "--set", "flutter.k_points=100000000"],
+        &["flutter.k_points = 100000000", "more than 100000 reduced frequencies"],
+    );
+}
+
+#[test]
+fn a_flutter_sweep_over_the_memory_limit_is_refused() {
+    // goland-wing: (1e5 velocities x (pk + state_space) + 300 k values x k) x 1 Mach x 4 aero
+    // modes x ~1 kB = 8.0e8 B > 512 MiB.
+    let out = common::dwt_within(
+        &["check", "goland-wing", "--set", "flutter.n_velocities=100000"],
+        &[("DWT_MEMORY_LIMIT_MB", "512")],
+        QUICK,
+    );
+    common::assert_one_line_error(&out, &["flutter.n_velocities = 100000", "8.0e8 bytes", "0.5 GiB limit"]);
+}
+
+#[test]
+fn a_2000_x_2000_fe_plate_is_refused_before_meshing() {
+    let fe = "[case]\nname = \"big\"\n\n[structure]\nn_modes = 4\n\n[fe]\n\n[[fe.materials]]\nname = \"al\"\nyoungs_modulus_pa = 7e10\npoisson_ratio = 0.3\ndensity_kg_m3 = 2700.0\n\n[[fe.rectangular_plates]]\nlength_x_m = 1.0\nwidth_y_m = 1.0\nthickness_m = 0.01\nmaterial = \"al\"\nelements_x = 2000\nelements_y = 2000\n\n[[fe.constraints]]\ny_m = 0.0\ncomponents = \"123456\"\n";
+    let (_dir, path) = case_file(fe);
+    // 4e6 quads x 2 x 24² x 8 B + 2 x 324 x 2001² x 16 B = 7.8e10 B
+    refused(
+        &["modes", &path],
+        &["case.toml:", "fe.rectangular_plates[1].elements_x = 2000", "7.8e10 bytes", "4.0e6 nodes"],
+    );
+}
+
+#[test]
+fn the_memory_limit_variable_is_honoured() {
+    // The default demo stores 1.6e5 samples x 5 signals x 8 B = 6.4e6 B: over 1 MiB.
+    let out = common::dwt_within(&["check"], &[("DWT_MEMORY_LIMIT_MB", "1")], QUICK);
+    common::assert_one_line_error(&out, &["6.4e6 bytes", "1.6e5 samples", "DWT_MEMORY_LIMIT_MB"]);
+    let out = common::dwt_within(&["check"], &[("DWT_MEMORY_LIMIT_MB", "8")], QUICK);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn check_passes_on_every_builtin_case() {
+    let out = dwt(&["cases", "--json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let names: Vec<String> = v["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap().to_string())
+        .collect();
+    assert!(names.iter().any(|n| n == "goland-wing"), "{names:?}");
+    for n in &names {
+        let out = common::dwt_within(&["check", n, "--json"], &[], QUICK);
+        assert!(out.status.success(), "dwt check {n}: {}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let toml_exciters = v["case"]["exciters"].as_array().map(|a| a.len()).unwrap_or(0);
+        assert_eq!(v["n_exciters"].as_u64(), Some(toml_exciters as u64), "{n}");
+    }
+}
+
+#[test]
+fn an_exciter_on_a_clamped_fe_node_is_refused() {
+    // experimental-plate: node 1 lies on y = 0, clamped in all six components by fe.constraints[1].
+    let out = dwt(&["check", "experimental-plate", "--set", "exciters.1.node=1"]);
+    common::assert_one_line_error(
+        &out,
+        &[
+            "--set exciters.1.node=1",
+            "exciters[1].node = 1",
+            "fully clamped by fe.constraints[1]",
+            "tz is a constrained DOF",
+        ],
+    );
+    // a partial constraint: tz held on the free edge's corner node 54, and the exciter pushes in tz
+    let text = dwt::case::builtin::case("experimental-plate")
+        .unwrap()
+        .text
+        .replace("node = 48", "node = 54")
+        .replace(
+            "[[fe.constraints]]\ny_m = 0.0",
+            "[[fe.constraints]]\nnodes = [54]\ncomponents = \"3\"\n\n[[fe.constraints]]\ny_m = 0.0",
+        );
+    let (dir, path) = case_file(&text);
+    let out = dwt(&["rig", &path, "-o", dir.path().to_str().unwrap()]);
+    common::assert_one_line_error(
+        &out,
+        &["exciters[2].node = 54", "constrained by fe.constraints[1] (tz)", "constrained DOF"],
+    );
+}
+
+#[test]
+fn an_exciter_where_every_mode_shape_is_zero_is_refused() {
+    // The built-in paper-plate modal data hold the clamped root (node 1) fixed: all shapes 0 there.
+    let (dir, path) = case_file(&GOOD.replace("node = 92", "node = 1"));
+    let out = dwt(&["rig", &path, "-o", dir.path().to_str().unwrap()]);
+    common::assert_one_line_error(
+        &out,
+        &["case.toml:9", "exciters[1].node = 1", "mode shapes of 'paper-plate' is zero at node 1 in tz"],
+    );
+}
+
+#[test]
+fn values_outside_physical_ranges_warn_and_name_the_range() {
+    let out = dwt(&["check", "--json", "--set", "exciter_defaults.resistance_ohm=1e-300"]);
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    let warning = err.lines().find(|l| l.starts_with("dwt: warning:")).expect("a warning line");
+    for n in ["exciter_defaults.resistance_ohm = 1e-300", "outside 1e-3..1e3 Ohm", "coil resistance"] {
+        assert!(warning.contains(n), "{n} in {warning}");
+    }
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["warnings"].as_array().unwrap().len(), 1, "{v}");
+    // Table 1 values and the shipped cases are in range: no warnings.
+    for case in ["paper-plate", "experimental-plate", "goland-wing"] {
+        let out = dwt(&["check", case]);
+        assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"), "{case}");
+    }
+}
+
+#[test]
+fn case_paths_that_are_not_files_say_what_they_are() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    common::assert_one_line_error(&dwt(&["check", d]), &[d, "is a directory, not a case file"]);
+    common::assert_one_line_error(&dwt(&["check", "/dev/null"]), &["/dev/null is a device"]);
+    let missing = format!("{d}/missing.toml");
+    let out = dwt(&["check", &missing]);
+    common::assert_one_line_error(&out, &["cannot read case file", &missing, "No such file"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.matches("No such file").count(), 1, "{err}");
+}
+
+#[test]
+fn operating_system_errors_print_once() {
+    let out = dwt(&["modes", "experimental-plate", "--no-plots", "--export-matrices", "/dev/null/x"]);
+    common::assert_one_line_error(&out, &["/dev/null/x", "Not a directory"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.matches("Not a directory").count(), 1, "{err}");
+}
+
+#[test]
+fn flag_and_override_errors_blame_the_flag_not_the_builtin_file() {
+    for case in ["goland-wing", "experimental-plate"] {
+        let out = dwt(&["modes", case, "--n-modes", "0", "--no-plots"]);
+        common::assert_one_line_error(&out, &["--n-modes 0", "structure.n_modes = 0"]);
+        assert!(!String::from_utf8_lossy(&out.stderr).contains("builtin:"));
+    }
+    let out = dwt(&["check", "experimental-plate", "--set", "structure.n_modes=100000"]);
+    common::assert_one_line_error(&out, &["--set structure.n_modes=100000", "structure.n_modes = 100000"]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("builtin:"));
+}
+
+#[test]
+fn modal_file_errors_count_entries_from_one() {
+    let mut m: serde_json::Value =
+        serde_json::from_str(dwt::case::builtin::modal_model("paper-plate").unwrap().text).unwrap();
+    // the first mode (entry 1, as --set counts) gets a negative frequency
+    m["modes"][0]["frequency_hz"] = (-1.0).into();
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("m.modal.json"), m.to_string()).unwrap();
+    let case = dir.path().join("case.toml");
+    std::fs::write(&case, GOOD.replace("\"paper-plate\"", "\"m.modal.json\"")).unwrap();
+    let out = dwt(&["check", case.to_str().unwrap()]);
+    common::assert_one_line_error(&out, &["modes[1].frequency_hz = -1", "must be finite and >= 0"]);
+}
+
+#[test]
+fn a_partial_override_of_a_missing_section_starts_from_its_defaults() {
+    // goland-wing has no [control]: W_P is the paper's with the band replaced.
+    let out = dwt(&["check", "goland-wing", "--json", "--set", "control.w_p.band_hz=[4,18]"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let w_p = &v["case"]["control"]["w_p"];
+    let paper = serde_json::to_value(dwt::control::weights::WeightSpec::paper_performance()).unwrap();
+    assert_eq!(w_p["kind"], paper["kind"], "{w_p}");
+    assert_eq!(w_p["order"], paper["order"], "{w_p}");
+    assert_eq!(w_p["band_hz"], serde_json::json!([4.0, 18.0]));
+    // a section with required fields cannot be made by --set: say which and what to do
+    let out = dwt(&["check", "experimental-plate", "--set", "flutter.n_velocities=10"]);
+    common::assert_one_line_error(
+        &out,
+        &["--set flutter.n_velocities=10", "velocity_range_m_s", "no [flutter] section"],
+    );
+}

@@ -188,11 +188,11 @@ fn finite_positive(lc: &LoadedCase, key: &str, v: f64) -> Result<(), CaseError> 
 /// A number as a message shows it: as written when short, else in exponent form (1e-300, not
 /// three hundred zeros).
 pub fn num(v: f64) -> String {
-    let plain = v.to_string();
-    if plain.len() <= 12 {
-        plain
-    } else {
+    let a = v.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
         format!("{v:e}")
+    } else {
+        v.to_string()
     }
 }
 

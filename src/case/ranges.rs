@@ -33,7 +33,8 @@ pub fn warnings(lc: &LoadedCase) -> Vec<String> {
     let c = &lc.case;
     let mut out = Vec::new();
     let mut warn = |key: String, v: f64, (lo, hi): (f64, f64), unit: &str, what: &str| {
-        if v < lo || v > hi {
+        // Non-finite or negative values are errors of the stage that reads them, not warnings.
+        if v.is_finite() && v >= 0.0 && (v < lo || v > hi) {
             let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
             let reason = format!(
                 "outside {lo:e}..{hi:e}{unit}, the range that makes sense for {what}; check the value and its unit"
