@@ -112,9 +112,7 @@ pub fn flutter_points(points: f64, n_branches: usize) -> Estimate {
     Estimate {
         what: "the flutter sweeps would keep".into(),
         bytes: points * n_branches as f64 * FLUTTER_BYTES_PER_POINT,
-        detail: format!(
-            "{points:.1e} sweep points x {n_branches} branches x ~{FLUTTER_BYTES_PER_POINT} B"
-        ),
+        detail: format!("{points:.1e} sweep points x {n_branches} branches x ~{FLUTTER_BYTES_PER_POINT} B"),
     }
 }
 
@@ -165,7 +163,10 @@ mod tests {
             source: ENV_VAR.into(),
         };
         let msg = e.check(&limit).unwrap_err();
-        assert!(msg.contains("4.0e12 bytes") && msg.contains("1.0 GiB") && msg.contains(ENV_VAR), "{msg}");
+        assert!(
+            msg.contains("4.0e12 bytes") && msg.contains("1.0 GiB") && msg.contains(ENV_VAR),
+            "{msg}"
+        );
         assert!(sweep_record(1.6e5, 4).check(&limit).is_ok());
     }
 

@@ -194,7 +194,11 @@ fn a_demo_sweep_of_1e7_s_is_refused_with_its_estimate() {
     // (1e7 + 12) s / 1e-4 s = 1.0e11 samples x 5 signals x 8 B = 4.0e12 B.
     refused(
         &["demo", "--set", "demo.sweep_duration_s=1e7"],
-        &["--set demo.sweep_duration_s=1e7", "demo.sweep_duration_s = 1e7", "4.0e12 bytes"],
+        &[
+            "--set demo.sweep_duration_s=1e7",
+            "demo.sweep_duration_s = 1e7",
+            "4.0e12 bytes",
+        ],
     );
 }
 
@@ -229,7 +233,12 @@ fn a_2000_x_2000_fe_plate_is_refused_before_meshing() {
     // 4e6 quads x 2 x 24² x 8 B + 2 x 324 x 2001² x 16 B = 7.8e10 B
     refused(
         &["modes", &path],
-        &["case.toml:", "fe.rectangular_plates[1].elements_x = 2000", "7.8e10 bytes", "4.0e6 nodes"],
+        &[
+            "case.toml:",
+            "fe.rectangular_plates[1].elements_x = 2000",
+            "7.8e10 bytes",
+            "4.0e6 nodes",
+        ],
     );
 }
 
@@ -256,7 +265,11 @@ fn check_passes_on_every_builtin_case() {
     assert!(names.iter().any(|n| n == "goland-wing"), "{names:?}");
     for n in &names {
         let out = common::dwt_within(&["check", n, "--json"], &[], QUICK);
-        assert!(out.status.success(), "dwt check {n}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "dwt check {n}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let toml_exciters = v["case"]["exciters"].as_array().map(|a| a.len()).unwrap_or(0);
         assert_eq!(v["n_exciters"].as_u64(), Some(toml_exciters as u64), "{n}");
@@ -289,7 +302,11 @@ fn an_exciter_on_a_clamped_fe_node_is_refused() {
     let out = dwt(&["rig", &path, "-o", dir.path().to_str().unwrap()]);
     common::assert_one_line_error(
         &out,
-        &["exciters[2].node = 54", "constrained by fe.constraints[1] (tz)", "constrained DOF"],
+        &[
+            "exciters[2].node = 54",
+            "constrained by fe.constraints[1] (tz)",
+            "constrained DOF",
+        ],
     );
 }
 
@@ -300,7 +317,11 @@ fn an_exciter_where_every_mode_shape_is_zero_is_refused() {
     let out = dwt(&["rig", &path, "-o", dir.path().to_str().unwrap()]);
     common::assert_one_line_error(
         &out,
-        &["case.toml:9", "exciters[1].node = 1", "mode shapes of 'paper-plate' is zero at node 1 in tz"],
+        &[
+            "case.toml:9",
+            "exciters[1].node = 1",
+            "mode shapes of 'paper-plate' is zero at node 1 in tz",
+        ],
     );
 }
 
@@ -309,8 +330,15 @@ fn values_outside_physical_ranges_warn_and_name_the_range() {
     let out = dwt(&["check", "--json", "--set", "exciter_defaults.resistance_ohm=1e-300"]);
     assert!(out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    let warning = err.lines().find(|l| l.starts_with("dwt: warning:")).expect("a warning line");
-    for n in ["exciter_defaults.resistance_ohm = 1e-300", "outside 1e-3..1e3 Ohm", "coil resistance"] {
+    let warning = err
+        .lines()
+        .find(|l| l.starts_with("dwt: warning:"))
+        .expect("a warning line");
+    for n in [
+        "exciter_defaults.resistance_ohm = 1e-300",
+        "outside 1e-3..1e3 Ohm",
+        "coil resistance",
+    ] {
         assert!(warning.contains(n), "{n} in {warning}");
     }
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -337,7 +365,13 @@ fn case_paths_that_are_not_files_say_what_they_are() {
 
 #[test]
 fn operating_system_errors_print_once() {
-    let out = dwt(&["modes", "experimental-plate", "--no-plots", "--export-matrices", "/dev/null/x"]);
+    let out = dwt(&[
+        "modes",
+        "experimental-plate",
+        "--no-plots",
+        "--export-matrices",
+        "/dev/null/x",
+    ]);
     common::assert_one_line_error(&out, &["/dev/null/x", "Not a directory"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.matches("Not a directory").count(), 1, "{err}");
@@ -384,6 +418,10 @@ fn a_partial_override_of_a_missing_section_starts_from_its_defaults() {
     let out = dwt(&["check", "experimental-plate", "--set", "flutter.n_velocities=10"]);
     common::assert_one_line_error(
         &out,
-        &["--set flutter.n_velocities=10", "velocity_range_m_s", "no [flutter] section"],
+        &[
+            "--set flutter.n_velocities=10",
+            "velocity_range_m_s",
+            "no [flutter] section",
+        ],
     );
 }

@@ -206,7 +206,9 @@ mod tests {
         // the rest of W_P is the paper's (its kind and order), the band is the override
         let text = doc.to_string();
         let c: super::super::control::ControlSection = toml::from_str(
-            &text[text.find("[control]").unwrap()..].replacen("[control]", "", 1).replace("[control.", "["),
+            &text[text.find("[control]").unwrap()..]
+                .replacen("[control]", "", 1)
+                .replace("[control.", "["),
         )
         .unwrap();
         let paper = crate::control::weights::WeightSpec::paper_performance();

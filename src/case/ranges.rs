@@ -35,7 +35,11 @@ pub fn warnings(lc: &LoadedCase) -> Vec<String> {
     let mut warn = |key: String, v: f64, (lo, hi): (f64, f64), unit: &str, what: &str| {
         // Non-finite or negative values are errors of the stage that reads them, not warnings.
         if v.is_finite() && v >= 0.0 && (v < lo || v > hi) {
-            let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
+            let unit = if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {unit}")
+            };
             let reason = format!(
                 "outside {lo:e}..{hi:e}{unit}, the range that makes sense for {what}; check the value and its unit"
             );
@@ -45,7 +49,11 @@ pub fn warnings(lc: &LoadedCase) -> Vec<String> {
     fe_warnings(c, &mut warn);
     let d = c.exciter_defaults.params();
     for p in ExciterParam::ALL {
-        let unit = if p == ExciterParam::AmplifierGain { "V/V" } else { p.unit() };
+        let unit = if p == ExciterParam::AmplifierGain {
+            "V/V"
+        } else {
+            p.unit()
+        };
         warn(
             format!("exciter_defaults.{}", p.field_name()),
             p.get(&d),
@@ -66,7 +74,13 @@ pub fn warnings(lc: &LoadedCase) -> Vec<String> {
         }
     }
     if let Some(z) = c.structure.damping_ratio {
-        warn("structure.damping_ratio".into(), z, DAMPING_RATIO, "", "a structure's damping ratio");
+        warn(
+            "structure.damping_ratio".into(),
+            z,
+            DAMPING_RATIO,
+            "",
+            "a structure's damping ratio",
+        );
     }
     out
 }
@@ -74,15 +88,39 @@ pub fn warnings(lc: &LoadedCase) -> Vec<String> {
 /// The `[fe]` section's materials, damping and thicknesses.
 fn fe_warnings(c: &super::Case, warn: &mut impl FnMut(String, f64, (f64, f64), &str, &str)) {
     let Some(fe) = &c.fe else { return };
-    warn("fe.damping_ratio".into(), fe.damping_ratio, DAMPING_RATIO, "", "a structure's damping ratio");
+    warn(
+        "fe.damping_ratio".into(),
+        fe.damping_ratio,
+        DAMPING_RATIO,
+        "",
+        "a structure's damping ratio",
+    );
     for (i, z) in fe.damping_ratios.iter().enumerate() {
-        warn(format!("fe.damping_ratios[{}]", i + 1), *z, DAMPING_RATIO, "", "a structure's damping ratio");
+        warn(
+            format!("fe.damping_ratios[{}]", i + 1),
+            *z,
+            DAMPING_RATIO,
+            "",
+            "a structure's damping ratio",
+        );
     }
     for (i, m) in fe.materials.iter().enumerate() {
         let key = format!("fe.materials[{}]", i + 1);
-        warn(format!("{key}.youngs_modulus_pa"), m.youngs_modulus_pa, YOUNGS_MODULUS_PA, "Pa", "a Young's modulus");
+        warn(
+            format!("{key}.youngs_modulus_pa"),
+            m.youngs_modulus_pa,
+            YOUNGS_MODULUS_PA,
+            "Pa",
+            "a Young's modulus",
+        );
         if m.density_kg_m3 != 0.0 {
-            warn(format!("{key}.density_kg_m3"), m.density_kg_m3, DENSITY_KG_M3, "kg/m3", "a solid's density");
+            warn(
+                format!("{key}.density_kg_m3"),
+                m.density_kg_m3,
+                DENSITY_KG_M3,
+                "kg/m3",
+                "a solid's density",
+            );
         }
     }
     let plates = fe

@@ -14,7 +14,14 @@ pub fn check(lc: &LoadedCase) -> Result<(), CaseError> {
     fe(lc, &limit)
 }
 
-fn over(lc: &LoadedCase, key: &str, value: f64, e: &Estimate, limit: &MemoryLimit, hint: &str) -> Result<(), CaseError> {
+fn over(
+    lc: &LoadedCase,
+    key: &str,
+    value: f64,
+    e: &Estimate,
+    limit: &MemoryLimit,
+    hint: &str,
+) -> Result<(), CaseError> {
     e.check(limit)
         .map_err(|reason| lc.invalid(key, super::num(value), format!("{reason}; {hint}")))
 }
@@ -100,7 +107,14 @@ fn flutter(lc: &LoadedCase, limit: &MemoryLimit) -> Result<(), CaseError> {
         .unwrap_or(1);
     let e = limits::flutter_points(v_points + k_points, n_branches);
     if v_points >= k_points {
-        over(lc, "flutter.n_velocities", f.n_velocities as f64, &e, limit, "use fewer")
+        over(
+            lc,
+            "flutter.n_velocities",
+            f.n_velocities as f64,
+            &e,
+            limit,
+            "use fewer",
+        )
     } else {
         over(lc, "flutter.k_points", f.k_points as f64, &e, limit, "use fewer")
     }

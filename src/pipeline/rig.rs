@@ -21,7 +21,11 @@ pub fn check_exciter(lc: &LoadedCase, i: usize, modal: &ModalModel, fe: Option<&
             .find(|c| c.node == e.node && c.components.contains(&e.component))
         {
             let held: Vec<&str> = c.components.iter().map(|k| k.name()).collect();
-            let what = if held.len() == 6 { "fully clamped" } else { "constrained" };
+            let what = if held.len() == 6 {
+                "fully clamped"
+            } else {
+                "constrained"
+            };
             return Err(lc.invalid(
                 &key,
                 e.node,
