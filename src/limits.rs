@@ -13,11 +13,12 @@ const FALLBACK_BYTES: f64 = 4.0 * GIB;
 
 const GIB: f64 = 1024.0 * 1024.0 * 1024.0;
 
-/// Internal rig steps of one run above which it would take hours (~10 µs a step on 200 states).
+/// Internal rig steps of one demo run above which it takes tens of minutes (about 3 µs a step
+/// on the paper plate's 24 states, more on bigger rigs, plus the DFTs of the record).
 pub const MAX_INTERNAL_STEPS: f64 = 1e8;
 
 /// Points of one flutter sweep (velocities or k values): 500 times the defaults, far finer than
-/// any V-g plot; beyond it a run takes hours.
+/// any V-g plot; beyond it a run takes minutes to hours.
 pub const MAX_SWEEP_POINTS: usize = 100_000;
 
 /// The limit in bytes and where it came from.

@@ -203,6 +203,20 @@ fn a_demo_sweep_of_1e7_s_is_refused_with_its_estimate() {
 }
 
 #[test]
+fn a_demo_of_more_internal_steps_than_the_cap_is_refused() {
+    // 16 s / 1e-8 s = 1.6e9 internal steps (the record, 1.6e5 samples, would fit).
+    refused(
+        &["demo", "--set", "rig.internal_step_s=1e-8"],
+        &[
+            "--set rig.internal_step_s=1e-8",
+            "rig.internal_step_s = 1e-8",
+            "1.6e9 internal rig steps",
+            "cap of 1e8",
+        ],
+    );
+}
+
+#[test]
 fn flutter_grids_beyond_the_cap_are_refused() {
     refused(
         &["flutter", "goland-wing", "--set", "flutter.n_velocities=10000000"],

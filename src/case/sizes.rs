@@ -52,7 +52,7 @@ fn demo(lc: &LoadedCase, limit: &MemoryLimit) -> Result<(), CaseError> {
     let steps = span_s / c.rig.internal_step_s;
     if steps > MAX_INTERNAL_STEPS {
         let reason = format!(
-            "the demo sweep would take {steps:.1e} internal rig steps ({span_s} s at this step), over the cap of {MAX_INTERNAL_STEPS:.0e} (hours of run time)"
+            "the demo sweep would take {steps:.1e} internal rig steps ({span_s} s at this step), over the cap of {MAX_INTERNAL_STEPS:.0e} (tens of minutes of run time)"
         );
         let default_step = super::RigSection::default().internal_step_s;
         return Err(if default_step / c.rig.internal_step_s >= span_s / default_span {
@@ -82,7 +82,7 @@ fn flutter(lc: &LoadedCase, limit: &MemoryLimit) -> Result<(), CaseError> {
                 key,
                 n,
                 format!(
-                    "more than {MAX_SWEEP_POINTS} {what}: far finer than a V-g plot shows and hours of run time \
+                    "more than {MAX_SWEEP_POINTS} {what}: far finer than a V-g plot shows, and minutes to hours of run time \
                      (crossings are refined between the grid points anyway); use a few hundred"
                 ),
             ));

@@ -138,6 +138,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
         "rig": summary,
         "sweep": spec,
         "fig16_check": check,
+        "case_warnings": lc.warnings,
         "output_dir": dir.display().to_string(),
         "files": files,
     });

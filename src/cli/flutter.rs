@@ -109,6 +109,7 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
         "results": report.results.iter().map(|r| result_json(r, freqs)).collect::<Vec<_>>(),
         "agreement": agreement(&report.results),
         "timing_s": {"modes": run.timing_s[0], "aero": run.timing_s[1], "flutter": run.timing_s[2]},
+        "case_warnings": lc.warnings,
         "output_dir": dir.display().to_string(),
         "files": files,
     });

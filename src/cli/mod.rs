@@ -106,6 +106,7 @@ pub fn rig(args: &CaseArgs) -> Result<()> {
     files.push(rig_report::write_summary(&dir, &summary)?);
     if args.json {
         let mut v = summary;
+        v["case_warnings"] = lc.warnings.clone().into();
         v["output_dir"] = dir.display().to_string().into();
         v["files"] = files.into();
         output::print_json(&v);
