@@ -120,19 +120,26 @@ pub fn flutter_points(points: f64, n_branches: usize) -> Estimate {
 /// A shell or beam model: the element K and M kept for assembly (24 x 24 doubles each for a
 /// quad) and the assembled K and M, whose pattern couples each node to its ~9 neighbours (six
 /// DOFs each): 324 non-zeros per node, a value and a row index each, for both matrices. The
-/// factor's fill-in comes on top.
-pub fn fe_model(n_nodes: f64, n_elements: f64) -> Estimate {
+/// factor's fill-in comes on top. The Lanczos basis keeps at least two vectors per mode.
+pub fn fe_model(n_nodes: f64, n_elements: f64, n_modes: usize) -> Estimate {
     let element = n_elements * 2.0 * 24.0 * 24.0 * 8.0;
     let nnz = 324.0 * n_nodes;
     let assembled = 2.0 * nnz * 16.0;
+    let basis = lanczos_basis_bytes(n_nodes, n_modes);
     Estimate {
         what: "the FE model would need at least".into(),
-        bytes: element + assembled,
+        bytes: element + assembled + basis,
         detail: format!(
-            "{n_nodes:.1e} nodes, {:.1e} DOFs, {n_elements:.1e} elements; K and M with ~{nnz:.1e} non-zeros each, before the factor's fill-in",
+            "{n_nodes:.1e} nodes, {:.1e} DOFs, {n_elements:.1e} elements; K and M with ~{nnz:.1e} non-zeros each, \
+             {basis:.1e} B of Lanczos vectors for {n_modes} modes, before the factor's fill-in",
             6.0 * n_nodes
         ),
     }
+}
+
+/// Two DOF-long vectors per wanted mode.
+pub fn lanczos_basis_bytes(n_nodes: f64, n_modes: usize) -> f64 {
+    6.0 * n_nodes * 2.0 * n_modes as f64 * 8.0
 }
 
 #[cfg(test)]
@@ -174,7 +181,10 @@ mod tests {
     #[test]
     fn fe_estimate_counts_elements_and_pattern() {
         // 10 x 10 quads: 121 nodes, 100 elements.
-        let e = fe_model(121.0, 100.0);
-        assert_eq!(e.bytes, 100.0 * 9216.0 + 2.0 * 324.0 * 121.0 * 16.0);
+        let e = fe_model(121.0, 100.0, 10);
+        assert_eq!(
+            e.bytes,
+            100.0 * 9216.0 + 2.0 * 324.0 * 121.0 * 16.0 + 726.0 * 20.0 * 8.0
+        );
     }
 }

@@ -244,15 +244,26 @@ fn a_flutter_sweep_over_the_memory_limit_is_refused() {
 fn a_2000_x_2000_fe_plate_is_refused_before_meshing() {
     let fe = "[case]\nname = \"big\"\n\n[structure]\nn_modes = 4\n\n[fe]\n\n[[fe.materials]]\nname = \"al\"\nyoungs_modulus_pa = 7e10\npoisson_ratio = 0.3\ndensity_kg_m3 = 2700.0\n\n[[fe.rectangular_plates]]\nlength_x_m = 1.0\nwidth_y_m = 1.0\nthickness_m = 0.01\nmaterial = \"al\"\nelements_x = 2000\nelements_y = 2000\n\n[[fe.constraints]]\ny_m = 0.0\ncomponents = \"123456\"\n";
     let (_dir, path) = case_file(fe);
-    // 4e6 quads x 2 x 24² x 8 B + 2 x 324 x 2001² x 16 B = 7.8e10 B
+    // 4e6 quads x 2 x 24² x 8 B + 2 x 324 x 2001² x 16 B + 6 x 2001² x 2 x 4 modes x 8 B = 8.0e10 B
     refused(
         &["modes", &path],
         &[
             "case.toml:",
             "fe.rectangular_plates[1].elements_x = 2000",
-            "7.8e10 bytes",
+            "8.0e10 bytes",
             "4.0e6 nodes",
         ],
+    );
+}
+
+#[test]
+fn too_many_fe_modes_are_blamed_on_the_mode_count() {
+    let fe = "[case]\nname = \"t\"\n\n[structure]\nn_modes = 5000\n\n[fe]\n\n[[fe.materials]]\nname = \"al\"\nyoungs_modulus_pa = 7e10\npoisson_ratio = 0.3\ndensity_kg_m3 = 2700.0\n\n[[fe.rectangular_plates]]\nlength_x_m = 1.0\nwidth_y_m = 1.0\nthickness_m = 0.01\nmaterial = \"al\"\nelements_x = 300\nelements_y = 300\n\n[[fe.constraints]]\ny_m = 0.0\ncomponents = \"123456\"\n";
+    let (_dir, path) = case_file(fe);
+    // Lanczos vectors: 6 x 301² DOFs x 2 x 5000 modes x 8 B = 4.3e10 B, most of the estimate.
+    refused(
+        &["modes", &path],
+        &["case.toml:5", "structure.n_modes = 5000", "4.3e10 B of Lanczos vectors"],
     );
 }
 

@@ -168,7 +168,19 @@ fn fe(lc: &LoadedCase, limit: &MemoryLimit) -> Result<(), CaseError> {
             biggest = Some((format!("fe.beam_lines[{}].n_elements", i + 1), e, e));
         }
     }
-    let e = limits::fe_model(nodes, elements);
+    let n_modes = lc.case.structure.n_modes.unwrap_or(12);
+    let e = limits::fe_model(nodes, elements, n_modes);
+    // The mode count is to blame when its basis is most of the estimate.
+    if limits::lanczos_basis_bytes(nodes, n_modes) > 0.5 * e.bytes {
+        return over(
+            lc,
+            "structure.n_modes",
+            n_modes as f64,
+            &e,
+            limit,
+            "ask for fewer modes",
+        );
+    }
     let (key, value) = biggest.map(|(k, v, _)| (k, v)).unwrap_or(("fe".into(), elements));
     over(lc, &key, value, &e, limit, "use a coarser mesh")
 }
