@@ -7,7 +7,7 @@ fn main() -> anyhow::Result<()> {
     let lc = dwt::case::load("paper-plate", &sets)?;
     let modal = dwt::pipeline::modal_model(&lc)?;
     let gaf = dwt::pipeline::gaf_set_for(&lc, &modal)?;
-    let mut settings = dwt::case::flutter_section::settings(&lc)?;
+    let mut settings = dwt::pipeline::flutter_settings(&lc)?;
     settings.methods = vec![dwt::flutter::Method::Pk];
     let structure = dwt::flutter::StructuralMatrices::from_modal(&modal, gaf.n_modes);
     let nop = |_: &str, _: usize, _: usize| {};

@@ -21,7 +21,7 @@ fn truth(n_modes: usize) -> Truth {
     let lc = dwt::case::load("paper-plate", &[format!("aero.n_modes={n_modes}")]).unwrap();
     let modal = dwt::pipeline::modal_model(&lc).unwrap();
     let gaf = dwt::pipeline::gaf_set_for(&lc, &modal).unwrap();
-    let mut settings = dwt::case::flutter_section::settings(&lc).unwrap();
+    let mut settings = dwt::pipeline::flutter_settings(&lc).unwrap();
     settings.methods = vec![Method::Pk];
     let structure = StructuralMatrices::from_modal(&modal, gaf.n_modes);
     Truth {

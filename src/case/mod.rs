@@ -8,7 +8,9 @@ pub mod error;
 pub mod flutter_section;
 pub mod locate;
 pub mod overrides;
+pub mod ranges;
 pub mod sections;
+pub mod sizes;
 
 pub use error::CaseError;
 pub use sections::*;
@@ -29,6 +31,8 @@ pub struct LoadedCase {
     pub source: CaseSource,
     /// The case text after `--set` overrides (what `case` was read from).
     pub effective_text: String,
+    /// Values outside the ranges real hardware has (`ranges`), one line each.
+    pub warnings: Vec<String>,
     original_text: String,
     overridden: Vec<(String, String)>,
 }
@@ -49,11 +53,18 @@ impl LoadedCase {
         }
     }
 
+    /// Record that a command-line flag (e.g. `--n-modes 5`) sets `key`, so errors at that key
+    /// blame the flag rather than a line of the file.
+    pub fn set_by_flag(&mut self, key: &str, flag: impl Into<String>) {
+        self.overridden.push((key.to_string(), flag.into()));
+    }
+
     /// An error about the value at `key`, pointing at its line (or at the `--set` that made it).
     pub fn invalid(&self, key: &str, value: impl ToString, reason: impl Into<String>) -> CaseError {
         if let Some((_, arg)) = self
             .overridden
             .iter()
+            .rev()
             .find(|(p, _)| key == p || key.starts_with(&format!("{p}.")))
         {
             return CaseError::Override {
@@ -74,18 +85,36 @@ impl LoadedCase {
 /// Load a case by path or built-in name, apply `--set` overrides and check every value.
 pub fn load(spec: &str, sets: &[String]) -> Result<LoadedCase, CaseError> {
     let path = Path::new(spec);
-    let (source, text) = if path.is_file() {
-        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io {
+    let (source, text) = if let Ok(meta) = std::fs::metadata(path) {
+        let what = if meta.is_dir() {
+            Some("a directory")
+        } else if !meta.is_file() {
+            Some("a device or other special file")
+        } else {
+            None
+        };
+        if let Some(what) = what {
+            return Err(CaseError::NotACaseFile {
+                path: spec.to_string(),
+                what,
+                available: builtin::case_names(),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(|error| CaseError::Io {
             path: spec.to_string(),
-            source,
+            error,
         })?;
         (CaseSource::File(path.to_path_buf()), text)
     } else if let Some(b) = builtin::case(spec) {
         (CaseSource::Builtin(b.name), b.text.to_string())
     } else if spec.ends_with(".toml") || spec.contains('/') {
+        // metadata failed: say why (missing, permission, ...) once
+        let error = std::fs::metadata(path)
+            .err()
+            .unwrap_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound));
         return Err(CaseError::Io {
             path: spec.to_string(),
-            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+            error,
         });
     } else {
         return Err(CaseError::UnknownCase {
@@ -112,26 +141,39 @@ pub fn load_text(source: CaseSource, text: String, sets: &[String]) -> Result<Lo
         message: e.message().to_string(),
     })?;
     let mut overridden = Vec::new();
+    let mut made = Vec::new();
+    let defaults = overrides::default_sections();
     for arg in sets {
-        let path = overrides::apply(&mut doc, arg)?;
-        overridden.push((path, arg.clone()));
+        let applied = overrides::apply_with_defaults(&mut doc, arg, &defaults)?;
+        if let Some(section) = applied.made_section {
+            made.push((section, arg.clone()));
+        }
+        overridden.push((applied.path, format!("--set {arg}")));
     }
     let effective_text = doc.to_string();
     let case: Case = toml::from_str(&effective_text).map_err(|e| {
-        let msg = e.message().lines().next().unwrap_or("invalid value").to_string();
-        CaseError::Override {
-            arg: sets.join(" --set "),
-            message: msg,
+        let mut msg = e.message().lines().next().unwrap_or("invalid value").to_string();
+        // A section made by --set holds only its keys: say so, rather than a bare "missing field".
+        let mut arg = format!("--set {}", sets.join(" --set "));
+        if let Some((section, a)) = made.first() {
+            msg = format!(
+                "{msg}: the case has no [{section}] section, and --set can add keys to a section but not make one \
+                 that has required fields; add [{section}] to the case file"
+            );
+            arg = format!("--set {a}");
         }
+        CaseError::Override { arg, message: msg }
     })?;
-    let loaded = LoadedCase {
+    let mut loaded = LoadedCase {
         case,
         source,
         effective_text,
+        warnings: Vec::new(),
         original_text: text,
         overridden,
     };
     validate(&loaded)?;
+    loaded.warnings = ranges::warnings(&loaded);
     Ok(loaded)
 }
 
@@ -139,7 +181,18 @@ fn finite_positive(lc: &LoadedCase, key: &str, v: f64) -> Result<(), CaseError> 
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(lc.invalid(key, v, "must be finite and > 0"))
+        Err(lc.invalid(key, num(v), "must be finite and > 0"))
+    }
+}
+
+/// A number as a message shows it: as written when short, else in exponent form (1e-300, not
+/// three hundred zeros).
+pub fn num(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
     }
 }
 
@@ -247,9 +300,10 @@ fn validate(lc: &LoadedCase) -> Result<(), CaseError> {
         a.validate().map_err(|e| aero_section::case_error(lc, e))?;
     }
     if c.flutter.is_some() {
-        flutter_section::settings(lc)?;
+        flutter_section::validate(lc)?;
     }
-    control::validate(lc)
+    control::validate(lc)?;
+    sizes::check(lc)
 }
 
 /// "resistance_ohm = -0.5 must be > 0" → "must be > 0" (the key and value are printed already).

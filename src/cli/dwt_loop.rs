@@ -80,7 +80,7 @@ pub struct LoopSetup {
 
 pub fn setup(lc: &dwt::case::LoadedCase) -> Result<LoopSetup> {
     let modal = dwt::pipeline::modal_model(lc)?;
-    let settings = dwt::case::flutter_section::settings(lc)?;
+    let settings = dwt::pipeline::flutter_settings(lc)?;
     let aero = dwt::pipeline::aero_section(lc)?;
     let case_aero_modes = aero.n_modes.unwrap_or(modal.n_modes()).min(modal.n_modes());
     // the truth carries every mode of the structure, with its GAFs

@@ -47,11 +47,11 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
     if !args.methods.is_empty() {
         // a case without [flutter] says so, rather than "--set flutter.methods: missing field"
         let plain = args.case.load()?;
-        dwt::case::flutter_section::settings(&plain)?;
+        dwt::case::flutter_section::validate(&plain)?;
         let list: Vec<String> = args.methods.iter().map(|m| format!("\"{}\"", m.name())).collect();
         sets.push(format!("flutter.methods=[{}]", list.join(", ")));
     }
-    let lc = dwt::case::load(&args.case.case, &sets)?;
+    let lc = args.case.load_with(&sets)?;
     let bar = Mutex::new(None::<(String, indicatif::ProgressBar)>);
     let progress = |label: &str, done: usize, total: usize| {
         let mut b = bar.lock().unwrap_or_else(|e| e.into_inner());
@@ -109,6 +109,7 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
         "results": report.results.iter().map(|r| result_json(r, freqs)).collect::<Vec<_>>(),
         "agreement": agreement(&report.results),
         "timing_s": {"modes": run.timing_s[0], "aero": run.timing_s[1], "flutter": run.timing_s[2]},
+        "case_warnings": lc.warnings,
         "output_dir": dir.display().to_string(),
         "files": files,
     });

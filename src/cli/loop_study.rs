@@ -120,7 +120,7 @@ fn richer_truth(lc: &dwt::case::LoadedCase, n: usize) -> Result<Option<(Truth, C
     }
     let modal = dwt::pipeline::modal_model(&rich)?;
     let gaf = dwt::pipeline::gaf_set_for(&rich, &modal)?;
-    let settings = dwt::case::flutter_section::settings(lc)?;
+    let settings = dwt::pipeline::flutter_settings(lc)?;
     let cand = Candidates::out_of_plane(&modal, None).map_err(|e| anyhow!("{e}"))?;
     let truth = Truth::new(modal, gaf, &settings).map_err(|e| anyhow!("{e}"))?;
     Ok(Some((truth, cand)))
