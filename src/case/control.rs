@@ -31,6 +31,10 @@ pub struct ControlSection {
     /// Tustin prewarping frequency (default: the W_P band centre).
     #[serde(default)]
     pub prewarp_hz: Option<f64>,
+    /// The sampled loop's weighted norm must be within this of the continuous one (γ is backed
+    /// off until it is).
+    #[serde(default = "d_sampled_tol")]
+    pub sampled_norm_tol: f64,
     #[serde(default = "d_tol")]
     pub gamma_rel_tol: f64,
     #[serde(default = "d_gmax")]
@@ -60,6 +64,9 @@ pub struct ChannelEntry {
 
 fn d_sample() -> f64 {
     1e-4
+}
+fn d_sampled_tol() -> f64 {
+    0.05
 }
 fn d_method() -> Method {
     Method::Tustin
@@ -231,6 +238,7 @@ pub fn spec(lc: &LoadedCase) -> ControlSpec {
         sample_time_s: c.sample_time_s,
         method: c.discretisation,
         prewarp_hz: c.prewarp_hz,
+        sampled_norm_tol: c.sampled_norm_tol,
     }
 }
 
@@ -277,6 +285,7 @@ pub fn validate(lc: &LoadedCase) -> Result<(), CaseError> {
         return Err(lc.invalid("control.gamma_rel_tol", c.gamma_rel_tol, "must be in (0, 1)"));
     }
     positive(lc, "control.gamma_max", c.gamma_max)?;
+    positive(lc, "control.sampled_norm_tol", c.sampled_norm_tol)?;
     positive(lc, "control.riccati_tol", c.riccati_tol)?;
     if c.max_iterations == 0 {
         return Err(lc.invalid("control.max_iterations", 0, "must be >= 1"));

@@ -146,9 +146,15 @@ pub fn summary(d: &ControllerDesign, step_us: f64) -> serde_json::Value {
         "case": d.name,
         "n_exciters": d.n_exciters,
         "gamma": d.gamma,
-        "gamma_lower": d.gamma_lower,
+        "gamma_lower_bound": d.gamma_lower_bound,
+        "gamma_lower_bound_hz": d.gamma_lower_bound_hz,
+        "gamma_rejected": d.gamma_rejected,
+        "optimal_gamma": d.optimal_gamma,
+        "optimal_hinf_norm": d.optimal_hinf_norm,
         "hinf_norm": d.hinf_norm,
         "peak_hz": d.peak_hz,
+        "sampled_hinf_norm": d.sampled_hinf_norm,
+        "sampled_peak_hz": d.sampled_peak_hz,
         "order": d.order,
         "plant_states": d.plant_states,
         "augmented_states": d.augmented_states,
@@ -190,8 +196,12 @@ pub fn run(args: &ControllerArgs) -> Result<()> {
             d.name, d.n_exciters, d.plant_states, d.augmented_states
         );
         println!(
-            "  γ = {:.6} (lower bound {:.6}), achieved ‖[W_P S; W_U KS; W_G T]‖∞ = {:.6} at {:.3} Hz",
-            d.gamma, d.gamma_lower, d.hinf_norm, d.peak_hz
+            "  γ = {:.6}, achieved ‖[W_P S; W_U KS; W_G T]‖∞ = {:.6} at {:.3} Hz (continuous), {:.6} at {:.3} Hz (sampled loop)",
+            d.gamma, d.hinf_norm, d.peak_hz, d.sampled_hinf_norm, d.sampled_peak_hz
+        );
+        println!(
+            "  optimum γ = {:.6} achieving {:.6}; lower bound for any controller {:.6} at {:.3} Hz",
+            d.optimal_gamma, d.optimal_hinf_norm, d.gamma_lower_bound, d.gamma_lower_bound_hz
         );
         println!(
             "  order {}, {} γ steps in {:.3} s; closed loop {} (max Re = {:.3e})",

@@ -8,12 +8,21 @@
 //! A3/A4 are checked (after normalisation) as "the γ → ∞ Hamiltonians have no imaginary-axis
 //! eigenvalues", which is equivalent given A1-A2.
 
+use super::bounded;
+use crate::linalg::{self, EigenError};
 use nalgebra::{Complex, DMatrix};
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AssumptionError {
     #[error("sizes: {0}")]
     Sizes(String),
+    #[error("the augmented plant's {matrix}[{row}, {col}] is {value}: a plant or weight entry is not finite; check the rig parameters and the [control] weights")]
+    NotFinite {
+        matrix: &'static str,
+        row: usize,
+        col: usize,
+        value: f64,
+    },
     #[error(
         "assumption A2 fails: D12 (feedthrough from the control voltages u to z) has rank {rank} < {needed}: {hint}"
     )]
@@ -32,39 +41,37 @@ pub enum AssumptionError {
         hz: f64,
         hint: String,
     },
+    #[error("checking the H∞ assumptions: {0}")]
+    Eigen(#[from] EigenError),
 }
 
 fn to_c(m: &DMatrix<f64>) -> DMatrix<Complex<f64>> {
     m.map(|v| Complex::new(v, 0.0))
 }
 
-/// Numerical rank with a relative tolerance.
-pub fn rank(m: &DMatrix<f64>, rtol: f64) -> usize {
-    if m.is_empty() {
-        return 0;
-    }
-    let sv = m.clone().svd(false, false).singular_values;
-    let top = sv.iter().cloned().fold(0.0, f64::max);
-    sv.iter().filter(|s| **s > rtol * top.max(f64::MIN_POSITIVE)).count()
+/// Numerical rank with a relative tolerance (bounded SVD).
+pub fn rank(m: &DMatrix<f64>, rtol: f64) -> Result<usize, EigenError> {
+    complex_rank(&to_c(m), rtol)
 }
 
-fn complex_rank(m: &DMatrix<Complex<f64>>, rtol: f64) -> usize {
-    let sv = m.clone().svd(false, false).singular_values;
+fn complex_rank(m: &DMatrix<Complex<f64>>, rtol: f64) -> Result<usize, EigenError> {
+    let sv = bounded::singular_values(m, "rank test")?;
     let top = sv.iter().cloned().fold(0.0, f64::max);
-    sv.iter().filter(|s| **s > rtol * top.max(f64::MIN_POSITIVE)).count()
+    Ok(sv.iter().filter(|s| **s > rtol * top.max(f64::MIN_POSITIVE)).count())
 }
 
 /// Eigenvalues of A that are not strictly stable (Re ≥ −1e-9·|λ|max).
-fn marginal_or_unstable(a: &DMatrix<f64>) -> Vec<Complex<f64>> {
+fn marginal_or_unstable(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, EigenError> {
     if a.is_empty() {
-        return vec![];
+        return Ok(vec![]);
     }
-    let ev = a.complex_eigenvalues();
+    let ev = linalg::eigenvalues(a, "augmented plant A")?;
     let scale = ev.iter().map(|z| z.norm()).fold(1.0, f64::max);
-    ev.iter()
+    Ok(ev
+        .iter()
         .copied()
         .filter(|z| z.re >= -1e-9 * scale && z.im >= 0.0)
-        .collect()
+        .collect())
 }
 
 /// A1 and A2 on the plant partitioned by n_w disturbances and n_z performance outputs.
@@ -77,6 +84,16 @@ pub fn check_plant(
     n_z: usize,
 ) -> Result<(), AssumptionError> {
     let n = a.nrows();
+    for (name, m) in [("A", a), ("B", b), ("C", c), ("D", d)] {
+        if let Some(i) = m.iter().position(|v| !v.is_finite()) {
+            return Err(AssumptionError::NotFinite {
+                matrix: name,
+                row: i % m.nrows(),
+                col: i / m.nrows(),
+                value: m[i],
+            });
+        }
+    }
     if n_w >= b.ncols() || n_z >= c.nrows() {
         return Err(AssumptionError::Sizes(format!(
             "the plant has {} inputs and {} outputs; {} disturbances and {} performance outputs leave no control or measurement",
@@ -90,7 +107,7 @@ pub fn check_plant(
     let n_y = c.nrows() - n_z;
     let d12 = d.view((0, n_w), (n_z, n_u)).clone_owned();
     let d21 = d.view((n_z, 0), (n_y, n_w)).clone_owned();
-    let r12 = rank(&d12, 1e-10);
+    let r12 = rank(&d12, 1e-10)?;
     if r12 < n_u {
         return Err(AssumptionError::D12Rank {
             rank: r12,
@@ -100,7 +117,7 @@ pub fn check_plant(
                 .into(),
         });
     }
-    let r21 = rank(&d21, 1e-10);
+    let r21 = rank(&d21, 1e-10)?;
     if r21 < n_y {
         return Err(AssumptionError::D21Rank {
             rank: r21,
@@ -111,7 +128,7 @@ pub fn check_plant(
     }
     let b2 = b.columns(n_w, n_u).clone_owned();
     let c2 = c.rows(n_z, n_y).clone_owned();
-    for lam in marginal_or_unstable(a) {
+    for lam in marginal_or_unstable(a)? {
         let mut m = to_c(a);
         for i in 0..n {
             m[(i, i)] -= lam;
@@ -120,7 +137,7 @@ pub fn check_plant(
         ab.view_mut((0, 0), (n, n)).copy_from(&m);
         ab.view_mut((0, n), (n, n_u)).copy_from(&to_c(&b2));
         let hz = lam.im / (2.0 * std::f64::consts::PI);
-        if complex_rank(&ab, 1e-10) < n {
+        if complex_rank(&ab, 1e-10)? < n {
             return Err(AssumptionError::NotStabilisable {
                 re: lam.re,
                 im: lam.im,
@@ -133,7 +150,7 @@ pub fn check_plant(
         let mut ac = DMatrix::zeros(n + n_y, n);
         ac.view_mut((0, 0), (n, n)).copy_from(&m);
         ac.view_mut((n, 0), (n_y, n)).copy_from(&to_c(&c2));
-        if complex_rank(&ac, 1e-10) < n {
+        if complex_rank(&ac, 1e-10)? < n {
             return Err(AssumptionError::NotDetectable {
                 re: lam.re,
                 im: lam.im,
@@ -148,8 +165,8 @@ pub fn check_plant(
 }
 
 /// Imaginary parts (ω ≥ 0) of the eigenvalues of `h` within 1e-8·‖λ‖max of the imaginary axis.
-pub fn imaginary_axis_eigenvalues(h: &DMatrix<f64>) -> Vec<f64> {
-    let ev = h.complex_eigenvalues();
+pub fn imaginary_axis_eigenvalues(h: &DMatrix<f64>) -> Result<Vec<f64>, EigenError> {
+    let ev = linalg::eigenvalues(h, "Hamiltonian of the assumption test")?;
     let scale = ev.iter().map(|z| z.norm()).fold(1.0, f64::max);
     let mut w: Vec<f64> = ev
         .iter()
@@ -157,7 +174,7 @@ pub fn imaginary_axis_eigenvalues(h: &DMatrix<f64>) -> Vec<f64> {
         .map(|z| z.im)
         .collect();
     w.sort_by(|a, b| a.total_cmp(b));
-    w
+    Ok(w)
 }
 
 #[cfg(test)]

@@ -98,7 +98,7 @@ mod tests {
         // |H(jω)|² = g² / (1 + ((ω² − ω₀²)/(B ω))^{2N}), N = 4.
         let sys = bandpass(8, 5.0, 20.0, 10.0).unwrap();
         assert_eq!(sys.n_states(), 8);
-        assert!(sys.spectral_abscissa() < 0.0);
+        assert!(sys.spectral_abscissa().unwrap() < 0.0);
         let tau = 2.0 * std::f64::consts::PI;
         let (w1, w2) = (tau * 5.0, tau * 20.0);
         let (w0, bw) = ((w1 * w2).sqrt(), w2 - w1);

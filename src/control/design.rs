@@ -31,6 +31,8 @@ pub struct ControlSpec {
     pub method: Method,
     /// Tustin prewarping frequency; None = the geometric centre of channel 1's W_P band.
     pub prewarp_hz: Option<f64>,
+    /// The sampled loop's weighted norm must be within this (relative) of the continuous one.
+    pub sampled_norm_tol: f64,
 }
 
 impl Default for ControlSpec {
@@ -44,6 +46,7 @@ impl Default for ControlSpec {
             sample_time_s: 1e-4,
             method: Method::Tustin,
             prewarp_hz: None,
+            sampled_norm_tol: 0.05,
         }
     }
 }
@@ -59,6 +62,26 @@ pub enum DesignError {
     Hinf(#[from] HinfError),
     #[error("discretisation: {0}")]
     Discretise(#[from] discretise::DiscretiseError),
+    #[error("{0}")]
+    Eigen(#[from] crate::linalg::EigenError),
+    #[error("the sampled loop is unstable with control.discretisation = \"{method}\" at control.sample_time_s = {step_s} s (spectral radius {radius:.8} ≥ 1, also after backing γ off to {gamma:.6}); use discretisation = \"tustin\" or a shorter sample_time_s")]
+    UnstableSampledLoop {
+        method: &'static str,
+        step_s: f64,
+        radius: f64,
+        gamma: f64,
+    },
+    #[error("the sampled loop's weighted norm {sampled:.6} exceeds the continuous {continuous:.6} by more than control.sampled_norm_tol = {tol} (also after backing γ off to {gamma:.6}); use a shorter control.sample_time_s or raise sampled_norm_tol")]
+    SampledLoop {
+        sampled: f64,
+        continuous: f64,
+        tol: f64,
+        gamma: f64,
+    },
+    #[error("sampled loop: {0}")]
+    Sampled(String),
+    #[error("lower bound: {0}")]
+    LowerBound(crate::linalg::EigenError),
 }
 
 /// The weights of every channel, realised.
@@ -73,13 +96,22 @@ pub struct ChannelSystems {
 pub struct ControllerDesign {
     pub name: String,
     pub n_exciters: usize,
-    /// γ of the returned controller.
+    /// γ of the returned controller (its continuous closed loop is certified below it).
     pub gamma: f64,
-    /// Largest γ found infeasible.
-    pub gamma_lower: f64,
-    /// Achieved ‖[W_P S; W_U K S; W_G T]‖∞ from a frequency sweep of the continuous closed loop.
+    /// Provable lower bound on ‖T_zw‖∞ for any controller (`lower_bound`), and where it peaks.
+    pub gamma_lower_bound: f64,
+    pub gamma_lower_bound_hz: f64,
+    /// Largest γ the iteration rejected (not a proof of infeasibility).
+    pub gamma_rejected: f64,
+    /// γ and achieved norm of the γ-iteration's optimum, before any back-off for the sampled loop.
+    pub optimal_gamma: f64,
+    pub optimal_hinf_norm: f64,
+    /// Achieved ‖[W_P S; W_U K S; W_G T]‖∞ of the continuous closed loop (Hamiltonian-certified).
     pub hinf_norm: f64,
     pub peak_hz: f64,
+    /// The same weighted norm of the sampled loop (ZOH rig, discrete controller), and its peak.
+    pub sampled_hinf_norm: f64,
+    pub sampled_peak_hz: f64,
     pub order: usize,
     pub plant_states: usize,
     pub augmented_states: usize,
@@ -184,40 +216,102 @@ pub fn discrete_loop_radius(g: &StateSpace, k: &DiscreteController) -> Result<f6
     a.view_mut((0, n), (n, nk)).copy_from(&(&gd.bd * &k.ss.c));
     a.view_mut((n, 0), (nk, n)).copy_from(&(-(&k.ss.b * &gd.c)));
     a.view_mut((n, n), (nk, nk)).copy_from(&k.ss.a);
-    Ok(a.complex_eigenvalues().iter().map(|z| z.norm()).fold(0.0, f64::max))
+    Ok(crate::linalg::eigenvalues(&a, "sampled closed loop")?
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max))
 }
 
+/// Back-off factors γ/γ_opt tried when the sampled loop misses the continuous norm.
+const BACKOFF: [f64; 7] = [1.005, 1.01, 1.02, 1.04, 1.08, 1.16, 1.32];
+
 /// Synthesis, discretisation and the sampled-loop check for one rig.
+///
+/// The γ-iteration's optimum is near-optimal to 0.1 %, and such a central controller has modes
+/// at or beyond the Nyquist frequency and a loop gain near 1 up to kHz: Tustin maps those modes
+/// near z = −1 and the ZOH rig adds half a step of delay, so the sampled loop can be much worse
+/// than the continuous one (0.298 against 0.101 on the 2-exciter paper plate). Backing γ off by
+/// a few per cent moves those modes back below Nyquist at almost no continuous cost, so the
+/// design steps γ up (BACKOFF) until the sampled loop's weighted norm is within
+/// `sampled_norm_tol` of the continuous one; every step is certified like the optimum.
 pub fn design(rig: &RigDesign, spec: &ControlSpec) -> Result<ControllerDesign, DesignError> {
     let t0 = std::time::Instant::now();
     let g = force_plant(rig)?;
     let w = spec.channel_systems(rig.n_exciters())?;
     let aug = augmented(&g, &w)?;
-    let sol = hinf::synthesise(&aug.p, aug.n_w, aug.n_z, &spec.options)?;
+    let bound = super::lower_bound::mixed_sensitivity(&g, &w).map_err(DesignError::LowerBound)?;
+    let optimum = hinf::synthesise(&aug.p, aug.n_w, aug.n_z, &spec.options)?;
+    let prewarp = match spec.method {
+        Method::Tustin => spec.effective_prewarp_hz(),
+        Method::Zoh => None,
+    };
+    let mut sol = optimum.clone();
+    let mut steps = optimum.steps.clone();
+    let mut backoff = BACKOFF.iter();
+    let (discrete, radius, sampled) = loop {
+        let discrete = discretise::discretise(&sol.controller, spec.sample_time_s, spec.method, prewarp)?;
+        let radius = discrete_loop_radius(&g, &discrete)?;
+        let sampled = if radius < 1.0 {
+            Some(super::sampled::weighted_norm(&g, &w, &discrete).map_err(DesignError::Sampled)?)
+        } else {
+            None
+        };
+        if let Some(sn) = sampled {
+            if sn.norm <= sol.achieved_norm * (1.0 + spec.sampled_norm_tol) {
+                break (discrete, radius, sn);
+            }
+        }
+        let next = backoff.by_ref().find_map(|f| {
+            let gamma = optimum.gamma * f;
+            hinf::certified_at_gamma(&aug.p, aug.n_w, aug.n_z, gamma, &spec.options).ok()
+        });
+        match (next, sampled) {
+            (Some(s), _) => {
+                steps.extend(s.steps.iter().cloned());
+                sol = s;
+            }
+            (None, None) => {
+                return Err(DesignError::UnstableSampledLoop {
+                    method: match spec.method {
+                        Method::Tustin => "tustin",
+                        Method::Zoh => "zoh",
+                    },
+                    step_s: spec.sample_time_s,
+                    radius,
+                    gamma: sol.gamma,
+                })
+            }
+            (None, Some(sn)) => {
+                return Err(DesignError::SampledLoop {
+                    sampled: sn.norm,
+                    continuous: sol.achieved_norm,
+                    tol: spec.sampled_norm_tol,
+                    gamma: sol.gamma,
+                })
+            }
+        }
+    };
     let synthesis_time_s = t0.elapsed().as_secs_f64();
-    let discrete = discretise::discretise(
-        &sol.controller,
-        spec.sample_time_s,
-        spec.method,
-        match spec.method {
-            Method::Tustin => spec.effective_prewarp_hz(),
-            Method::Zoh => None,
-        },
-    )?;
-    let radius = discrete_loop_radius(&g, &discrete)?;
+    let tau = 2.0 * std::f64::consts::PI;
     Ok(ControllerDesign {
         name: rig.name.clone(),
         n_exciters: rig.n_exciters(),
         gamma: sol.gamma,
-        gamma_lower: sol.gamma_lower,
+        gamma_lower_bound: bound.value,
+        gamma_lower_bound_hz: bound.freq_hz,
+        gamma_rejected: optimum.gamma_rejected,
+        optimal_gamma: optimum.gamma,
+        optimal_hinf_norm: optimum.achieved_norm,
         hinf_norm: sol.achieved_norm,
-        peak_hz: sol.peak_rad_s / (2.0 * std::f64::consts::PI),
+        peak_hz: sol.peak_rad_s / tau,
+        sampled_hinf_norm: sampled.norm,
+        sampled_peak_hz: sampled.omega_rad_s / tau,
         order: sol.controller.n_states(),
         plant_states: g.n_states(),
         augmented_states: aug.p.n_states(),
         closed_loop_abscissa: sol.closed_loop_abscissa,
         discrete_loop_spectral_radius: radius,
-        gamma_steps: sol.steps,
+        gamma_steps: steps,
         synthesis_time_s,
         plant: g,
         weights: w,
@@ -242,12 +336,21 @@ mod tests {
         let d = design(&rig, &ControlSpec::default()).unwrap();
         assert!(d.closed_loop_abscissa < 0.0);
         assert!(d.discrete_loop_spectral_radius < 1.0);
-        // The achieved norm is within 2 % of the largest γ the Riccati tests reject.
+        // The optimum is within 0.1 % of the provable bound, the accepted γ is met, and the
+        // sampled loop is within 5 % of the continuous one.
         assert!(
-            d.gamma_lower <= d.hinf_norm && d.hinf_norm <= 1.02 * d.gamma_lower,
+            d.gamma_lower_bound <= d.optimal_hinf_norm && d.optimal_hinf_norm <= 1.001 * d.gamma_lower_bound,
             "{} vs {}",
-            d.hinf_norm,
-            d.gamma_lower
+            d.optimal_hinf_norm,
+            d.gamma_lower_bound
+        );
+        assert!(d.optimal_hinf_norm <= d.optimal_gamma * (1.0 + 1e-6));
+        assert!(d.hinf_norm <= d.gamma * (1.0 + 1e-6));
+        assert!(
+            d.sampled_hinf_norm <= 1.05 * d.hinf_norm,
+            "{} vs {}",
+            d.sampled_hinf_norm,
+            d.hinf_norm
         );
         assert_eq!(d.order, 56);
     }

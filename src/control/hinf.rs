@@ -23,9 +23,11 @@
 //! ```
 
 use super::assumptions::{self, AssumptionError};
+use super::bounded;
 use super::hinf_norm::{self, NormOptions};
 use super::riccati::{self, RiccatiOptions};
 use super::ss::StateSpace;
+use crate::linalg::{self, EigenError};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -42,6 +44,14 @@ pub struct HinfOptions {
     pub psd_tol: f64,
     pub riccati_tol: f64,
     pub riccati_max_iterations: usize,
+    /// A γ is accepted only if the built controller's closed loop has ‖T_zw‖∞ ≤ γ(1 + this),
+    /// certified by the Hamiltonian test.
+    #[serde(default = "default_certify_rel_tol")]
+    pub certify_rel_tol: f64,
+}
+
+fn default_certify_rel_tol() -> f64 {
+    1e-6
 }
 
 impl Default for HinfOptions {
@@ -53,6 +63,7 @@ impl Default for HinfOptions {
             psd_tol: 1e-8,
             riccati_tol: 1e-11,
             riccati_max_iterations: 100,
+            certify_rel_tol: default_certify_rel_tol(),
         }
     }
 }
@@ -75,6 +86,10 @@ pub enum HinfError {
     },
     #[error("{0}")]
     Numerical(String),
+    #[error("H∞ synthesis: {0}")]
+    Eigen(#[from] EigenError),
+    #[error("H∞ synthesis: closed-loop norm: {0}")]
+    Norm(#[from] hinf_norm::NormError),
 }
 
 /// One γ tried, and why it was rejected.
@@ -88,11 +103,12 @@ pub struct GammaStep {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct HinfSolution {
     pub controller: StateSpace,
-    /// The γ of the returned controller (a bound the closed loop must meet).
+    /// The γ of the returned controller: its closed loop is certified below γ(1 + certify_rel_tol).
     pub gamma: f64,
-    /// Largest infeasible γ seen (lower bound on the optimum), 0 if none.
-    pub gamma_lower: f64,
-    /// Achieved ‖T_zw‖∞ from a frequency sweep of the closed loop.
+    /// Largest γ the iteration rejected, 0 if none. Not a proof of infeasibility (a γ is also
+    /// rejected when rounding spoils its controller); the provable bound is `lower_bound`'s.
+    pub gamma_rejected: f64,
+    /// Achieved ‖T_zw‖∞ of the closed loop, certified by the Hamiltonian test.
     pub achieved_norm: f64,
     /// Frequency of the peak, rad/s.
     pub peak_rad_s: f64,
@@ -119,30 +135,30 @@ struct Normalised {
     d22: DMatrix<f64>,
 }
 
-/// Symmetric inverse square root of a positive definite matrix.
-fn inv_sqrt(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
-    let e = m.clone().symmetric_eigen();
+/// Symmetric inverse square root of a positive definite matrix (None if not positive definite).
+fn inv_sqrt(m: &DMatrix<f64>, what: &str) -> Result<Option<DMatrix<f64>>, EigenError> {
+    let e = linalg::symmetric_eigen(m.clone(), what)?;
     if e.eigenvalues.iter().any(|v| *v <= 0.0) {
-        return None;
+        return Ok(None);
     }
     let d = DMatrix::from_diagonal(&e.eigenvalues.map(|v| 1.0 / v.sqrt()));
-    Some(&e.eigenvectors * d * e.eigenvectors.transpose())
+    Ok(Some(&e.eigenvectors * d * e.eigenvectors.transpose()))
 }
 
 /// Orthonormal basis of the orthogonal complement of the orthonormal columns of `q` (p × r).
-fn complement(q: &DMatrix<f64>) -> DMatrix<f64> {
+fn complement(q: &DMatrix<f64>) -> Result<DMatrix<f64>, EigenError> {
     let p = q.nrows();
     let proj = DMatrix::identity(p, p) - q * q.transpose();
-    let e = proj.symmetric_eigen();
+    let e = linalg::symmetric_eigen(proj, "projector onto the complement of D12 or D21ᵀ")?;
     let cols: Vec<_> = (0..p)
         .filter(|&i| e.eigenvalues[i] > 0.5)
         .map(|i| e.eigenvectors.column(i).clone_owned())
         .collect();
-    if cols.is_empty() {
+    Ok(if cols.is_empty() {
         DMatrix::zeros(p, 0)
     } else {
         DMatrix::from_columns(&cols)
-    }
+    })
 }
 
 fn normalise(p: &StateSpace, n_w: usize, n_z: usize) -> Result<Normalised, HinfError> {
@@ -156,15 +172,15 @@ fn normalise(p: &StateSpace, n_w: usize, n_z: usize) -> Result<Normalised, HinfE
     let d12 = p.d.view((0, n_w), (n_z, n_u)).clone_owned();
     let d21 = p.d.view((n_z, 0), (n_y, n_w)).clone_owned();
     let d22 = p.d.view((n_z, n_w), (n_y, n_u)).clone_owned();
-    let s_u = inv_sqrt(&(d12.transpose() * &d12))
+    let s_u = inv_sqrt(&(d12.transpose() * &d12), "D12ᵀD12")?
         .ok_or_else(|| HinfError::Numerical("D12ᵀD12 is not positive definite".into()))?;
-    let s_y = inv_sqrt(&(&d21 * d21.transpose()))
+    let s_y = inv_sqrt(&(&d21 * d21.transpose()), "D21D21ᵀ")?
         .ok_or_else(|| HinfError::Numerical("D21D21ᵀ is not positive definite".into()))?;
     let d12n = &d12 * &s_u;
     let d21n = &s_y * &d21;
     // Θ_z = [D₁₂⊥, D₁₂ S_u] orthogonal: z̃ = Θ_zᵀ z gives D₁₂ = [0; I].
     let theta_z = {
-        let perp = complement(&d12n);
+        let perp = complement(&d12n)?;
         let mut t = DMatrix::zeros(n_z, n_z);
         t.view_mut((0, 0), (n_z, n_z - n_u)).copy_from(&perp);
         t.view_mut((0, n_z - n_u), (n_z, n_u)).copy_from(&d12n);
@@ -173,7 +189,7 @@ fn normalise(p: &StateSpace, n_w: usize, n_z: usize) -> Result<Normalised, HinfE
     // Θ_w = [null(D₂₁), (S_y D₂₁)ᵀ] orthogonal: w = Θ_w w̃ gives D₂₁ = [0, I].
     let theta_w = {
         let d21t = d21n.transpose();
-        let perp = complement(&d21t);
+        let perp = complement(&d21t)?;
         let mut t = DMatrix::zeros(n_w, n_w);
         t.view_mut((0, 0), (n_w, n_w - n_y)).copy_from(&perp);
         t.view_mut((0, n_w - n_y), (n_w, n_y)).copy_from(&d21t);
@@ -241,9 +257,9 @@ fn r_matrix(d: &DMatrix<f64>, n_gamma: usize, gamma: f64) -> DMatrix<f64> {
     r
 }
 
-fn min_max_eig(m: &DMatrix<f64>) -> (f64, f64) {
-    let e = m.clone().symmetric_eigenvalues();
-    (e.min(), e.max())
+fn min_max_eig(m: &DMatrix<f64>, what: &str) -> Result<(f64, f64), String> {
+    let e = linalg::symmetric_eigenvalues(m, what).map_err(|e| e.to_string())?;
+    Ok((e.min(), e.max()))
 }
 
 impl Normalised {
@@ -261,25 +277,25 @@ impl Normalised {
     }
 
     /// γ must exceed max(σ̄[D₁₁₁₁ D₁₁₁₂], σ̄[D₁₁₁₁ᵀ D₁₁₂₁ᵀ]) for R, R̃ to have the right inertia.
-    fn d11_bound(&self) -> f64 {
+    fn d11_bound(&self) -> Result<f64, EigenError> {
         let (p1, m1) = self.d11.shape();
         let (m2, p2) = (self.d12.ncols(), self.d21.nrows());
         let top = self.d11.view((0, 0), (p1 - m2, m1)).clone_owned();
         let left = self.d11.view((0, 0), (p1, m1 - p2)).clone_owned();
-        let sv = |m: DMatrix<f64>| {
-            if m.is_empty() {
-                0.0
-            } else {
-                m.svd(false, false).singular_values.max()
-            }
+        let sv = |m: DMatrix<f64>| -> Result<f64, EigenError> {
+            Ok(bounded::singular_values(&m, "D11 block")?
+                .iter()
+                .copied()
+                .fold(0.0, f64::max))
         };
-        sv(top).max(sv(left))
+        Ok(sv(top)?.max(sv(left)?))
     }
 
     fn try_gamma(&self, gamma: f64, opts: &HinfOptions) -> Result<Feasible, String> {
         let ropts = RiccatiOptions {
             tol: opts.riccati_tol,
             max_iterations: opts.riccati_max_iterations,
+            ..RiccatiOptions::default()
         };
         let m1 = self.b1.ncols();
         let p1 = self.c1.nrows();
@@ -288,7 +304,7 @@ impl Normalised {
         let r_inv = inv(r_matrix(&d1dot, m1, gamma), "R")?;
         let (f, g, q) = x_data(&self.a, &self.b(), &self.c1, &d1dot, &r_inv);
         let x = riccati::care(&f, &g, &q, &ropts).map_err(|e| format!("X: {e}"))?.x;
-        let (xmin, xmax) = min_max_eig(&x);
+        let (xmin, xmax) = min_max_eig(&x, "X")?;
         if xmin < -opts.psd_tol * xmax.abs().max(1.0) {
             return Err(format!("X is not positive semidefinite (min eigenvalue {xmin:.3e})"));
         }
@@ -302,16 +318,18 @@ impl Normalised {
             &rt_inv,
         );
         let y = riccati::care(&f, &g, &q, &ropts).map_err(|e| format!("Y: {e}"))?.x;
-        let (ymin, ymax) = min_max_eig(&y);
+        let (ymin, ymax) = min_max_eig(&y, "Y")?;
         if ymin < -opts.psd_tol * ymax.abs().max(1.0) {
             return Err(format!("Y is not positive semidefinite (min eigenvalue {ymin:.3e})"));
         }
         // ρ(XY) = λmax(X^{1/2} Y X^{1/2}).
-        let ex = x.clone().symmetric_eigen();
+        let ex = linalg::symmetric_eigen(x.clone(), "X").map_err(|e| e.to_string())?;
         let xh = &ex.eigenvectors
             * DMatrix::from_diagonal(&ex.eigenvalues.map(|v| v.max(0.0).sqrt()))
             * ex.eigenvectors.transpose();
-        let rho = (&xh * &y * &xh).symmetric_eigenvalues().max();
+        let rho = linalg::symmetric_eigenvalues(&(&xh * &y * &xh), "X^½ Y X^½")
+            .map_err(|e| e.to_string())?
+            .max();
         if rho.is_nan() || rho >= gamma * gamma {
             return Err(format!("ρ(XY) = {rho:.4e} ≥ γ² = {:.4e}", gamma * gamma));
         }
@@ -425,7 +443,7 @@ impl Normalised {
         let f = &self.a - &self.b2 * self.d12.transpose() * &self.c1;
         let g = &self.b2 * self.b2.transpose();
         let q = self.c1.transpose() * (DMatrix::identity(p1, p1) - &self.d12 * self.d12.transpose()) * &self.c1;
-        if let Some(&w) = assumptions::imaginary_axis_eigenvalues(&ham(f, g, q)).first() {
+        if let Some(&w) = assumptions::imaginary_axis_eigenvalues(&ham(f, g, q))?.first() {
             return Err(AssumptionError::ImaginaryAxisZero {
                 which: "A3",
                 matrix: "[A − jωI, B2; C1, D12]",
@@ -441,7 +459,7 @@ impl Normalised {
         let f = &self.a - &self.b1 * self.d21.transpose() * &self.c2;
         let g = self.c2.transpose() * &self.c2;
         let q = &self.b1 * (DMatrix::identity(m1, m1) - self.d21.transpose() * &self.d21) * self.b1.transpose();
-        if let Some(&w) = assumptions::imaginary_axis_eigenvalues(&ham(f.transpose(), g, q)).first() {
+        if let Some(&w) = assumptions::imaginary_axis_eigenvalues(&ham(f.transpose(), g, q))?.first() {
             return Err(AssumptionError::ImaginaryAxisZero {
                 which: "A4",
                 matrix: "[A − jωI, B1; C2, D21]",
@@ -470,6 +488,9 @@ fn check_options(o: &HinfOptions) -> Result<(), HinfError> {
     if !(o.riccati_tol.is_finite() && o.riccati_tol > 0.0) {
         return bad("riccati_tol", o.riccati_tol, "must be finite and > 0");
     }
+    if !(o.certify_rel_tol.is_finite() && o.certify_rel_tol >= 0.0 && o.certify_rel_tol < 0.1) {
+        return bad("certify_rel_tol", o.certify_rel_tol, "must be in [0, 0.1)");
+    }
     Ok(())
 }
 
@@ -496,22 +517,22 @@ pub fn synthesise(p: &StateSpace, n_w: usize, n_z: usize, opts: &HinfOptions) ->
     assumptions::check_plant(&p.a, &p.b, &p.c, &p.d, n_w, n_z)?;
     let norm = normalise(p, n_w, n_z)?;
     norm.check_axis_zeros()?;
-    let mut steps = Vec::new();
-    let trial = |g: f64, steps: &mut Vec<GammaStep>| {
-        let r = norm.try_gamma(g, opts);
+    let mut steps: Vec<GammaStep> = Vec::new();
+    let trial = |g: f64, steps: &mut Vec<GammaStep>| -> Result<Result<Accepted, String>, HinfError> {
+        let r = accept(&norm, p, n_w, n_z, g, opts)?;
         steps.push(GammaStep {
             gamma: g,
             feasible: r.is_ok(),
             reason: r.as_ref().err().cloned().unwrap_or_default(),
         });
-        r
+        Ok(r)
     };
-    let floor = norm.d11_bound() * (1.0 + 1e-9);
-    // Bracket: a feasible γ_hi by ×4 steps, then an infeasible γ_lo by ÷4 steps (floor bounds it).
+    let floor = norm.d11_bound()? * (1.0 + 1e-9);
+    // Bracket: an accepted γ_hi by ×4 steps, then a rejected γ_lo by ÷4 steps (floor bounds it).
     let mut g = floor.max(1.0).min(opts.gamma_max);
-    let (mut hi, mut best) = loop {
-        match trial(g, &mut steps) {
-            Ok(s) => break (g, s),
+    let mut best = loop {
+        match trial(g, &mut steps)? {
+            Ok(a) => break a,
             Err(reason) => {
                 if g >= opts.gamma_max || steps.len() >= opts.max_iterations {
                     return Err(HinfError::CannotBracket {
@@ -528,17 +549,16 @@ pub fn synthesise(p: &StateSpace, n_w: usize, n_z: usize, opts: &HinfOptions) ->
         .filter(|s| !s.feasible)
         .map(|s| s.gamma)
         .fold(floor, f64::max);
-    if lo == floor && floor == 0.0 || steps.len() == 1 {
-        let mut g = hi / 4.0;
+    if steps.len() == 1 {
+        let mut g = best.gamma / 4.0;
         loop {
-            if g <= floor || g < 1e-12 * hi {
+            if g <= floor || g < 1e-12 * best.gamma {
                 lo = floor;
                 break;
             }
-            match trial(g, &mut steps) {
-                Ok(s) => {
-                    hi = g;
-                    best = s;
+            match trial(g, &mut steps)? {
+                Ok(a) => {
+                    best = a;
                     g /= 4.0;
                 }
                 Err(_) => {
@@ -550,96 +570,125 @@ pub fn synthesise(p: &StateSpace, n_w: usize, n_z: usize, opts: &HinfOptions) ->
                 return Err(HinfError::NoConvergence {
                     iterations: steps.len(),
                     lo,
-                    hi,
+                    hi: best.gamma,
                 });
             }
         }
     }
     // Bisection (geometric when lo > 0).
-    while hi / lo.max(f64::MIN_POSITIVE) - 1.0 > opts.gamma_rel_tol {
+    while best.gamma / lo.max(f64::MIN_POSITIVE) - 1.0 > opts.gamma_rel_tol {
         if steps.len() >= opts.max_iterations {
             return Err(HinfError::NoConvergence {
                 iterations: steps.len(),
                 lo,
-                hi,
+                hi: best.gamma,
             });
         }
+        let hi = best.gamma;
         let mid = if lo > 0.0 { (lo * hi).sqrt() } else { hi / 2.0 };
-        match trial(mid, &mut steps) {
-            Ok(s) => {
-                hi = mid;
-                best = s;
-            }
+        match trial(mid, &mut steps)? {
+            Ok(a) => best = a,
             Err(_) => lo = mid,
         }
     }
-    // The γ-conditions guarantee ‖T_zw‖∞ < γ in exact arithmetic, but near the optimum the formulas
-    // lose accuracy, and with D₁₁ ≠ 0 (as in SLICOT's SB10FD, which agrees with ours to all digits
-    // here) the central controller can exceed γ. So we measure what the controller achieves and,
-    // if it misses γ, step γ upwards until the achieved norm stops falling and keep the best.
-    let nopts = NormOptions::default();
-    let evaluate = |gamma: f64, sol: &Feasible| -> Option<(StateSpace, hinf_norm::NormResult, f64)> {
-        let k = norm.denormalise(norm.controller(gamma, sol).ok()?).ok()?;
-        let cl = p.lft(&k, n_w, n_z).ok()?;
-        let abscissa = cl.spectral_abscissa();
-        if abscissa.is_nan() || abscissa >= 0.0 {
-            return None;
-        }
-        let nr = hinf_norm::hinf_norm(&cl, &nopts).ok()?;
-        Some((k, nr, abscissa))
-    };
-    let mut chosen: Option<(f64, StateSpace, hinf_norm::NormResult, f64)> =
-        evaluate(hi, &best).map(|(k, nr, ab)| (hi, k, nr, ab));
-    let good = chosen.as_ref().map(|c| c.2.norm <= c.0 * (1.0 + 1e-6)).unwrap_or(false);
-    if !good {
-        let at = |lg: f64,
-                  steps: &mut Vec<GammaStep>,
-                  chosen: &mut Option<(f64, StateSpace, hinf_norm::NormResult, f64)>| {
-            let gamma = lg.exp();
-            let Ok(sol) = trial(gamma, steps) else {
-                return f64::INFINITY;
-            };
-            let Some((k, nr, ab)) = evaluate(gamma, &sol) else {
-                return f64::INFINITY;
-            };
-            let v = nr.norm;
-            if chosen.as_ref().map(|c| v < c.2.norm).unwrap_or(true) {
-                *chosen = Some((gamma, k, nr, ab));
-            }
-            v
-        };
-        // Ladder γ_hi(1 + 2^k tol), k = 0, 1, 2, ...: stop at the first γ whose controller meets
-        // it, or once the achieved norm stops falling (the near-optimal plateau), keeping the best.
-        let mut k = 1.0;
-        let mut last = chosen.as_ref().map(|c| c.2.norm).unwrap_or(f64::INFINITY);
-        while k * opts.gamma_rel_tol < 3.0 {
-            let lg = (hi * (1.0 + k * opts.gamma_rel_tol)).ln();
-            let v = at(lg, &mut steps, &mut chosen);
-            if v <= lg.exp() * (1.0 + 1e-6) || (v.is_finite() && v >= last * (1.0 - 1e-5)) {
-                break;
-            }
-            last = v;
-            k *= 2.0;
-        }
-    }
-    let (gamma, controller, nr, abscissa) = match chosen {
-        Some(c) => c,
-        None => {
-            return Err(HinfError::Unstable {
-                gamma: hi,
-                abscissa: f64::NAN,
-            })
-        }
-    };
     Ok(HinfSolution {
-        controller,
-        gamma,
-        gamma_lower: lo,
-        achieved_norm: nr.norm,
-        peak_rad_s: nr.omega_rad_s,
+        gamma: best.gamma,
+        gamma_rejected: if lo > floor { lo } else { 0.0 },
+        achieved_norm: best.norm.norm,
+        peak_rad_s: best.norm.omega_rad_s,
         steps,
-        closed_loop_abscissa: abscissa,
+        closed_loop_abscissa: best.abscissa,
+        controller: best.controller,
     })
+}
+
+/// One γ: the Riccati conditions, then the built controller's closed loop, whose norm the
+/// Hamiltonian test certifies. Near the optimum the Riccati conditions pass at γ slightly below
+/// what the central controller achieves (D11 = 0 on our plants, so this is not a D11 effect: it
+/// is rounding in X, Y and Z = (I − γ⁻²YX)⁻¹ as ρ(XY) → γ², the numerical acceptance SLICOT's
+/// SB10AD/SB10FD show too). Such a γ is rejected, so every accepted γ is met by its controller.
+fn accept(
+    norm: &Normalised,
+    p: &StateSpace,
+    n_w: usize,
+    n_z: usize,
+    g: f64,
+    opts: &HinfOptions,
+) -> Result<Result<Accepted, String>, HinfError> {
+    let sol = match norm.try_gamma(g, opts) {
+        Ok(s) => s,
+        Err(reason) => return Ok(Err(reason)),
+    };
+    let k = match norm.controller(g, &sol).and_then(|k| norm.denormalise(k)) {
+        Ok(k) => k,
+        Err(e) => return Ok(Err(e.to_string())),
+    };
+    let cl = p.lft(&k, n_w, n_z).map_err(HinfError::Numerical)?;
+    // A decomposition that fails at one γ rejects that γ (the iteration goes on), it is not fatal.
+    let abscissa = match cl.spectral_abscissa() {
+        Ok(a) => a,
+        Err(e) => return Ok(Err(e.to_string())),
+    };
+    if abscissa.is_nan() || abscissa >= 0.0 {
+        return Ok(Err(format!(
+            "the central controller does not stabilise (max Re = {abscissa:.3e})"
+        )));
+    }
+    let nr = match hinf_norm::hinf_norm_certified(&cl, &NormOptions::default(), 1e-9) {
+        Ok(nr) => nr,
+        Err(e) => return Ok(Err(e.to_string())),
+    };
+    if nr.norm > g * (1.0 + opts.certify_rel_tol) {
+        return Ok(Err(format!(
+            "the Riccati conditions pass but the controller achieves {:.6e} > γ (rounding near the optimum)",
+            nr.norm
+        )));
+    }
+    Ok(Ok(Accepted {
+        gamma: g,
+        controller: k,
+        norm: nr,
+        abscissa,
+    }))
+}
+
+/// The certified central controller at one γ (no iteration): an error if γ is rejected.
+pub fn certified_at_gamma(
+    p: &StateSpace,
+    n_w: usize,
+    n_z: usize,
+    gamma: f64,
+    opts: &HinfOptions,
+) -> Result<HinfSolution, HinfError> {
+    check_options(opts)?;
+    assumptions::check_plant(&p.a, &p.b, &p.c, &p.d, n_w, n_z)?;
+    let norm = normalise(p, n_w, n_z)?;
+    match accept(&norm, p, n_w, n_z, gamma, opts)? {
+        Ok(a) => Ok(HinfSolution {
+            gamma,
+            gamma_rejected: 0.0,
+            achieved_norm: a.norm.norm,
+            peak_rad_s: a.norm.omega_rad_s,
+            steps: vec![GammaStep {
+                gamma,
+                feasible: true,
+                reason: String::new(),
+            }],
+            closed_loop_abscissa: a.abscissa,
+            controller: a.controller,
+        }),
+        Err(reason) => Err(HinfError::Numerical(format!(
+            "γ = {gamma:e} is not achievable: {reason}"
+        ))),
+    }
+}
+
+/// An accepted γ and what its controller achieves.
+struct Accepted {
+    gamma: f64,
+    controller: StateSpace,
+    norm: hinf_norm::NormResult,
+    abscissa: f64,
 }
 
 #[cfg(test)]
@@ -667,7 +716,7 @@ mod tests {
             sol.achieved_norm,
             sol.gamma
         );
-        assert!(sol.gamma <= sol.gamma_lower.max(0.0) * 1.01 + 1e-9);
+        assert!(sol.gamma <= sol.gamma_rejected * 1.01 + 1e-9);
         // D11 ≠ 0 here (W_P has a feedthrough 0.5), so the general formulas are exercised.
         assert!(aug.p.d[(0, 0)].abs() > 0.1);
     }
@@ -707,10 +756,10 @@ mod tests {
             // No fixed-γ central controller on a fine grid does better than ours by more than 0.2 %.
             let mut best = f64::INFINITY;
             for i in 0..60 {
-                let g = sol.gamma_lower * 1.02f64.powi(i);
+                let g = sol.gamma_rejected * 0.9 * 1.02f64.powi(i);
                 if let Ok(k) = controller_at_gamma(&p, nw, nz, g, &HinfOptions::default()) {
                     let cl = p.lft(&k, nw, nz).unwrap();
-                    if cl.spectral_abscissa() < 0.0 {
+                    if cl.spectral_abscissa().unwrap() < 0.0 {
                         best = best.min(hinf_norm::hinf_norm(&cl, &NormOptions::default()).unwrap().norm);
                     }
                 }
@@ -720,11 +769,12 @@ mod tests {
                 "achieved {} vs best on a γ grid {best}",
                 sol.achieved_norm
             );
+            // Every accepted γ is certified: the closed loop is below it.
             assert!(
-                sol.achieved_norm >= sol.gamma_lower,
-                "achieved {} below the lower bound {}",
+                sol.achieved_norm <= sol.gamma * (1.0 + 1e-6),
+                "achieved {} above the accepted γ {}",
                 sol.achieved_norm,
-                sol.gamma_lower
+                sol.gamma
             );
         }
     }

@@ -157,22 +157,25 @@ pub fn max_singular_value(h: &DMatrix<C64>) -> f64 {
     } else {
         h * h.adjoint()
     };
-    g.symmetric_eigenvalues().max().max(0.0).sqrt()
+    // Bounded: a non-finite response gives NaN (callers reject it) instead of a hang.
+    super::bounded::hermitian_max_eigenvalue(&g, "Gram matrix of a frequency response")
+        .map(|v| v.max(0.0).sqrt())
+        .unwrap_or(f64::NAN)
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NormError {
     #[error("the system is not stable (spectral abscissa {0:e}): its H∞ norm is infinite")]
     Unstable(f64),
+    #[error("H∞ norm: {0}")]
+    Eigen(#[from] crate::linalg::EigenError),
+    #[error("H∞ norm: the frequency response is not finite (at {0:e} rad/s)")]
+    NotFinite(f64),
 }
 
 /// The frequency grid for a sweep: log-spaced over the poles' range plus the poles' frequencies.
-pub fn grid(sys: &StateSpace, opts: &NormOptions) -> Vec<f64> {
-    let ev = if sys.n_states() > 0 {
-        sys.a.complex_eigenvalues().iter().copied().collect::<Vec<_>>()
-    } else {
-        vec![]
-    };
+pub fn grid(sys: &StateSpace, opts: &NormOptions) -> Result<Vec<f64>, NormError> {
+    let ev = crate::linalg::eigenvalues(&sys.a, "closed-loop A")?;
     let mags: Vec<f64> = ev.iter().map(|z| z.norm()).filter(|v| *v > 0.0).collect();
     let lo = mags.iter().cloned().fold(1.0, f64::min) * 1e-2;
     let hi = mags.iter().cloned().fold(1.0, f64::max) * 1e2;
@@ -189,18 +192,21 @@ pub fn grid(sys: &StateSpace, opts: &NormOptions) -> Vec<f64> {
     }
     w.sort_by(|a, b| a.total_cmp(b));
     w.dedup();
-    w
+    Ok(w)
 }
 
 /// ‖sys‖∞ of a stable system.
 pub fn hinf_norm(sys: &StateSpace, opts: &NormOptions) -> Result<NormResult, NormError> {
-    let abscissa = sys.spectral_abscissa();
-    if abscissa >= 0.0 {
+    let abscissa = sys.spectral_abscissa()?;
+    if abscissa.is_nan() || abscissa >= 0.0 {
         return Err(NormError::Unstable(abscissa));
     }
     let mut ev = FrequencyEvaluator::new(sys);
-    let w = grid(sys, opts);
+    let w = grid(sys, opts)?;
     let vals: Vec<f64> = w.iter().map(|&om| ev.sigma_max(om)).collect();
+    if let Some(i) = vals.iter().position(|v| v.is_nan()) {
+        return Err(NormError::NotFinite(w[i]));
+    }
     let mut best = NormResult {
         norm: max_singular_value(&sys.d.map(|v| C64::new(v, 0.0))),
         omega_rad_s: f64::INFINITY,
@@ -259,6 +265,75 @@ pub fn hinf_norm(sys: &StateSpace, opts: &NormOptions) -> Result<NormResult, Nor
     Ok(best)
 }
 
+/// Frequencies ω ≥ 0 where σ̄(sys(jω)) = γ: the imaginary-axis eigenvalues of the Hamiltonian
+///   H(γ) = [A + B R⁻¹ Dᵀ C,  B R⁻¹ Bᵀ;  −Cᵀ (I + D R⁻¹ Dᵀ) C,  −(A + B R⁻¹ Dᵀ C)ᵀ],  R = γ²I − DᵀD
+/// (Boyd, Balakrishnan & Kabamba 1989). For a stable system with σ̄(D) < γ, none ⇔ ‖sys‖∞ < γ.
+pub fn level_crossings(sys: &StateSpace, gamma: f64) -> Result<Vec<f64>, NormError> {
+    let n = sys.n_states();
+    let m = sys.n_inputs();
+    if n == 0 {
+        return Ok(vec![]);
+    }
+    let mut r = -(sys.d.transpose() * &sys.d);
+    for i in 0..m {
+        r[(i, i)] += gamma * gamma;
+    }
+    let Some(ri) = r.try_inverse() else {
+        return Ok(vec![f64::INFINITY]);
+    };
+    let f = &sys.a + &sys.b * &ri * sys.d.transpose() * &sys.c;
+    let g = &sys.b * &ri * sys.b.transpose();
+    let p = sys.n_outputs();
+    let q = sys.c.transpose() * (DMatrix::identity(p, p) + &sys.d * &ri * sys.d.transpose()) * &sys.c;
+    let mut h = DMatrix::zeros(2 * n, 2 * n);
+    h.view_mut((0, 0), (n, n)).copy_from(&f);
+    h.view_mut((0, n), (n, n)).copy_from(&g);
+    h.view_mut((n, 0), (n, n)).copy_from(&(-q));
+    h.view_mut((n, n), (n, n)).copy_from(&(-f.transpose()));
+    let ev = crate::linalg::eigenvalues(&h, "closed-loop Hamiltonian")?;
+    let mut w: Vec<f64> = ev
+        .iter()
+        .filter(|z| z.im >= 0.0 && z.re.abs() <= 1e-7 * z.norm().max(1.0))
+        .map(|z| z.im)
+        .collect();
+    w.sort_by(|a, b| a.total_cmp(b));
+    Ok(w)
+}
+
+/// ‖sys‖∞ certified by the Hamiltonian test (Bruinsma & Steinbuch 1990): start from the sweep's
+/// value, test H at that level × (1 + rel_tol); every crossing found raises the level to the
+/// largest σ̄ at the crossings and their midpoints, until none is left (or the level stops
+/// rising, which means the remaining crossings are rounding). Bounded by 30 rounds.
+pub fn hinf_norm_certified(sys: &StateSpace, opts: &NormOptions, rel_tol: f64) -> Result<NormResult, NormError> {
+    let mut best = hinf_norm(sys, opts)?;
+    let mut ev = FrequencyEvaluator::new(sys);
+    for _ in 0..30 {
+        let w = level_crossings(sys, best.norm * (1.0 + rel_tol))?;
+        if w.is_empty() {
+            return Ok(best);
+        }
+        let mut cand: Vec<f64> = w.iter().copied().filter(|x| x.is_finite()).collect();
+        cand.extend(w.windows(2).filter(|p| p[1].is_finite()).map(|p| 0.5 * (p[0] + p[1])));
+        let before = best.norm;
+        for om in cand {
+            let v = ev.sigma_max(om);
+            if v.is_nan() {
+                return Err(NormError::NotFinite(om));
+            }
+            if v > best.norm {
+                best = NormResult {
+                    norm: v,
+                    omega_rad_s: om,
+                };
+            }
+        }
+        if best.norm <= before * (1.0 + 0.5 * rel_tol) {
+            return Ok(best);
+        }
+    }
+    Ok(best)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -277,6 +352,41 @@ mod tests {
         let want = 1.0 / (2.0 * z * (1.0 - z * z).sqrt());
         assert!((r.norm - want).abs() < 1e-6 * want, "{} vs {want}", r.norm);
         assert!((r.omega_rad_s - wn * (1.0 - 2.0 * z * z).sqrt()).abs() < 1e-3);
+        // The Hamiltonian test: no crossing just above the peak, two just below it (either side of it).
+        assert!(level_crossings(&sys, want * (1.0 + 1e-6)).unwrap().is_empty());
+        let w = level_crossings(&sys, want * (1.0 - 1e-3)).unwrap();
+        let wp = wn * (1.0 - 2.0 * z * z).sqrt();
+        assert!(w.len() == 2 && w[0] < wp && wp < w[1], "{w:?}");
+        // A coarse sweep (one point per decade) misses the peak; the certified norm finds it.
+        let coarse = NormOptions {
+            points_per_decade: 1,
+            refine_peaks: 1,
+            refine_iterations: 0,
+        };
+        let sys_off = StateSpace {
+            a: DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, -wn * wn, -2.0 * z * wn, 0.0, 0.0, 0.0, -1e-3]),
+            b: DMatrix::from_row_slice(3, 1, &[0.0, wn * wn, 1.0]),
+            c: DMatrix::from_row_slice(1, 3, &[1.0, 0.0, 0.0]),
+            d: DMatrix::zeros(1, 1),
+        };
+        let c = hinf_norm_certified(&sys_off, &coarse, 1e-9).unwrap();
+        assert!((c.norm - want).abs() < 1e-6 * want, "{} vs {want}", c.norm);
+    }
+
+    #[test]
+    fn nan_in_the_system_is_an_error_not_a_hang() {
+        let mut a = DMatrix::from_row_slice(2, 2, &[-1.0, 2.0, -3.0, -0.5]);
+        a[(1, 0)] = f64::NAN;
+        let sys = StateSpace {
+            a,
+            b: DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+            c: DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+            d: DMatrix::zeros(1, 1),
+        };
+        assert!(matches!(
+            hinf_norm(&sys, &NormOptions::default()),
+            Err(NormError::Eigen(_))
+        ));
     }
 
     #[test]

@@ -5,14 +5,17 @@
 
 pub mod assumptions;
 pub mod augmented_plant;
+pub mod bounded;
 pub mod butterworth;
 pub mod design;
 pub mod discretise;
 pub mod hinf;
 pub mod hinf_norm;
 pub mod loops;
+pub mod lower_bound;
 pub mod realisation;
 pub mod riccati;
+pub mod sampled;
 pub mod ss;
 pub mod studies;
 pub mod weights;

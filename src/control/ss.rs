@@ -165,16 +165,16 @@ impl StateSpace {
         Some(cx(&self.c) * x + cx(&self.d))
     }
 
-    /// Largest real part of the eigenvalues of A (−∞ for a static gain).
-    pub fn spectral_abscissa(&self) -> f64 {
+    /// Largest real part of the eigenvalues of A (−∞ for a static gain); bounded, so a NaN in A
+    /// is an error rather than a hang.
+    pub fn spectral_abscissa(&self) -> Result<f64, crate::linalg::EigenError> {
         if self.n_states() == 0 {
-            return f64::NEG_INFINITY;
+            return Ok(f64::NEG_INFINITY);
         }
-        self.a
-            .complex_eigenvalues()
+        Ok(crate::linalg::eigenvalues(&self.a, "state matrix A")?
             .iter()
             .map(|z| z.re)
-            .fold(f64::NEG_INFINITY, f64::max)
+            .fold(f64::NEG_INFINITY, f64::max))
     }
 }
 

@@ -244,7 +244,8 @@ pub fn transfer_function(num: &[f64], den: &[f64]) -> Result<StateSpace, WeightE
         c,
         d: DMatrix::from_element(1, 1, dd),
     };
-    let poles = sys.a.complex_eigenvalues();
+    let poles = crate::linalg::eigenvalues(&sys.a, "weight denominator companion matrix")
+        .map_err(|e| werr("den", &den, e.to_string()))?;
     let scale = poles.iter().map(|z| z.norm()).fold(1e-12, f64::max);
     for z in poles.iter() {
         if z.re.abs() <= 1e-9 * scale {
