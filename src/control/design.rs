@@ -329,29 +329,65 @@ pub fn default_options() -> HinfOptions {
 mod tests {
     use super::*;
 
-    #[test]
-    fn paper_plate_design_is_near_its_lower_bound() {
-        let lc = crate::case::load("paper-plate", &[]).unwrap();
+    fn check_design(case: &str, sets: &[&str], n_exc: usize) {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let lc = crate::case::load(case, &sets).unwrap();
         let rig = crate::pipeline::rig_design(&lc).unwrap();
-        let d = design(&rig, &ControlSpec::default()).unwrap();
+        let d = design(&rig, &crate::pipeline::control_spec(&lc).unwrap()).unwrap();
+        assert_eq!(d.n_exciters, n_exc);
         assert!(d.closed_loop_abscissa < 0.0);
         assert!(d.discrete_loop_spectral_radius < 1.0);
-        // The optimum is within 0.1 % of the provable bound, the accepted γ is met, and the
-        // sampled loop is within 5 % of the continuous one.
+        // No controller beats the bound; the accepted γ is never below it (before the Hamiltonian
+        // certification the 2-exciter plate accepted γ = 0.100922 < 0.101233), and the optimum is
+        // within 0.1 % of it.
+        let b = d.gamma_lower_bound;
         assert!(
-            d.gamma_lower_bound <= d.optimal_hinf_norm && d.optimal_hinf_norm <= 1.001 * d.gamma_lower_bound,
-            "{} vs {}",
-            d.optimal_hinf_norm,
-            d.gamma_lower_bound
+            b <= d.optimal_hinf_norm && b <= d.optimal_gamma && b <= d.gamma,
+            "{case}: bound {b}, γ {} optimum γ {} norm {}",
+            d.gamma,
+            d.optimal_gamma,
+            d.optimal_hinf_norm
         );
+        assert!(
+            d.optimal_hinf_norm <= 1.001 * b,
+            "{case}: optimum {} vs bound {b}",
+            d.optimal_hinf_norm
+        );
+        // Every accepted γ is met by its controller.
         assert!(d.optimal_hinf_norm <= d.optimal_gamma * (1.0 + 1e-6));
         assert!(d.hinf_norm <= d.gamma * (1.0 + 1e-6));
+        // The loop that runs (sampled) is within 5 % of the continuous design, which costs at
+        // most a few per cent over the optimum.
         assert!(
-            d.sampled_hinf_norm <= 1.05 * d.hinf_norm,
-            "{} vs {}",
+            d.sampled_hinf_norm <= 1.05 * d.hinf_norm && d.sampled_hinf_norm >= 0.95 * d.hinf_norm,
+            "{case}: sampled {} vs continuous {}",
             d.sampled_hinf_norm,
             d.hinf_norm
         );
-        assert_eq!(d.order, 56);
+        assert!(d.hinf_norm <= 1.05 * b, "{case}: {} vs {b}", d.hinf_norm);
+    }
+
+    #[test]
+    fn paper_plate_four_exciters_certified_near_the_bound_and_sampled_within_five_percent() {
+        check_design("paper-plate", &[], 4);
+    }
+
+    #[test]
+    fn experimental_plate_two_exciters_certified_near_the_bound_and_sampled_within_five_percent() {
+        check_design("experimental-plate", &[], 2);
+    }
+
+    #[test]
+    fn paper_plate_two_exciters_certified_near_the_bound_and_sampled_within_five_percent() {
+        // The 2-exciter plate of tests/python/test_control_mixsyn.py.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("two.toml");
+        std::fs::write(
+            &path,
+            "[case]\nname = \"two-exciters\"\n\n[structure]\nmodal_model = \"paper-plate\"\nn_modes = 10\n\n\
+             [[exciters]]\nnode = 92\n\n[[exciters]]\nnode = 99\n",
+        )
+        .unwrap();
+        check_design(path.to_str().unwrap(), &[], 2);
     }
 }

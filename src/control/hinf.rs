@@ -780,6 +780,37 @@ mod tests {
     }
 
     #[test]
+    fn nan_in_the_plant_or_a_weight_is_a_typed_error_not_a_hang() {
+        let g = StateSpace {
+            a: DMatrix::from_row_slice(2, 2, &[-1.0, 3.0, -3.0, -0.2]),
+            b: DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+            c: DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+            d: DMatrix::zeros(1, 1),
+        };
+        let wp = super::super::weights::transfer_function(&[0.5, 1.0], &[1.0, 0.01]).unwrap();
+        let c = |v: f64| StateSpace::gain(DMatrix::from_element(1, 1, v));
+        let mut bad_g = g.clone();
+        bad_g.a[(1, 0)] = f64::NAN;
+        let aug = super::super::augmented_plant::build(&bad_g, &wp, &c(0.1), &c(0.1)).unwrap();
+        let e = synthesise(&aug.p, aug.n_w, aug.n_z, &HinfOptions::default()).unwrap_err();
+        assert!(
+            matches!(e, HinfError::Assumption(AssumptionError::NotFinite { matrix: "A", .. })),
+            "{e}"
+        );
+        let mut bad_w = wp.clone();
+        bad_w.c[(0, 0)] = f64::NAN;
+        let aug = super::super::augmented_plant::build(&g, &bad_w, &c(0.1), &c(0.1)).unwrap();
+        let e = synthesise(&aug.p, aug.n_w, aug.n_z, &HinfOptions::default()).unwrap_err();
+        assert!(
+            matches!(e, HinfError::Assumption(AssumptionError::NotFinite { .. })),
+            "{e}"
+        );
+        assert!(e.to_string().contains("not finite"), "{e}");
+        // And the bounded helpers themselves: a NaN state matrix is an error, not a spin.
+        assert!(bad_g.spectral_abscissa().is_err());
+    }
+
+    #[test]
     fn plant_with_an_unreachable_undamped_mode_is_not_stabilisable() {
         // G: a coil (1/(s+1)) plus an undamped 5 Hz mode that no voltage reaches but the force sees.
         let w = 2.0 * std::f64::consts::PI * 5.0;

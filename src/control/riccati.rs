@@ -259,9 +259,9 @@ mod tests {
 
     #[test]
     fn near_axis_hamiltonian_is_a_typed_error_not_a_silent_answer() {
-        // An oscillator damped by ε = 1e-13 that G cannot reach (G = 0 on it) while Q weights it:
-        // H has eigenvalues ±ε ± 2i; no stabilising X worth the name exists at working precision.
-        let eps = 1e-13;
+        // An undamped oscillator that G cannot reach (G = 0 on it) while Q weights it: H has
+        // eigenvalues ±2i (twice), and no stabilising X exists.
+        let eps = 0.0;
         let f = DMatrix::from_row_slice(3, 3, &[-eps, 2.0, 0.0, -2.0, -eps, 0.0, 0.0, 0.0, -1.0]);
         let g = DMatrix::from_row_slice(3, 3, &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
         let q = DMatrix::identity(3, 3);
