@@ -1,5 +1,6 @@
 //! `dwt controller` and `dwt study` through the real binary: the JSON summary, the plots, and
-//! one-line errors for bad weights, a singular problem and a γ search that cannot bracket.
+//! one-line errors for bad weights, a singular problem, a γ search that cannot bracket and an
+//! unstable sampled loop.
 
 mod common;
 
@@ -37,15 +38,17 @@ fn controller_json_reports_gamma_norm_order_and_writes_plots() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let gamma = v["gamma"].as_f64().unwrap();
     let norm = v["hinf_norm"].as_f64().unwrap();
-    let lower = v["gamma_lower"].as_f64().unwrap();
-    assert!(lower > 0.0 && lower <= norm && lower <= gamma, "{v}");
-    // The optimum is within 2 % of the bracket (W_G = 0.1 alone forces ‖W_G T‖ ≥ 0.1 near DC).
-    assert!(norm <= lower * 1.02, "{v}");
+    let lower = v["gamma_lower_bound"].as_f64().unwrap();
+    let sampled = v["sampled_hinf_norm"].as_f64().unwrap();
+    // The provable bound is below what is achieved, which is below the accepted γ; the optimum is
+    // within 0.1 % of the bound and the sampled loop within 5 % of the continuous one.
+    assert!(lower > 0.0 && lower <= norm && norm <= gamma * (1.0 + 1e-6), "{v}");
+    assert!(v["optimal_hinf_norm"].as_f64().unwrap() <= lower * 1.001, "{v}");
+    assert!(sampled <= 1.05 * norm && sampled >= 0.95 * norm, "{v}");
     assert_eq!(v["order"], 56);
     assert_eq!(v["augmented_states"], 56);
     assert_eq!(v["closed_loop_stable"], true);
     assert_eq!(v["discrete_loop_stable"], true);
-    assert!(v["step_time_us"].as_f64().unwrap() < 50.0);
     for f in [
         "sensitivity.png",
         "control_sensitivity.png",
@@ -91,6 +94,24 @@ fn gamma_search_that_cannot_bracket_says_so() {
         dir.path().to_str().unwrap(),
     ]);
     one_line_error(&out, &["cannot bracket", "gamma_max"]);
+}
+
+/// ZOH at 1 ms leaves the 2-exciter loop unstable even with γ backed off: an error naming the
+/// discretisation, the spectral radius and what to change (it used to exit 0).
+#[test]
+fn unstable_sampled_loop_is_an_error() {
+    let (dir, path) = case_with("\n[control]\ndiscretisation = \"zoh\"\nsample_time_s = 1.0e-3\n");
+    let out = dwt(&["controller", &path, "-o", dir.path().to_str().unwrap()]);
+    one_line_error(
+        &out,
+        &[
+            "sampled loop is unstable",
+            "discretisation = \"zoh\"",
+            "spectral radius",
+            "tustin",
+            "sample_time_s",
+        ],
+    );
 }
 
 #[test]

@@ -58,9 +58,24 @@ fn noise_is_seeded() {
         settle_s: 0.2,
         window_s: 0.3,
     };
-    let a = tracking::study(&d.plant, &d.discrete, &spec, || {}).unwrap();
-    let b = tracking::study(&d.plant, &d.discrete, &spec, || {}).unwrap();
-    assert_eq!(a, b);
+    let run = |seed: u64, noise_level: f64| {
+        let s = tracking::TrackingSpec {
+            seed,
+            noise_level,
+            ..spec.clone()
+        };
+        tracking::study(&d.plant, &d.discrete, &s, || {}).unwrap()
+    };
+    let a = run(9, 0.1);
+    // Same seed, same result.
+    assert_eq!(a, run(9, 0.1));
+    // Another seed changes the noise, hence the result; and the noise does act: zero noise differs.
+    let other = run(10, 0.1);
+    let quiet = run(9, 0.0);
+    assert_ne!(a.runs[0].rms_error, other.runs[0].rms_error);
+    assert_ne!(a.runs[0].rms_error, quiet.runs[0].rms_error);
+    // 10 % white noise in the feedback raises the RMS tracking error above the noiseless one.
+    assert!(a.runs[0].rms_error > quiet.runs[0].rms_error, "{a:?} vs {quiet:?}");
 }
 
 #[test]
