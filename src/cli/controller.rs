@@ -162,6 +162,7 @@ pub fn summary(d: &ControllerDesign, step_us: f64) -> serde_json::Value {
         "closed_loop_abscissa": d.closed_loop_abscissa,
         "gamma_iterations": d.gamma_steps.len(),
         "synthesis_time_s": d.synthesis_time_s,
+        "gamma_iteration_time_s": d.gamma_iteration_time_s,
         "sample_time_s": d.discrete.step_s,
         "discretisation": d.discrete.method,
         "prewarp_hz": d.discrete.prewarp_hz,

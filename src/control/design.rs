@@ -119,7 +119,11 @@ pub struct ControllerDesign {
     /// Spectral radius of the sampled loop (discrete controller on the ZOH rig); < 1 is stable.
     pub discrete_loop_spectral_radius: f64,
     pub gamma_steps: Vec<GammaStep>,
+    /// Whole design (bound, γ-iteration, back-off, discretisation, sampled-loop check).
     pub synthesis_time_s: f64,
+    /// The γ-iteration alone (Riccati tests, controllers and their certification), from the
+    /// augmented plant: the work SLICOT's SB10AD does (benches/hinf_vs_python_control.py).
+    pub gamma_iteration_time_s: f64,
     /// G: amplifier voltages → exciter forces (rows of eq 17).
     pub plant: StateSpace,
     pub weights: ChannelSystems,
@@ -240,7 +244,9 @@ pub fn design(rig: &RigDesign, spec: &ControlSpec) -> Result<ControllerDesign, D
     let w = spec.channel_systems(rig.n_exciters())?;
     let aug = augmented(&g, &w)?;
     let bound = super::lower_bound::mixed_sensitivity(&g, &w).map_err(DesignError::LowerBound)?;
+    let t1 = std::time::Instant::now();
     let optimum = hinf::synthesise(&aug.p, aug.n_w, aug.n_z, &spec.options)?;
+    let gamma_iteration_time_s = t1.elapsed().as_secs_f64();
     let prewarp = match spec.method {
         Method::Tustin => spec.effective_prewarp_hz(),
         Method::Zoh => None,
@@ -313,6 +319,7 @@ pub fn design(rig: &RigDesign, spec: &ControlSpec) -> Result<ControllerDesign, D
         discrete_loop_spectral_radius: radius,
         gamma_steps: steps,
         synthesis_time_s,
+        gamma_iteration_time_s,
         plant: g,
         weights: w,
         controller: sol.controller,
