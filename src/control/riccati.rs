@@ -172,7 +172,7 @@ pub fn care(
     let floor = if gnorm > 0.0 { 3.0 * fnorm * fnorm / gnorm } else { 0.0 };
     let scale = 2.0 * ftx.norm() + xgx.norm() + q.norm() + floor;
     let residual = if scale > 0.0 { res.norm() / scale } else { 0.0 };
-    if !(residual <= opts.residual_tol) {
+    if residual.is_nan() || residual > opts.residual_tol {
         return Err(RiccatiError::Residual {
             residual,
             tol: opts.residual_tol,
