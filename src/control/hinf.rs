@@ -21,6 +21,11 @@
 //! B̂₂ = (B₂ + L₁₂)D̂₁₂,   Ĉ₂ = −D̂₂₁(C₂ + F₁₂)Z,   B̂₁ = −L₂ + B̂₂D̂₁₂⁻¹D̂₁₁
 //! Ĉ₁ = F₂Z + D̂₁₁D̂₂₁⁻¹Ĉ₂,   Â = A + LC + B̂₂D̂₁₂⁻¹Ĉ₁,   K = (Â, B̂₁, Ĉ₁, D̂₁₁)
 //! ```
+//!
+//! 5. Certification: a γ that passes step 3 is accepted only if the closed loop with the controller
+//!    of step 4 is stable and its norm, proved by the Hamiltonian test (`hinf_norm::level_crossings`),
+//!    is ≤ γ(1 + certify_rel_tol). Near the optimum step 3 passes slightly below what the controller
+//!    achieves (rounding, not D₁₁: D₁₁ = 0 on the mixed-sensitivity plants), and such γ are rejected.
 
 use super::assumptions::{self, AssumptionError};
 use super::bounded;
