@@ -31,6 +31,8 @@ pub struct ControlSpec {
     pub method: Method,
     /// Tustin prewarping frequency; None = the geometric centre of channel 1's W_P band.
     pub prewarp_hz: Option<f64>,
+    /// The sampled loop's weighted norm must be within this (relative) of the continuous one.
+    pub sampled_norm_tol: f64,
 }
 
 impl Default for ControlSpec {
@@ -44,6 +46,7 @@ impl Default for ControlSpec {
             sample_time_s: 1e-4,
             method: Method::Tustin,
             prewarp_hz: None,
+            sampled_norm_tol: 0.05,
         }
     }
 }
@@ -59,6 +62,26 @@ pub enum DesignError {
     Hinf(#[from] HinfError),
     #[error("discretisation: {0}")]
     Discretise(#[from] discretise::DiscretiseError),
+    #[error("{0}")]
+    Eigen(#[from] crate::linalg::EigenError),
+    #[error("the sampled loop is unstable with control.discretisation = \"{method}\" at control.sample_time_s = {step_s} s (spectral radius {radius:.8} ≥ 1, also after backing γ off to {gamma:.6}); use discretisation = \"tustin\" or a shorter sample_time_s")]
+    UnstableSampledLoop {
+        method: &'static str,
+        step_s: f64,
+        radius: f64,
+        gamma: f64,
+    },
+    #[error("the sampled loop's weighted norm {sampled:.6} exceeds the continuous {continuous:.6} by more than control.sampled_norm_tol = {tol} (also after backing γ off to {gamma:.6}); use a shorter control.sample_time_s or raise sampled_norm_tol")]
+    SampledLoop {
+        sampled: f64,
+        continuous: f64,
+        tol: f64,
+        gamma: f64,
+    },
+    #[error("sampled loop: {0}")]
+    Sampled(String),
+    #[error("lower bound: {0}")]
+    LowerBound(crate::linalg::EigenError),
 }
 
 /// The weights of every channel, realised.
@@ -73,13 +96,22 @@ pub struct ChannelSystems {
 pub struct ControllerDesign {
     pub name: String,
     pub n_exciters: usize,
-    /// γ of the returned controller.
+    /// γ of the returned controller (its continuous closed loop is certified below it).
     pub gamma: f64,
-    /// Largest γ found infeasible.
-    pub gamma_lower: f64,
-    /// Achieved ‖[W_P S; W_U K S; W_G T]‖∞ from a frequency sweep of the continuous closed loop.
+    /// Provable lower bound on ‖T_zw‖∞ for any controller (`lower_bound`), and where it peaks.
+    pub gamma_lower_bound: f64,
+    pub gamma_lower_bound_hz: f64,
+    /// Largest γ the iteration rejected (not a proof of infeasibility).
+    pub gamma_rejected: f64,
+    /// γ and achieved norm of the γ-iteration's optimum, before any back-off for the sampled loop.
+    pub optimal_gamma: f64,
+    pub optimal_hinf_norm: f64,
+    /// Achieved ‖[W_P S; W_U K S; W_G T]‖∞ of the continuous closed loop (Hamiltonian-certified).
     pub hinf_norm: f64,
     pub peak_hz: f64,
+    /// The same weighted norm of the sampled loop (ZOH rig, discrete controller), and its peak.
+    pub sampled_hinf_norm: f64,
+    pub sampled_peak_hz: f64,
     pub order: usize,
     pub plant_states: usize,
     pub augmented_states: usize,
@@ -87,7 +119,11 @@ pub struct ControllerDesign {
     /// Spectral radius of the sampled loop (discrete controller on the ZOH rig); < 1 is stable.
     pub discrete_loop_spectral_radius: f64,
     pub gamma_steps: Vec<GammaStep>,
+    /// Whole design (bound, γ-iteration, back-off, discretisation, sampled-loop check).
     pub synthesis_time_s: f64,
+    /// The γ-iteration alone (Riccati tests, controllers and their certification), from the
+    /// augmented plant: the work SLICOT's SB10AD does (benches/hinf_vs_python_control.py).
+    pub gamma_iteration_time_s: f64,
     /// G: amplifier voltages → exciter forces (rows of eq 17).
     pub plant: StateSpace,
     pub weights: ChannelSystems,
@@ -184,41 +220,106 @@ pub fn discrete_loop_radius(g: &StateSpace, k: &DiscreteController) -> Result<f6
     a.view_mut((0, n), (n, nk)).copy_from(&(&gd.bd * &k.ss.c));
     a.view_mut((n, 0), (nk, n)).copy_from(&(-(&k.ss.b * &gd.c)));
     a.view_mut((n, n), (nk, nk)).copy_from(&k.ss.a);
-    Ok(a.complex_eigenvalues().iter().map(|z| z.norm()).fold(0.0, f64::max))
+    Ok(crate::linalg::eigenvalues(&a, "sampled closed loop")?
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max))
 }
 
+/// Back-off factors γ/γ_opt tried when the sampled loop misses the continuous norm.
+const BACKOFF: [f64; 7] = [1.005, 1.01, 1.02, 1.04, 1.08, 1.16, 1.32];
+
 /// Synthesis, discretisation and the sampled-loop check for one rig.
+///
+/// The γ-iteration's optimum is near-optimal to 0.1 %, and such a central controller has modes
+/// at or beyond the Nyquist frequency and a loop gain near 1 up to kHz: Tustin maps those modes
+/// near z = −1 and the ZOH rig adds half a step of delay, so the sampled loop can be much worse
+/// than the continuous one (0.298 against 0.101 on the 2-exciter paper plate). Backing γ off by
+/// a few per cent moves those modes back below Nyquist at almost no continuous cost, so the
+/// design steps γ up (BACKOFF) until the sampled loop's weighted norm is within
+/// `sampled_norm_tol` of the continuous one; every step is certified like the optimum.
 pub fn design(rig: &RigDesign, spec: &ControlSpec) -> Result<ControllerDesign, DesignError> {
     let t0 = std::time::Instant::now();
     let g = force_plant(rig)?;
     let w = spec.channel_systems(rig.n_exciters())?;
     let aug = augmented(&g, &w)?;
-    let sol = hinf::synthesise(&aug.p, aug.n_w, aug.n_z, &spec.options)?;
+    let bound = super::lower_bound::mixed_sensitivity(&g, &w).map_err(DesignError::LowerBound)?;
+    let t1 = std::time::Instant::now();
+    let optimum = hinf::synthesise(&aug.p, aug.n_w, aug.n_z, &spec.options)?;
+    let gamma_iteration_time_s = t1.elapsed().as_secs_f64();
+    let prewarp = match spec.method {
+        Method::Tustin => spec.effective_prewarp_hz(),
+        Method::Zoh => None,
+    };
+    let mut sol = optimum.clone();
+    let mut steps = optimum.steps.clone();
+    let mut backoff = BACKOFF.iter();
+    let (discrete, radius, sampled) = loop {
+        let discrete = discretise::discretise(&sol.controller, spec.sample_time_s, spec.method, prewarp)?;
+        let radius = discrete_loop_radius(&g, &discrete)?;
+        let sampled = if radius < 1.0 {
+            Some(super::sampled::weighted_norm(&g, &w, &discrete).map_err(DesignError::Sampled)?)
+        } else {
+            None
+        };
+        if let Some(sn) = sampled {
+            if sn.norm <= sol.achieved_norm * (1.0 + spec.sampled_norm_tol) {
+                break (discrete, radius, sn);
+            }
+        }
+        let next = backoff.by_ref().find_map(|f| {
+            let gamma = optimum.gamma * f;
+            hinf::certified_at_gamma(&aug.p, aug.n_w, aug.n_z, gamma, &spec.options).ok()
+        });
+        match (next, sampled) {
+            (Some(s), _) => {
+                steps.extend(s.steps.iter().cloned());
+                sol = s;
+            }
+            (None, None) => {
+                return Err(DesignError::UnstableSampledLoop {
+                    method: match spec.method {
+                        Method::Tustin => "tustin",
+                        Method::Zoh => "zoh",
+                    },
+                    step_s: spec.sample_time_s,
+                    radius,
+                    gamma: sol.gamma,
+                })
+            }
+            (None, Some(sn)) => {
+                return Err(DesignError::SampledLoop {
+                    sampled: sn.norm,
+                    continuous: sol.achieved_norm,
+                    tol: spec.sampled_norm_tol,
+                    gamma: sol.gamma,
+                })
+            }
+        }
+    };
     let synthesis_time_s = t0.elapsed().as_secs_f64();
-    let discrete = discretise::discretise(
-        &sol.controller,
-        spec.sample_time_s,
-        spec.method,
-        match spec.method {
-            Method::Tustin => spec.effective_prewarp_hz(),
-            Method::Zoh => None,
-        },
-    )?;
-    let radius = discrete_loop_radius(&g, &discrete)?;
+    let tau = 2.0 * std::f64::consts::PI;
     Ok(ControllerDesign {
         name: rig.name.clone(),
         n_exciters: rig.n_exciters(),
         gamma: sol.gamma,
-        gamma_lower: sol.gamma_lower,
+        gamma_lower_bound: bound.value,
+        gamma_lower_bound_hz: bound.freq_hz,
+        gamma_rejected: optimum.gamma_rejected,
+        optimal_gamma: optimum.gamma,
+        optimal_hinf_norm: optimum.achieved_norm,
         hinf_norm: sol.achieved_norm,
-        peak_hz: sol.peak_rad_s / (2.0 * std::f64::consts::PI),
+        peak_hz: sol.peak_rad_s / tau,
+        sampled_hinf_norm: sampled.norm,
+        sampled_peak_hz: sampled.omega_rad_s / tau,
         order: sol.controller.n_states(),
         plant_states: g.n_states(),
         augmented_states: aug.p.n_states(),
         closed_loop_abscissa: sol.closed_loop_abscissa,
         discrete_loop_spectral_radius: radius,
-        gamma_steps: sol.steps,
+        gamma_steps: steps,
         synthesis_time_s,
+        gamma_iteration_time_s,
         plant: g,
         weights: w,
         controller: sol.controller,
@@ -235,20 +336,65 @@ pub fn default_options() -> HinfOptions {
 mod tests {
     use super::*;
 
-    #[test]
-    fn paper_plate_design_is_near_its_lower_bound() {
-        let lc = crate::case::load("paper-plate", &[]).unwrap();
+    fn check_design(case: &str, sets: &[&str], n_exc: usize) {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let lc = crate::case::load(case, &sets).unwrap();
         let rig = crate::pipeline::rig_design(&lc).unwrap();
-        let d = design(&rig, &ControlSpec::default()).unwrap();
+        let d = design(&rig, &crate::pipeline::control_spec(&lc).unwrap()).unwrap();
+        assert_eq!(d.n_exciters, n_exc);
         assert!(d.closed_loop_abscissa < 0.0);
         assert!(d.discrete_loop_spectral_radius < 1.0);
-        // The achieved norm is within 2 % of the largest γ the Riccati tests reject.
+        // No controller beats the bound; the accepted γ is never below it (before the Hamiltonian
+        // certification the 2-exciter plate accepted γ = 0.100922 < 0.101233), and the optimum is
+        // within 0.1 % of it.
+        let b = d.gamma_lower_bound;
         assert!(
-            d.gamma_lower <= d.hinf_norm && d.hinf_norm <= 1.02 * d.gamma_lower,
-            "{} vs {}",
-            d.hinf_norm,
-            d.gamma_lower
+            b <= d.optimal_hinf_norm && b <= d.optimal_gamma && b <= d.gamma,
+            "{case}: bound {b}, γ {} optimum γ {} norm {}",
+            d.gamma,
+            d.optimal_gamma,
+            d.optimal_hinf_norm
         );
-        assert_eq!(d.order, 56);
+        assert!(
+            d.optimal_hinf_norm <= 1.001 * b,
+            "{case}: optimum {} vs bound {b}",
+            d.optimal_hinf_norm
+        );
+        // Every accepted γ is met by its controller.
+        assert!(d.optimal_hinf_norm <= d.optimal_gamma * (1.0 + 1e-6));
+        assert!(d.hinf_norm <= d.gamma * (1.0 + 1e-6));
+        // The loop that runs (sampled) is within 5 % of the continuous design, which costs at
+        // most a few per cent over the optimum.
+        assert!(
+            d.sampled_hinf_norm <= 1.05 * d.hinf_norm && d.sampled_hinf_norm >= 0.95 * d.hinf_norm,
+            "{case}: sampled {} vs continuous {}",
+            d.sampled_hinf_norm,
+            d.hinf_norm
+        );
+        assert!(d.hinf_norm <= 1.05 * b, "{case}: {} vs {b}", d.hinf_norm);
+    }
+
+    #[test]
+    fn paper_plate_four_exciters_certified_near_the_bound_and_sampled_within_five_percent() {
+        check_design("paper-plate", &[], 4);
+    }
+
+    #[test]
+    fn experimental_plate_two_exciters_certified_near_the_bound_and_sampled_within_five_percent() {
+        check_design("experimental-plate", &[], 2);
+    }
+
+    #[test]
+    fn paper_plate_two_exciters_certified_near_the_bound_and_sampled_within_five_percent() {
+        // The 2-exciter plate of tests/python/test_control_mixsyn.py.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("two.toml");
+        std::fs::write(
+            &path,
+            "[case]\nname = \"two-exciters\"\n\n[structure]\nmodal_model = \"paper-plate\"\nn_modes = 10\n\n\
+             [[exciters]]\nnode = 92\n\n[[exciters]]\nnode = 99\n",
+        )
+        .unwrap();
+        check_design(path.to_str().unwrap(), &[], 2);
     }
 }
