@@ -91,7 +91,7 @@ impl Equivalence {
             ));
         }
         let (estimator, cond) = pseudo_inverse(phi_hat_j, RCOND, "Φ̂_j (loop mode shapes at the points)")?;
-        if !(cond <= MAX_CONDITION) {
+        if cond.is_nan() || cond > MAX_CONDITION {
             return Err(invalid(
                 "points",
                 format!("cond(Φ̂_j) = {cond:.3e}"),
