@@ -547,3 +547,138 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
     }
     Ok(())
 }
+
+#[derive(Args)]
+pub struct MachStudyArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Mach numbers (each gets its own GAFs and reference).
+    #[arg(long, value_delimiter = ',', default_value = "0.5,0.6,0.7,0.8")]
+    pub mach: Vec<f64>,
+    /// Points of the loop (the paper's Fig. 7 uses five).
+    #[arg(long, default_value_t = 5)]
+    pub n_points: usize,
+}
+
+pub fn run_mach(a: &MachStudyArgs) -> Result<()> {
+    if let Some(m) = a.mach.iter().find(|m| !(m.is_finite() && (0.0..1.0).contains(*m))) {
+        return Err(anyhow!(
+            "--mach {m}: the doublet-lattice GAFs are subsonic, each Mach number must be in [0, 1)"
+        ));
+    }
+    let t0 = Instant::now();
+    let lc = a.case.load()?;
+    let pb = progress_bar(a.mach.len() as u64, "Mach");
+    let mut rows = Vec::new();
+    for &mach in &a.mach {
+        let mut lm = lc.clone();
+        if let Some(aero) = lm.case.aero.as_mut() {
+            aero.mach = vec![mach];
+        }
+        if let Some(f) = lm.case.flutter.as_mut() {
+            f.mach = Some(vec![mach]);
+        }
+        let s = setup(&lm)?;
+        let j = a.n_points;
+        let m = j.min(s.case_aero_modes);
+        let mut row = json!({"mach": mach, "reference_speed_m_s": s.truth.start.velocity_m_s,
+            "reference_frequency_hz": s.truth.start.frequency_hz()});
+        for (kind, name) in PLACEMENTS {
+            let pl = choose_points(&s, None, j, m, kind)?;
+            let spec = LoopSpec {
+                points: pl.node_ids(),
+                aero_modes: m,
+                delay_s: 0.0,
+                shape_noise: 0.0,
+                seed: 0,
+            };
+            let r = loops::solve(&s.truth, &s.candidates, &spec).map_err(|e| anyhow!("{e}"))?;
+            row[format!("{name}_nodes")] = json!(pl.node_ids());
+            row[format!("{name}_speed_m_s")] = json!(r.flutter_speed_m_s);
+            row[format!("{name}_error_percent")] = json!(r.error_percent);
+        }
+        rows.push(row);
+        pb.inc(1);
+    }
+    pb.finish_and_clear();
+    let name = lc.case.case.name.clone();
+    let dir = out_dir(&a.case.out, &name)?;
+    let col = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap_or(f64::NAN);
+    write_csv(
+        &dir.join("mach.csv"),
+        &[
+            "mach".into(),
+            "reference_speed_m_s".into(),
+            "efi_speed_m_s".into(),
+            "efi_error_pct".into(),
+            "spillover_speed_m_s".into(),
+            "spillover_error_pct".into(),
+        ],
+        rows.iter().map(|r| {
+            vec![
+                col(r, "mach"),
+                col(r, "reference_speed_m_s"),
+                col(r, "efi_speed_m_s"),
+                col(r, "efi_error_percent"),
+                col(r, "spillover_speed_m_s"),
+                col(r, "spillover_error_percent"),
+            ]
+        }),
+    )?;
+    let series = |k: &str, label: &str, markers: bool, colour: usize| Series {
+        name: label.into(),
+        points: rows
+            .iter()
+            .map(|r| (col(r, "mach"), col(r, k)))
+            .filter(|p| p.1.is_finite())
+            .collect(),
+        markers,
+        colour: Some(colour),
+    };
+    lines(
+        &dir.join("mach.png"),
+        &format!(
+            "{name}: flutter speed against Mach ({} points, ideal actuation)",
+            a.n_points
+        ),
+        "Mach number",
+        "flutter speed [m/s]",
+        &[
+            series("reference_speed_m_s", "reference (p-k on the truth)", false, 0),
+            series("efi_speed_m_s", "DWT, EfI points", true, 1),
+            series("spillover_speed_m_s", "DWT, spillover-aware points", true, 2),
+        ],
+        false,
+        false,
+    )
+    .map_err(|e| anyhow!("mach.png: {e}"))?;
+    let elapsed = t0.elapsed().as_secs_f64();
+    let out = json!({"case": name, "points": a.n_points, "rows": rows, "elapsed_s": elapsed,
+        "files": ["mach.csv", "mach.png", "mach.json"], "output_dir": dir.display().to_string()});
+    write_json(&dir.join("mach.json"), &out)?;
+    if a.case.json {
+        print_json(&out);
+    } else {
+        println!(
+            "{:>6} {:>14} {:>14} {:>9} {:>14} {:>9}",
+            "Mach", "reference m/s", "EfI m/s", "error %", "spillover m/s", "error %"
+        );
+        for r in &rows {
+            println!(
+                "{:>6} {:>14.2} {:>14.2} {:>+9.3} {:>14.2} {:>+9.3}",
+                col(r, "mach"),
+                col(r, "reference_speed_m_s"),
+                col(r, "efi_speed_m_s"),
+                col(r, "efi_error_percent"),
+                col(r, "spillover_speed_m_s"),
+                col(r, "spillover_error_percent")
+            );
+        }
+        println!(
+            "{:.1} s; files in {}: mach.csv, mach.png, mach.json",
+            elapsed,
+            dir.display()
+        );
+    }
+    Ok(())
+}

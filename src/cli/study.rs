@@ -29,6 +29,8 @@ pub enum StudyKind {
     Points(super::loop_study::LoopStudyArgs),
     /// Fig. 14: error against loop delay for several noise levels.
     Delay(super::loop_study::DelayStudyArgs),
+    /// Fig. 7: reference and DWT flutter speeds over Mach.
+    Mach(super::loop_study::MachStudyArgs),
 }
 
 pub fn run(args: &StudyArgs) -> Result<()> {
@@ -38,6 +40,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
         StudyKind::Table2(a) => super::loop_study::run_table2(a),
         StudyKind::Points(a) => super::loop_study::run_points(a),
         StudyKind::Delay(a) => super::loop_study::run_delay(a),
+        StudyKind::Mach(a) => super::loop_study::run_mach(a),
     }
 }
 
