@@ -52,13 +52,7 @@ fn dwt_loop_frequency(c: &mut Criterion) {
     let cand = Candidates::out_of_plane(&modal, None).unwrap();
     let truth = Truth::new(modal, gaf, &settings).unwrap();
     let pl = efi_placement(&cand, 4, 4).unwrap();
-    let spec = LoopSpec {
-        points: pl.node_ids(),
-        aero_modes: 4,
-        delay_s: 0.0,
-        shape_noise: 0.0,
-        seed: 0,
-    };
+    let spec = LoopSpec::nominal(pl.node_ids(), 4);
     let eq = loops::equivalence(&truth, &cand, &spec).unwrap();
     let dwt_gaf = eq.dwt_gaf_set(&truth.gaf).unwrap();
     // both must find the loop's flutter, and agree: the timings compare the same answer

@@ -75,13 +75,7 @@ fn rows(s: &LoopSetup, a: &LoopStudyArgs, placements: &[(PlacementKind, &'static
         let m = j.min(s.case_aero_modes);
         for &(kind, name) in placements {
             let pl = choose_points(s, None, j, m, kind)?;
-            let base = LoopSpec {
-                points: pl.node_ids(),
-                aero_modes: m,
-                delay_s: 0.0,
-                shape_noise: 0.0,
-                seed: 0,
-            };
+            let base = LoopSpec::nominal(pl.node_ids(), m);
             // evaluation seeds start at 1000, away from the 0..24 the spillover search trains on
             let cells = a
                 .noise_percent
@@ -268,13 +262,7 @@ pub fn run_points(a: &LoopStudyArgs) -> Result<()> {
     for r in &rows {
         let m = r.nodes.len().min(s.case_aero_modes);
         let rich_err = rich.as_ref().and_then(|(t, c)| {
-            let spec = LoopSpec {
-                points: r.nodes.clone(),
-                aero_modes: m,
-                delay_s: 0.0,
-                shape_noise: 0.0,
-                seed: 0,
-            };
+            let spec = LoopSpec::nominal(r.nodes.clone(), m);
             loops::solve(t, c, &spec).ok().and_then(|x| x.error_percent)
         });
         table.push(json!({
@@ -394,11 +382,8 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
     for &e in &a.study.noise_percent {
         for &d in &a.delay_ms {
             let base = LoopSpec {
-                points: pl.node_ids(),
-                aero_modes: m,
                 delay_s: d * 1e-3,
-                shape_noise: 0.0,
-                seed: 0,
+                ..LoopSpec::nominal(pl.node_ids(), m)
             };
             cells.push(monte_carlo(&s.truth, &s.candidates, &base, e, a.study.seeds, 1000));
             pb.inc(1);
@@ -407,18 +392,8 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
     pb.finish_and_clear();
     // the full p-k sweep of the nominal loop at each delay sees every branch: a delay destabilises modes far
     // above the flutter frequency (the sudden jump of the paper's Fig. 14)
-    let eq = loops::equivalence(
-        &s.truth,
-        &s.candidates,
-        &LoopSpec {
-            points: pl.node_ids(),
-            aero_modes: m,
-            delay_s: 0.0,
-            shape_noise: 0.0,
-            seed: 0,
-        },
-    )
-    .map_err(|e| anyhow!("{e}"))?;
+    let eq = loops::equivalence(&s.truth, &s.candidates, &LoopSpec::nominal(pl.node_ids(), m))
+        .map_err(|e| anyhow!("{e}"))?;
     let gaf = eq.dwt_gaf_set(&s.truth.gaf).map_err(|e| anyhow!("{e}"))?;
     let mut sweeps = Vec::new();
     for &d in &a.delay_ms {
@@ -585,13 +560,7 @@ pub fn run_mach(a: &MachStudyArgs) -> Result<()> {
             "reference_frequency_hz": s.truth.start.frequency_hz()});
         for (kind, name) in PLACEMENTS {
             let pl = choose_points(&s, None, j, m, kind)?;
-            let spec = LoopSpec {
-                points: pl.node_ids(),
-                aero_modes: m,
-                delay_s: 0.0,
-                shape_noise: 0.0,
-                seed: 0,
-            };
+            let spec = LoopSpec::nominal(pl.node_ids(), m);
             let r = loops::solve(&s.truth, &s.candidates, &spec).map_err(|e| anyhow!("{e}"))?;
             row[format!("{name}_nodes")] = json!(pl.node_ids());
             row[format!("{name}_speed_m_s")] = json!(r.flutter_speed_m_s);

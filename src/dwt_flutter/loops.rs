@@ -22,6 +22,19 @@ pub struct LoopSpec {
     pub seed: u64,
 }
 
+impl LoopSpec {
+    /// The loop at `points` with an aero model in `aero_modes` modes, no delay, exact shapes.
+    pub fn nominal(points: Vec<u32>, aero_modes: usize) -> LoopSpec {
+        LoopSpec {
+            points,
+            aero_modes,
+            delay_s: 0.0,
+            shape_noise: 0.0,
+            seed: 0,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LoopFlutter {
     /// The loop's flutter speed (None: no neutral point found near the reference's).

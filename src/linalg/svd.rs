@@ -3,6 +3,20 @@
 use super::eigen::EigenError;
 use nalgebra::{DMatrix, DVector, SVD};
 
+/// The SVD of a non-empty, finite matrix with a bounded iteration.
+fn bounded_svd(
+    a: &DMatrix<f64>,
+    vectors: bool,
+    what: &str,
+) -> Result<SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, EigenError> {
+    let iterations = 200 * a.nrows().max(a.ncols()) + 100;
+    SVD::try_new(a.clone(), vectors, vectors, f64::EPSILON, iterations).ok_or_else(|| EigenError::NoConvergence {
+        what: what.to_string(),
+        n: a.nrows().max(a.ncols()),
+        iterations,
+    })
+}
+
 /// Singular values of any real matrix, largest first; input checked finite, iteration bounded.
 pub fn singular_values(a: &DMatrix<f64>, what: &str) -> Result<DVector<f64>, EigenError> {
     for c in 0..a.ncols() {
@@ -23,13 +37,7 @@ pub fn singular_values(a: &DMatrix<f64>, what: &str) -> Result<DVector<f64>, Eig
     if n == 0 {
         return Ok(DVector::zeros(0));
     }
-    let iterations = 200 * a.nrows().max(a.ncols()) + 100;
-    let svd =
-        SVD::try_new(a.clone(), false, false, f64::EPSILON, iterations).ok_or_else(|| EigenError::NoConvergence {
-            what: what.to_string(),
-            n: a.nrows().max(a.ncols()),
-            iterations,
-        })?;
+    let svd = bounded_svd(a, false, what)?;
     let mut s: Vec<f64> = svd.singular_values.iter().copied().collect();
     s.sort_by(|x, y| y.total_cmp(x));
     Ok(DVector::from_vec(s))
@@ -53,13 +61,7 @@ pub fn pseudo_inverse(a: &DMatrix<f64>, rcond: f64, what: &str) -> Result<(DMatr
         return Ok((DMatrix::zeros(a.ncols(), a.nrows()), f64::INFINITY));
     }
     singular_values(a, what)?; // finite check
-    let iterations = 200 * a.nrows().max(a.ncols()) + 100;
-    let svd =
-        SVD::try_new(a.clone(), true, true, f64::EPSILON, iterations).ok_or_else(|| EigenError::NoConvergence {
-            what: what.to_string(),
-            n: a.nrows().max(a.ncols()),
-            iterations,
-        })?;
+    let svd = bounded_svd(a, true, what)?;
     let (u, vt) = (
         svd.u.as_ref().expect("asked for U"),
         svd.v_t.as_ref().expect("asked for Vᵀ"),
