@@ -41,7 +41,7 @@ fn main() {
         let kk: f64 = std::env::var("DWT_K").ok().and_then(|s| s.parse().ok()).unwrap_or(0.1);
         let d = normalwash_matrix(&mesh, mach, kk, 0.5, kernel).expect("aic");
         let t1 = Instant::now();
-        let aic = Aic::factor(&d, 0.5, 0.2).expect("lu");
+        let aic = Aic::factor(&d, mach, kk).expect("lu");
         let t2 = Instant::now();
         // pitch about the quarter chord (x = 0.25 c) and plunge: two right-hand sides
         let cp = rigid_pressures(&mesh, &aic, 0.5, 0.25).expect("solve");
