@@ -151,3 +151,29 @@ fn bad_loop_input_gets_one_line() {
     common::assert_one_line_error(&run(&["--delay-ms=-1"]), &["--delay-ms -1"]);
     common::assert_one_line_error(&run(&["--noise-percent", "150"]), &["--noise-percent 150"]);
 }
+
+#[test]
+fn the_loop_section_holds_the_defaults_and_flags_win() {
+    let v = json_of(&[
+        "loop",
+        "paper-plate",
+        "--set",
+        "loop.points=5",
+        "--set",
+        "loop.delay_ms=1.0",
+    ]);
+    assert_eq!(v["points"].as_array().unwrap().len(), 5);
+    assert_eq!(v["delay_ms"], 1.0);
+    let v = json_of(&["loop", "paper-plate", "--set", "loop.points=5", "--points", "3"]);
+    assert_eq!(v["points"].as_array().unwrap().len(), 3);
+    let d = tempfile::tempdir().unwrap();
+    let o = d.path().to_str().unwrap();
+    common::assert_one_line_error(
+        &dwt(&["loop", "paper-plate", "-o", o, "--set", "loop.max_condition=0.5"]),
+        &["loop.max_condition = 0.5", ">= 1"],
+    );
+    common::assert_one_line_error(
+        &dwt(&["check", "paper-plate", "--set", "loop.points=0"]),
+        &["loop.points = 0", ">= 1"],
+    );
+}

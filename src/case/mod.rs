@@ -7,6 +7,7 @@ pub mod control;
 pub mod error;
 pub mod flutter_section;
 pub mod locate;
+pub mod loop_section;
 pub mod overrides;
 pub mod ranges;
 pub mod sections;
@@ -252,6 +253,9 @@ fn validate(lc: &LoadedCase) -> Result<(), CaseError> {
         }
     }
     finite_positive(lc, "rig.internal_step_s", c.rig.internal_step_s)?;
+    if let Err((key, value, reason)) = c.dwt_loop.check() {
+        return Err(lc.invalid(key, value, reason));
+    }
     let demo = &c.demo;
     if !c.exciters.is_empty() && (demo.drive_exciter == 0 || demo.drive_exciter > c.exciters.len()) {
         return Err(lc.invalid(

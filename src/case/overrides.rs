@@ -82,6 +82,8 @@ pub fn default_sections() -> DocumentMut {
         exciter_defaults: super::ExciterDefaults,
         rig: super::RigSection,
         demo: super::DemoSection,
+        #[serde(rename = "loop")]
+        dwt_loop: super::loop_section::LoopSection,
         control: ControlSection,
         study: Study,
     }
@@ -89,6 +91,7 @@ pub fn default_sections() -> DocumentMut {
         exciter_defaults: Default::default(),
         rig: Default::default(),
         demo: Default::default(),
+        dwt_loop: Default::default(),
         control: Default::default(),
         study: Study {
             tracking: Default::default(),

@@ -30,6 +30,9 @@ pub struct Case {
     pub aero: Option<AeroSection>,
     #[serde(default)]
     pub flutter: Option<super::flutter_section::FlutterSection>,
+    /// Defaults of the DWT loop commands (`dwt loop`, the placement search).
+    #[serde(default, rename = "loop")]
+    pub dwt_loop: super::loop_section::LoopSection,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -40,38 +40,41 @@ pub enum Actuation {
 pub struct LoopArgs {
     #[command(flatten)]
     pub case: CaseArgs,
-    /// Number of points j (sensors = exciters).
-    #[arg(long, default_value_t = 4)]
-    pub points: usize,
-    /// Points by hand: comma-separated node ids (overrides --points and --placement).
+    /// Number of points j (sensors = exciters) [default: loop.points, 4].
+    #[arg(long)]
+    pub points: Option<usize>,
+    /// Points by hand: comma-separated node ids (overrides --points and --placement) [default: loop.nodes].
     #[arg(long, value_delimiter = ',')]
     pub nodes: Option<Vec<u32>>,
-    #[arg(long, value_enum, default_value_t = PlacementKind::Efi)]
-    pub placement: PlacementKind,
-    /// Modes m of the loop's aerodynamic model (default min(j, aero.n_modes)).
+    /// [default: loop.placement, efi]
+    #[arg(long, value_enum)]
+    pub placement: Option<PlacementKind>,
+    /// Modes m of the loop's aerodynamic model [default: loop.modes, else min(j, aero.n_modes)].
     #[arg(long)]
     pub modes: Option<usize>,
-    /// Relative noise level ε in percent.
-    #[arg(long, default_value_t = 0.0)]
-    pub noise_percent: f64,
+    /// Relative noise level ε in percent [default: loop.noise_percent, 0].
+    #[arg(long)]
+    pub noise_percent: Option<f64>,
     #[arg(long, value_enum, default_value_t = NoiseModel::Shape)]
     pub noise_model: NoiseModel,
-    /// Pure delay between measurement and applied force (ms).
-    #[arg(long, default_value_t = 0.0)]
-    pub delay_ms: f64,
+    /// Pure delay between measurement and applied force, ms [default: loop.delay_ms, 0].
+    #[arg(long)]
+    pub delay_ms: Option<f64>,
     #[arg(long, value_enum, default_value_t = Actuation::Ideal)]
     pub actuation: Actuation,
     #[arg(long, value_enum, default_value_t = LoopMethod::Frequency)]
     pub method: LoopMethod,
-    /// Seed of the noise draw.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
+    /// Seed of the noise draw [default: loop.seed, 1].
+    #[arg(long)]
+    pub seed: Option<u64>,
 }
 
 /// What every loop command starts from: the truth (every structural mode with its GAFs, and its reference
 /// flutter) and the candidate points.
 pub struct LoopSetup {
     pub name: String,
+    /// The case's `[loop]` section (defaults of the loop commands and the search settings).
+    pub section: dwt::case::loop_section::LoopSection,
     pub truth: Truth,
     pub candidates: Candidates,
     /// aero.n_modes of the case (the default ceiling of m).
@@ -93,6 +96,7 @@ pub fn setup(lc: &dwt::case::LoadedCase) -> Result<LoopSetup> {
     let truth = Truth::new(modal, gaf, &settings).map_err(|e| anyhow!("{e}"))?;
     Ok(LoopSetup {
         name: lc.case.case.name.clone(),
+        section: lc.case.dwt_loop.clone(),
         truth,
         candidates,
         case_aero_modes,
@@ -127,29 +131,51 @@ pub fn choose_points(
         reference: s.truth.start,
         n_modes: s.truth.n_modes(),
     };
-    Ok(spillover_placement(c, &p, &target, &SpilloverSettings::default())
+    let search = SpilloverSettings {
+        noise_relative: s.section.search_noise_percent / 100.0,
+        seeds: s.section.search_seeds,
+        max_condition: s.section.max_condition,
+        ..SpilloverSettings::default()
+    };
+    Ok(spillover_placement(c, &p, &target, &search)
         .map_err(|e| anyhow!("{e}"))?
         .placement)
 }
 
 pub fn run(args: &LoopArgs) -> Result<()> {
-    if !(args.noise_percent.is_finite() && (0.0..100.0).contains(&args.noise_percent)) {
-        return Err(anyhow!("--noise-percent {}: must be in [0, 100)", args.noise_percent));
+    if let Some(e) = args
+        .noise_percent
+        .filter(|e| !(e.is_finite() && (0.0..100.0).contains(e)))
+    {
+        return Err(anyhow!("--noise-percent {e}: must be in [0, 100)"));
     }
-    if !(args.delay_ms.is_finite() && args.delay_ms >= 0.0) {
-        return Err(anyhow!("--delay-ms {}: must be finite and >= 0", args.delay_ms));
+    if let Some(d) = args.delay_ms.filter(|d| !(d.is_finite() && *d >= 0.0)) {
+        return Err(anyhow!("--delay-ms {d}: must be finite and >= 0"));
+    }
+    if args.points == Some(0) {
+        return Err(anyhow!("--points 0: at least one point"));
     }
     let lc = args.case.load()?;
     let s = setup(&lc)?;
-    let j = args.nodes.as_ref().map_or(args.points, |n| n.len());
-    let m = args.modes.unwrap_or(j.min(s.case_aero_modes));
-    let placement = choose_points(&s, args.nodes.as_deref(), j, m, args.placement)?;
+    // flags win over the case's [loop] section
+    let sec = &s.section;
+    let nodes = args.nodes.clone().or_else(|| sec.nodes.clone());
+    let j = nodes.as_ref().map_or(args.points.unwrap_or(sec.points), |n| n.len());
+    let m = args.modes.or(sec.modes).unwrap_or(j.min(s.case_aero_modes));
+    let kind = args.placement.unwrap_or(match sec.placement {
+        dwt::case::loop_section::PlacementChoice::Efi => PlacementKind::Efi,
+        dwt::case::loop_section::PlacementChoice::Spillover => PlacementKind::Spillover,
+    });
+    let noise_percent = args.noise_percent.unwrap_or(sec.noise_percent);
+    let delay_ms = args.delay_ms.unwrap_or(sec.delay_ms);
+    let seed = args.seed.unwrap_or(sec.seed);
+    let placement = choose_points(&s, nodes.as_deref(), j, m, kind)?;
     let spec = LoopSpec {
         points: placement.node_ids(),
         aero_modes: m,
-        delay_s: args.delay_ms * 1e-3,
-        shape_noise: args.noise_percent / 100.0,
-        seed: args.seed,
+        delay_s: delay_ms * 1e-3,
+        shape_noise: noise_percent / 100.0,
+        seed,
     };
     let r = loops::solve(&s.truth, &s.candidates, &spec).map_err(|e| anyhow!("{e}"))?;
     // the full p-k sweep on Q_dwt e^{−iωτ} checks the continuation and sees every branch
@@ -174,15 +200,15 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         "case": s.name,
         "method": "frequency",
         "actuation": "ideal",
-        "placement": match (args.nodes.is_some(), args.placement) { (true, _) => "by_hand", (_, PlacementKind::Efi) => "efi", _ => "spillover" },
+        "placement": match (nodes.is_some(), kind) { (true, _) => "by_hand", (_, PlacementKind::Efi) => "efi", _ => "spillover" },
         "points": spec.points,
         "modes": m,
         "truth_modes": s.truth.n_modes(),
         "cond_phi_hat": r.cond_phi_hat,
-        "delay_ms": args.delay_ms,
-        "noise_percent": args.noise_percent,
+        "delay_ms": delay_ms,
+        "noise_percent": noise_percent,
         "noise_model": "shape",
-        "seed": args.seed,
+        "seed": seed,
         "flutter_speed_m_s": speed,
         "flutter_frequency_hz": freq,
         "reference_speed_m_s": v_ref,
@@ -218,9 +244,9 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         match speed {
             Some(v) => println!(
                 "DWT, ideal actuation, delay {} ms, {} % shape noise (seed {}): {:.3} m/s, {:.3} Hz, error {:+.3} %",
-                args.delay_ms,
-                args.noise_percent,
-                args.seed,
+                delay_ms,
+                noise_percent,
+                seed,
                 v,
                 freq.unwrap_or(f64::NAN),
                 100.0 * (v / v_ref - 1.0)

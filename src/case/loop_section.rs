@@ -1,0 +1,124 @@
+//! The `[loop]` section of a case: the defaults of `dwt loop` and the spillover-aware placement search
+//! (every key can also be given on the command line, which wins).
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlacementChoice {
+    /// Kammer's effective independence over the aero model's modes (paper Sect. 3).
+    #[default]
+    Efi,
+    /// Exchanges from the EfI set minimising the DWT flutter-speed error under shape noise.
+    Spillover,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoopSection {
+    /// Number of points j (sensors = exciters) when `nodes` is not given.
+    #[serde(default = "d_points")]
+    pub points: usize,
+    /// Points by hand (node ids); overrides `points` and `placement`.
+    #[serde(default)]
+    pub nodes: Option<Vec<u32>>,
+    #[serde(default)]
+    pub placement: PlacementChoice,
+    /// Modes m of the loop's aerodynamic model (default min(j, aero.n_modes)).
+    #[serde(default)]
+    pub modes: Option<usize>,
+    /// Relative mode-shape error ε in percent.
+    #[serde(default)]
+    pub noise_percent: f64,
+    /// Pure delay between measurement and applied force (ms).
+    #[serde(default)]
+    pub delay_ms: f64,
+    /// Seed of the noise draw.
+    #[serde(default = "d_seed")]
+    pub seed: u64,
+    /// Shape error (percent) the spillover-aware search scores sets under.
+    #[serde(default = "d_search_noise")]
+    pub search_noise_percent: f64,
+    /// Seeded draws per score in the search.
+    #[serde(default = "d_search_seeds")]
+    pub search_seeds: usize,
+    /// Largest cond(Φ̂_j) the search admits.
+    #[serde(default = "d_max_condition")]
+    pub max_condition: f64,
+}
+
+fn d_points() -> usize {
+    4
+}
+fn d_seed() -> u64 {
+    1
+}
+fn d_search_noise() -> f64 {
+    10.0
+}
+fn d_search_seeds() -> usize {
+    24
+}
+fn d_max_condition() -> f64 {
+    10.0
+}
+
+impl Default for LoopSection {
+    fn default() -> Self {
+        LoopSection {
+            points: d_points(),
+            nodes: None,
+            placement: PlacementChoice::default(),
+            modes: None,
+            noise_percent: 0.0,
+            delay_ms: 0.0,
+            seed: d_seed(),
+            search_noise_percent: d_search_noise(),
+            search_seeds: d_search_seeds(),
+            max_condition: d_max_condition(),
+        }
+    }
+}
+
+impl LoopSection {
+    /// The first rule a value breaks, as (key, value, reason).
+    pub fn check(&self) -> Result<(), (&'static str, String, &'static str)> {
+        if self.points == 0 {
+            return Err(("loop.points", self.points.to_string(), "must be >= 1"));
+        }
+        if let Some(n) = &self.nodes {
+            if n.is_empty() {
+                return Err(("loop.nodes", "[]".into(), "name at least one node, or remove the key"));
+            }
+        }
+        if self.modes == Some(0) {
+            return Err(("loop.modes", "0".into(), "must be >= 1"));
+        }
+        for (key, v) in [
+            ("loop.noise_percent", self.noise_percent),
+            ("loop.search_noise_percent", self.search_noise_percent),
+        ] {
+            if !(v.is_finite() && (0.0..100.0).contains(&v)) {
+                return Err((key, v.to_string(), "must be in [0, 100)"));
+            }
+        }
+        if !(self.delay_ms.is_finite() && self.delay_ms >= 0.0) {
+            return Err(("loop.delay_ms", self.delay_ms.to_string(), "must be finite and >= 0"));
+        }
+        if self.search_seeds == 0 || self.search_seeds > 10_000 {
+            return Err((
+                "loop.search_seeds",
+                self.search_seeds.to_string(),
+                "must be in 1..=10000",
+            ));
+        }
+        if !(self.max_condition.is_finite() && self.max_condition >= 1.0) {
+            return Err((
+                "loop.max_condition",
+                self.max_condition.to_string(),
+                "must be finite and >= 1 (a condition number is at least 1)",
+            ));
+        }
+        Ok(())
+    }
+}
