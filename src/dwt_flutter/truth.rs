@@ -70,8 +70,13 @@ impl Truth {
             },
             reference,
         };
+        // keep the p-k onset unless Newton lands on the same point, refined (not on another root)
         if let Some(p) = truth.solver().refine(truth.start) {
-            truth.start = p;
+            let close = (p.velocity_m_s / truth.start.velocity_m_s - 1.0).abs() < 1e-3
+                && (p.omega_rad_s / truth.start.omega_rad_s - 1.0).abs() < 1e-2;
+            if close {
+                truth.start = p;
+            }
         }
         Ok(truth)
     }
