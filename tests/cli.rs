@@ -450,3 +450,28 @@ fn a_partial_override_of_a_missing_section_starts_from_its_defaults() {
         ],
     );
 }
+
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    // `dwt flutter ... --json | head -c 0`: the reader is gone before the JSON is printed
+    use std::process::Stdio;
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_dwt"))
+        .args([
+            "flutter",
+            "paper-plate",
+            "--json",
+            "--no-plots",
+            "-o",
+            dir.path().to_str().unwrap(),
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked") && !err.contains("backtrace"), "{err}");
+    assert!(out.status.success(), "{:?}: {err}", out.status);
+}
