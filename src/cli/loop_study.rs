@@ -107,17 +107,11 @@ fn richer_truth(lc: &dwt::case::LoadedCase, n: usize) -> Result<Option<(Truth, C
     if lc.case.fe.is_none() {
         return Ok(None);
     }
+    // the same truth as every loop command, of a modal analysis with n modes
     let mut rich = lc.clone();
     rich.case.structure.n_modes = Some(n);
-    if let Some(a) = rich.case.aero.as_mut() {
-        a.n_modes = Some(n);
-    }
-    let modal = dwt::pipeline::modal_model(&rich)?;
-    let gaf = dwt::pipeline::gaf_set_for(&rich, &modal)?;
-    let settings = dwt::pipeline::flutter_settings(lc)?;
-    let cand = Candidates::out_of_plane(&modal, None).map_err(|e| anyhow!("{e}"))?;
-    let truth = Truth::new(modal, gaf, &settings).map_err(|e| anyhow!("{e}"))?;
-    Ok(Some((truth, cand)))
+    let s = setup(&rich)?;
+    Ok(Some((s.truth, s.candidates)))
 }
 
 pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {

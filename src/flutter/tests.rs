@@ -10,7 +10,7 @@ use super::pk::PkProblem;
 use super::tracking::RootProblem;
 use super::{solve, Atmosphere, DensitySpec, FlutterInput, FlutterSettings, Method, StructuralMatrices};
 use crate::aero::gaf::{real_rows, ComplexMatrix, GafSet, GAF_FORMAT};
-use crate::aero::rfa::{fit_gaf_set, RfaSettings};
+use crate::aero::rfa::{fit_gaf_set, RfaSet, RfaSettings};
 use crate::aero::theodorsen::section_q;
 use crate::aero::C64;
 use nalgebra::DMatrix;
@@ -123,6 +123,18 @@ fn state_space_on_a_nan_rfa_is_an_error_naming_the_velocity() {
     );
 }
 
+/// The error a state-space solve of the section with these RFA fits ends in.
+fn state_space_error(sm: &StructuralMatrices, gaf: &GafSet, rfa: &RfaSet) -> String {
+    let set = settings(Method::StateSpace);
+    let input = FlutterInput {
+        structure: sm,
+        gaf,
+        rfa: Some(rfa),
+        settings: &set,
+    };
+    solve(&input, &|_, _, _| {}).unwrap_err().to_string()
+}
+
 #[test]
 fn singular_aero_augmented_mass_is_an_error_naming_the_velocity() {
     // A2 = M / (½ρb²) makes M − ½ρb² A2 = 0 at every velocity: before, the state matrix was filled
@@ -131,14 +143,7 @@ fn singular_aero_augmented_mass_is_an_error_naming_the_velocity() {
     let mut rfa = fit_gaf_set(&gaf, &RfaSettings::default()).unwrap();
     let m = DMatrix::from_fn(2, 2, |i, j| sm.mass[i][j]);
     rfa.fits[0].minimum_state.a2 = real_rows(&(m / (0.5 * RHO)));
-    let set = settings(Method::StateSpace);
-    let input = FlutterInput {
-        structure: &sm,
-        gaf: &gaf,
-        rfa: Some(&rfa),
-        settings: &set,
-    };
-    let e = solve(&input, &|_, _, _| {}).unwrap_err().to_string();
+    let e = state_space_error(&sm, &gaf, &rfa);
     assert!(
         e.contains("state_space at V = 40 m/s") && e.contains("aero-augmented mass matrix") && e.contains("singular"),
         "{e}"
@@ -156,14 +161,7 @@ fn nearly_singular_aero_augmented_mass_is_an_error_too() {
     let c = m[(1, 1)];
     let s = DMatrix::from_row_slice(2, 2, &[c, c, c, c * (1.0 + 1e-15)]);
     rfa.fits[0].minimum_state.a2 = real_rows(&((m - s) / (0.5 * RHO)));
-    let set = settings(Method::StateSpace);
-    let input = FlutterInput {
-        structure: &sm,
-        gaf: &gaf,
-        rfa: Some(&rfa),
-        settings: &set,
-    };
-    let e = solve(&input, &|_, _, _| {}).unwrap_err().to_string();
+    let e = state_space_error(&sm, &gaf, &rfa);
     assert!(
         e.contains("aero-augmented mass matrix") && e.contains("singular"),
         "{e}"

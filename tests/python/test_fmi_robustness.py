@@ -430,11 +430,9 @@ STALE_CHILD = textwrap.dedent(
 )
 
 
-def test_double_free_and_stale_pointers_are_refused(extracted, scratch):
-    """A freed handle is never dereferenced again (a registry of live handles, never reused)."""
-    unzip, _ = extracted(CASE)
-    script = scratch / "stale_child.py"
-    script.write_text(STALE_CHILD)
+def run_child(script, text, unzip):
+    """Run a bad-pointer script in a child process (a crash must not take pytest down); its JSON result."""
+    script.write_text(text)
     p = subprocess.run(
         [sys.executable, str(script), str(Path(__file__).parent), unzip, str(ref.case_fmu(CASE))],
         capture_output=True,
@@ -442,22 +440,19 @@ def test_double_free_and_stale_pointers_are_refused(extracted, scratch):
         timeout=60,
     )
     assert p.returncode == 0, f"child died (rc {p.returncode}): {p.stderr[-2000:]}"
-    res = json.loads(p.stdout.strip().splitlines()[-1])
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def test_double_free_and_stale_pointers_are_refused(extracted, scratch):
+    """A freed handle is never dereferenced again (a registry of live handles, never reused)."""
+    unzip, _ = extracted(CASE)
+    res = run_child(scratch / "stale_child.py", STALE_CHILD, unzip)
     assert res == {"doStep on freed A": 3, "reset on garbage": 3, "doStep on B": 0, "doStep on freed B": 3}
 
 
 def test_null_and_foreign_pointers_are_refused(extracted, scratch):
     unzip, _ = extracted(CASE)
-    script = scratch / "null_child.py"
-    script.write_text(CHILD)
-    p = subprocess.run(
-        [sys.executable, str(script), str(Path(__file__).parent), unzip, str(ref.case_fmu(CASE))],
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
-    assert p.returncode == 0, f"child died (rc {p.returncode}): {p.stderr[-2000:]}"
-    res = json.loads(p.stdout.strip().splitlines()[-1])
+    res = run_child(scratch / "null_child.py", CHILD, unzip)
     expected = {k: 3 for k in res}
     expected["getReal n = 0 NULL"] = 0
     expected["reset after all that"] = 0
