@@ -1,5 +1,6 @@
 pub mod aero;
 pub mod case;
+pub mod closed_loop;
 pub mod control;
 pub mod dwt_flutter;
 pub mod equivalence;
@@ -9,6 +10,7 @@ pub mod fmi;
 pub mod fmu_package;
 pub mod limits;
 pub mod linalg;
+pub mod lti;
 pub mod pipeline;
 pub mod placement;
 pub mod rig;

@@ -13,6 +13,7 @@ fn table(g: &GafSet) -> GafTable {
     GafTable {
         k: g.k.clone(),
         q: (0..g.k.len()).map(|i| g.q_matrix(0, i)).collect(),
+        k_weights: None,
     }
 }
 
@@ -125,6 +126,7 @@ fn rfa_needs_k_zero_and_enough_frequencies() {
     let t = GafTable {
         k: vec![0.0, 0.1, 0.2],
         q: table(&g).q[..3].to_vec(),
+        k_weights: None,
     };
     let e = RogerFit::fit(&t, &[0.1, 0.2, 0.3, 0.4], &s).unwrap_err().to_string();
     assert!(e.contains("too few"), "{e}");

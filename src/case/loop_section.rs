@@ -45,6 +45,10 @@ pub struct LoopSection {
     /// Largest cond(Φ̂_j) the search admits.
     #[serde(default = "d_max_condition")]
     pub max_condition: f64,
+    /// Lag states of the loop's minimum-state aero model (fitted over the loop's whole k range, so it needs
+    /// more than the reference RFA of [aero.rfa]).
+    #[serde(default = "d_aero_lags")]
+    pub aero_lags: usize,
 }
 
 fn d_points() -> usize {
@@ -62,6 +66,9 @@ fn d_search_seeds() -> usize {
 fn d_max_condition() -> f64 {
     10.0
 }
+fn d_aero_lags() -> usize {
+    6
+}
 
 impl Default for LoopSection {
     fn default() -> Self {
@@ -76,6 +83,7 @@ impl Default for LoopSection {
             search_noise_percent: d_search_noise(),
             search_seeds: d_search_seeds(),
             max_condition: d_max_condition(),
+            aero_lags: d_aero_lags(),
         }
     }
 }
@@ -118,6 +126,9 @@ impl LoopSection {
                 self.max_condition.to_string(),
                 "must be finite and >= 1 (a condition number is at least 1)",
             ));
+        }
+        if self.aero_lags == 0 || self.aero_lags > 20 {
+            return Err(("loop.aero_lags", self.aero_lags.to_string(), "must be in 1..=20"));
         }
         Ok(())
     }

@@ -4,10 +4,8 @@
 use super::{output, CaseArgs};
 use anyhow::{anyhow, Result};
 use clap::{Args, ValueEnum};
-use dwt::dwt_flutter::{loops, LoopSpec, Truth};
-use dwt::placement::{
-    by_hand, efi_placement, spillover_placement, Candidates, FlutterTarget, Placement, SpilloverSettings,
-};
+use dwt::dwt_flutter::{loops, LoopSpec};
+use dwt::placement::Placement;
 use serde_json::json;
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -20,8 +18,10 @@ pub enum PlacementKind {
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
 pub enum LoopMethod {
-    /// p-k on Q_dwt(ik) = P Q_mm(ik) T e^{−iωτ} (continuation from the reference; checked by a full p-k sweep without delay).
+    /// p-k on Q_dwt(ik) = P Q_mm(ik) T e^{−iωτ} (continuation from the reference, and a full p-k sweep).
     Frequency,
+    /// Eigenvalues of the linear loop (structure or rig + H∞ controller, minimum-state aero, Padé delay) over velocity.
+    Eigen,
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -34,6 +34,8 @@ pub enum NoiseModel {
 pub enum Actuation {
     /// The exciters apply the force references exactly.
     Ideal,
+    /// Table-1 exciters at the points under an H∞ force controller designed for them (case [control]).
+    Controlled,
 }
 
 #[derive(Args)]
@@ -69,77 +71,25 @@ pub struct LoopArgs {
     pub seed: Option<u64>,
 }
 
-/// What every loop command starts from: the truth (every structural mode with its GAFs, and its reference
-/// flutter) and the candidate points.
-pub struct LoopSetup {
-    pub name: String,
-    /// The case's `[loop]` section (defaults of the loop commands and the search settings).
-    pub section: dwt::case::loop_section::LoopSection,
-    pub truth: Truth,
-    pub candidates: Candidates,
-    /// aero.n_modes of the case (the default ceiling of m).
-    pub case_aero_modes: usize,
+pub use dwt::pipeline::dwt_loop::{loop_setup as setup_lib, LoopSetup};
+
+/// The loop setup of a case (truth, candidates, the case's loop inputs).
+pub fn setup(lc: &dwt::case::LoadedCase) -> Result<LoopSetup> {
+    setup_lib(lc).map_err(|e| anyhow!("{e}"))
 }
 
-pub fn setup(lc: &dwt::case::LoadedCase) -> Result<LoopSetup> {
-    let modal = dwt::pipeline::modal_model(lc)?;
-    let settings = dwt::pipeline::flutter_settings(lc)?;
-    let aero = dwt::pipeline::aero_section(lc)?;
-    let case_aero_modes = aero.n_modes.unwrap_or(modal.n_modes()).min(modal.n_modes());
-    // the truth carries every mode of the structure, with its GAFs
-    let mut truth_case = lc.clone();
-    if let Some(a) = truth_case.case.aero.as_mut() {
-        a.n_modes = Some(modal.n_modes());
+impl From<PlacementKind> for dwt::case::loop_section::PlacementChoice {
+    fn from(k: PlacementKind) -> Self {
+        match k {
+            PlacementKind::Efi => dwt::case::loop_section::PlacementChoice::Efi,
+            PlacementKind::Spillover => dwt::case::loop_section::PlacementChoice::Spillover,
+        }
     }
-    let gaf = dwt::pipeline::gaf_set_for(&truth_case, &modal)?;
-    let candidates = Candidates::out_of_plane(&modal, None).map_err(|e| anyhow!("{e}"))?;
-    let truth = Truth::new(modal, gaf, &settings).map_err(|e| anyhow!("{e}"))?;
-    Ok(LoopSetup {
-        name: lc.case.case.name.clone(),
-        section: lc.case.dwt_loop.clone(),
-        truth,
-        candidates,
-        case_aero_modes,
-    })
 }
 
 /// The points of a loop command: by hand, EfI, or the spillover-aware search seeded from EfI.
-pub fn choose_points(
-    s: &LoopSetup,
-    nodes: Option<&[u32]>,
-    j: usize,
-    m: usize,
-    kind: PlacementKind,
-) -> Result<Placement> {
-    let c = &s.candidates;
-    if m > s.truth.n_modes() {
-        return Err(anyhow!(
-            "--modes {m}: the structure carries only {} modes",
-            s.truth.n_modes()
-        ));
-    }
-    let p = match nodes {
-        Some(n) => by_hand(c, n, m),
-        None => efi_placement(c, j, m),
-    }
-    .map_err(|e| anyhow!("{e}"))?;
-    if nodes.is_some() || kind == PlacementKind::Efi {
-        return Ok(p);
-    }
-    let target = FlutterTarget {
-        solver: s.truth.solver(),
-        reference: s.truth.start,
-        n_modes: s.truth.n_modes(),
-    };
-    let search = SpilloverSettings {
-        noise_relative: s.section.search_noise_percent / 100.0,
-        seeds: s.section.search_seeds,
-        max_condition: s.section.max_condition,
-        ..SpilloverSettings::default()
-    };
-    Ok(spillover_placement(c, &p, &target, &search)
-        .map_err(|e| anyhow!("{e}"))?
-        .placement)
+pub fn choose_points(s: &LoopSetup, nodes: Option<&[u32]>, j: usize, m: usize, kind: PlacementKind) -> Result<Placement> {
+    dwt::pipeline::dwt_loop::choose_points(s, nodes, j, m, kind.into()).map_err(|e| anyhow!("{e}"))
 }
 
 pub fn run(args: &LoopArgs) -> Result<()> {
@@ -185,21 +135,51 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         Some(s.truth.pk(&gaf, spec.delay_s).map_err(|e| anyhow!("{e}"))?)
     };
     let v_ref = s.truth.start.velocity_m_s;
-    // the headline: the p-k sweep's onset when there is one (it sees every branch), else the continuation
-    let (speed, freq) = match pk.as_ref().and_then(|p| p.flutter.as_ref()) {
+    // the frequency-domain answer: the p-k sweep's onset when there is one (it sees every branch), else the continuation
+    let (f_speed, f_freq) = match pk.as_ref().and_then(|p| p.flutter.as_ref()) {
         Some(f) => (Some(f.velocity_m_s), Some(f.frequency_hz)),
         None => (r.flutter_speed_m_s, r.flutter_frequency_hz),
     };
-    let first = match (speed, r.divergence_speed_m_s) {
-        (Some(v), Some(d)) if d < v => "divergence",
-        (None, Some(_)) => "divergence",
-        (Some(_), _) => "flutter",
-        (None, None) => "none",
+    if args.actuation == Actuation::Controlled && args.method == LoopMethod::Frequency {
+        return Err(anyhow!(
+            "--actuation controlled: the frequency-domain loop is ideal by construction; use --method eigen"
+        ));
+    }
+    let eigen = match args.method {
+        LoopMethod::Frequency => None,
+        LoopMethod::Eigen => Some(super::loop_methods::eigen(
+            &s,
+            &spec,
+            args.actuation == Actuation::Controlled,
+            dwt::closed_loop::SignalPath::delay(spec.delay_s),
+        )?),
+    };
+    let (speed, freq, first) = match &eigen {
+        Some(e) => (
+            e.onset.map(|o| o.velocity_m_s),
+            e.onset.map(|o| o.frequency_hz),
+            e.onset.map_or("none", |o| o.kind),
+        ),
+        None => {
+            let first = match (f_speed, r.divergence_speed_m_s) {
+                (Some(v), Some(d)) if d < v => "divergence",
+                (None, Some(_)) => "divergence",
+                (Some(_), _) => "flutter",
+                (None, None) => "none",
+            };
+            (f_speed, f_freq, first)
+        }
     };
     let out = json!({
         "case": s.name,
-        "method": "frequency",
-        "actuation": "ideal",
+        "method": match args.method { LoopMethod::Frequency => "frequency", LoopMethod::Eigen => "eigen" },
+        "actuation": match args.actuation { Actuation::Ideal => "ideal", Actuation::Controlled => "controlled" },
+        "frequency_domain_speed_m_s": f_speed,
+        "loop_states": eigen.as_ref().map(|e| e.n_states),
+        "aero_fit_worst_error": eigen.as_ref().map(|e| e.aero.worst_error()),
+        "aero_fit_k_max": eigen.as_ref().map(|e| e.aero.k_max),
+        "controller_order": eigen.as_ref().and_then(|e| e.controller.as_ref().map(|c| c.order)),
+        "controller_gamma": eigen.as_ref().and_then(|e| e.controller.as_ref().map(|c| c.gamma)),
         "placement": match (nodes.is_some(), kind) { (true, _) => "by_hand", (_, PlacementKind::Efi) => "efi", _ => "spillover" },
         "points": spec.points,
         "modes": m,
@@ -243,7 +223,9 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         );
         match speed {
             Some(v) => println!(
-                "DWT, ideal actuation, delay {} ms, {} % shape noise (seed {}): {:.3} m/s, {:.3} Hz, error {:+.3} %",
+                "DWT ({}, {}), delay {} ms, {} % shape noise (seed {}): {:.3} m/s, {:.3} Hz, error {:+.3} %",
+                out["method"].as_str().unwrap_or(""),
+                out["actuation"].as_str().unwrap_or(""),
                 delay_ms,
                 noise_percent,
                 seed,

@@ -4,6 +4,7 @@ pub mod aero;
 pub mod controller;
 pub mod demo;
 pub mod dwt_loop;
+pub mod loop_methods;
 pub mod flutter;
 pub mod loop_study;
 pub mod modes;

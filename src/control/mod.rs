@@ -16,7 +16,10 @@ pub mod lower_bound;
 pub mod realisation;
 pub mod riccati;
 pub mod sampled;
-pub mod ss;
+/// The LTI type lives in `crate::lti`; `control::ss` keeps the old path.
+pub mod ss {
+    pub use crate::lti::StateSpace;
+}
 pub mod studies;
 pub mod weights;
 

@@ -170,4 +170,21 @@ impl NeutralPointSolver<'_> {
             |q: &DMatrix<C64>, omega: f64| &p * q.view((0, 0), (m, m)) * &t * C64::from_polar(1.0, -omega * delay_s);
         self.continue_to(start, &map)
     }
+
+    /// The same with a frequency-dependent force path between the references and the applied forces,
+    /// f = H(ω) f_ref (j × j: a delay, a band limit, or the force loop's tracking T(iω) of real exciters):
+    /// Q_loop(ik, ω) = Φ_jᵀ H(ω) (Φ̂_jᵀ)⁺ Q_mm(ik) T.
+    pub fn dwt_point_path(
+        &self,
+        start: FlutterPoint,
+        eq: &crate::equivalence::Equivalence,
+        path: &dyn Fn(f64) -> DMatrix<C64>,
+    ) -> Option<FlutterPoint> {
+        let m = eq.n_aero_modes;
+        let pt = eq.phi_j.transpose().map(C64::from);
+        let fm = eq.force_map.map(C64::from);
+        let t = eq.t.map(C64::from);
+        let map = |q: &DMatrix<C64>, omega: f64| &pt * path(omega) * &fm * q.view((0, 0), (m, m)) * &t;
+        self.continue_to(start, &map)
+    }
 }

@@ -110,3 +110,20 @@ impl Truth {
         Ok(crate::flutter::solve(&input, &|_, _, _| {})?.results.remove(0))
     }
 }
+
+/// The truth's k list: the case's, continued geometrically (factor about 1.4) up to `margin` times the
+/// reduced frequency of `f_top_hz` at the lowest speed `v_lo_m_s`, so the loop's aero model is fitted over its
+/// bandwidth at every speed of the range and the truth's higher branches are not extrapolated.
+pub fn loop_k_list(case_k: &[f64], f_top_hz: f64, v_lo_m_s: f64, b_ref_m: f64, margin: f64) -> Vec<f64> {
+    let mut k = case_k.to_vec();
+    let k_top = margin * 2.0 * std::f64::consts::PI * f_top_hz * b_ref_m / v_lo_m_s;
+    let last = k.last().cloned().unwrap_or(0.0);
+    if last > 0.0 && k_top > last * 1.05 {
+        let steps = ((k_top / last).ln() / 1.4f64.ln()).ceil().max(1.0) as usize;
+        let r = (k_top / last).powf(1.0 / steps as f64);
+        for i in 1..=steps {
+            k.push(last * r.powi(i as i32));
+        }
+    }
+    k
+}

@@ -61,6 +61,8 @@ pub struct Equivalence {
     pub p: DMatrix<f64>,
     /// 2-norm condition number of Φ̂_j.
     pub cond_phi_hat: f64,
+    /// The true shapes at the points Φ_j (j × n): what the structure feels the point forces through.
+    pub phi_j: DMatrix<f64>,
 }
 
 impl Equivalence {
@@ -110,6 +112,7 @@ impl Equivalence {
             t,
             p,
             cond_phi_hat: cond,
+            phi_j: phi_j.clone(),
         })
     }
 

@@ -4,6 +4,7 @@ use crate::case::{builtin, CaseError, LoadedCase};
 use crate::rig::{ExciterPlacement, RigDesign};
 use crate::structure::modal_model::ModalModel;
 
+pub mod dwt_loop;
 mod flutter;
 mod rig;
 pub use flutter::{flutter, flutter_settings, FlutterRun};

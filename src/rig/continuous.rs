@@ -156,3 +156,16 @@ impl RigStateSpace {
         Ok(p)
     }
 }
+
+impl RigStateSpace {
+    /// As a plain LTI system (inputs the amplifier voltages, outputs `y` in `OutputKind::ALL` block order;
+    /// no feed-through).
+    pub fn lti(&self) -> crate::lti::StateSpace {
+        crate::lti::StateSpace {
+            a: self.a.clone(),
+            b: self.b.clone(),
+            c: self.c.clone(),
+            d: DMatrix::zeros(self.c.nrows(), self.b.ncols()),
+        }
+    }
+}

@@ -45,41 +45,50 @@ struct Projected {
     w2: DMatrix<f64>,
 }
 
-/// Real stacking [Re over k_1..; Im over k_1..] of a function of the nonzero k.
-fn stack(ks: &[f64], f: impl Fn(f64) -> C64) -> DVector<f64> {
+/// Real stacking [Re over k_1..; Im over k_1..] of a function of the nonzero k, each k's rows scaled by
+/// its weight `wk` (the fit minimises the weighted residual; all ones without `GafTable::k_weights`).
+fn stack(ks: &[f64], wk: &[f64], f: impl Fn(f64) -> C64) -> DVector<f64> {
     let nk = ks.len();
     let mut v = DVector::zeros(2 * nk);
     for (r, &k) in ks.iter().enumerate() {
         let z = f(k);
-        v[r] = z.re;
-        v[nk + r] = z.im;
+        v[r] = wk[r] * z.re;
+        v[nk + r] = wk[r] * z.im;
     }
     v
 }
 
+/// Coefficients (a2, a1) of the weighted least-squares fit of a stacked vector by the A2 and A1 columns
+/// (−k² real, k imaginary, both scaled by the k weights).
+fn a2_a1(ks: &[f64], wk: &[f64], v: &DVector<f64>) -> (f64, f64) {
+    let nk = ks.len();
+    let s4: f64 = ks.iter().zip(wk).map(|(k, w)| (w * k * k).powi(2)).sum();
+    let s2: f64 = ks.iter().zip(wk).map(|(k, w)| (w * k).powi(2)).sum();
+    let a2: f64 = ks.iter().zip(wk).enumerate().map(|(r, (k, w))| -w * k * k * v[r]).sum::<f64>() / s4;
+    let a1: f64 = ks.iter().zip(wk).enumerate().map(|(r, (k, w))| w * k * v[nk + r]).sum::<f64>() / s2;
+    (a2, a1)
+}
+
 /// Project off span{(−k² real), (k imaginary)}: the A2 and A1 columns.
-fn project(ks: &[f64], v: &DVector<f64>) -> DVector<f64> {
+fn project(ks: &[f64], wk: &[f64], v: &DVector<f64>) -> DVector<f64> {
     let nk = ks.len();
     let mut out = v.clone();
-    let s4: f64 = ks.iter().map(|k| k.powi(4)).sum();
-    let s2: f64 = ks.iter().map(|k| k * k).sum();
-    let a2: f64 = ks.iter().enumerate().map(|(r, k)| -k * k * v[r]).sum::<f64>() / s4;
-    let a1: f64 = ks.iter().enumerate().map(|(r, k)| k * v[nk + r]).sum::<f64>() / s2;
-    for (r, k) in ks.iter().enumerate() {
-        out[r] -= a2 * (-k * k);
-        out[nk + r] -= a1 * k;
+    let (a2, a1) = a2_a1(ks, wk, v);
+    for (r, (k, w)) in ks.iter().zip(wk).enumerate() {
+        out[r] -= a2 * (-w * k * k);
+        out[nk + r] -= a1 * w * k;
     }
     out
 }
 
-fn residual_data(table: &GafTable, i: usize, j: usize) -> DVector<f64> {
+fn residual_data(table: &GafTable, wk: &[f64], i: usize, j: usize) -> DVector<f64> {
     let ks = &table.k[1..];
     let a0 = table.q[0][(i, j)].re;
     let nk = ks.len();
     let mut v = DVector::zeros(2 * nk);
     for (r, q) in table.q[1..].iter().enumerate() {
-        v[r] = q[(i, j)].re - a0;
-        v[nk + r] = q[(i, j)].im;
+        v[r] = wk[r] * (q[(i, j)].re - a0);
+        v[nk + r] = wk[r] * q[(i, j)].im;
     }
     v
 }
@@ -89,16 +98,17 @@ impl Projected {
         let n = table.n();
         let nl = lags.len();
         let ks = &table.k[1..];
+        let wk = table.nonzero_k_weights();
         let tau: Vec<DVector<f64>> = lags
             .iter()
-            .map(|&g| project(ks, &stack(ks, |k| super::lag_term(k, g))))
+            .map(|&g| project(ks, &wk, &stack(ks, &wk, |k| super::lag_term(k, g))))
             .collect();
         let g = DMatrix::from_fn(nl, nl, |l, m| tau[l].dot(&tau[m]));
         let mut h = Vec::with_capacity(n * n);
         let mut bb = DMatrix::zeros(n, n);
         for j in 0..n {
             for i in 0..n {
-                let b = project(ks, &residual_data(table, i, j));
+                let b = project(ks, &wk, &residual_data(table, &wk, i, j));
                 bb[(i, j)] = b.dot(&b);
                 h.push(DVector::from_fn(nl, |l, _| tau[l].dot(&b)));
             }
@@ -365,19 +375,16 @@ impl MinimumStateFit {
     ) -> MinimumStateFit {
         let n = table.n();
         let ks = &table.k[1..];
-        let nk = ks.len();
-        let s4: f64 = ks.iter().map(|k| k.powi(4)).sum();
-        let s2: f64 = ks.iter().map(|k| k * k).sum();
+        let wk = table.nonzero_k_weights();
         let mut a1 = DMatrix::zeros(n, n);
         let mut a2 = DMatrix::zeros(n, n);
         for i in 0..n {
             for j in 0..n {
-                let mut b = residual_data(table, i, j);
+                let mut b = residual_data(table, &wk, i, j);
                 for (l, &g) in lags.iter().enumerate() {
-                    b -= stack(ks, |k| super::lag_term(k, g)) * (d[(i, l)] * e[(l, j)]);
+                    b -= stack(ks, &wk, |k| super::lag_term(k, g)) * (d[(i, l)] * e[(l, j)]);
                 }
-                a2[(i, j)] = ks.iter().enumerate().map(|(r, k)| -k * k * b[r]).sum::<f64>() / s4;
-                a1[(i, j)] = ks.iter().enumerate().map(|(r, k)| k * b[nk + r]).sum::<f64>() / s2;
+                (a2[(i, j)], a1[(i, j)]) = a2_a1(ks, &wk, &b);
             }
         }
         let a0 = table.q[0].map(|v| v.re);

@@ -132,6 +132,9 @@ impl RfaSettings {
 pub struct GafTable {
     pub k: Vec<f64>,
     pub q: Vec<DMatrix<C64>>,
+    /// Weight of each k in the minimum-state fit (same length as `k`; None: all alike). The loop's aero
+    /// model weights the flutter region above the high-k tail that only has to keep the loop stable.
+    pub k_weights: Option<Vec<f64>>,
 }
 
 impl GafTable {
@@ -151,6 +154,15 @@ impl GafTable {
                 "the RFA fits A0 = Q(0) exactly: the k list must start at 0",
             ));
         }
+        if let Some(w) = &self.k_weights {
+            if w.len() != self.k.len() || w.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+                return Err(invalid(
+                    "k_weights",
+                    format!("{} values", w.len()),
+                    format!("need one finite weight > 0 per k ({})", self.k.len()),
+                ));
+            }
+        }
         let n_eq = 2 * (self.k.len() - 1);
         if n_eq < n_params {
             return Err(invalid(
@@ -169,10 +181,25 @@ impl GafTable {
         self.q[0].nrows()
     }
 
-    /// max_k |Q_ij(ik)| per element.
+    /// The k weights of the nonzero k (ones when none are given).
+    pub fn nonzero_k_weights(&self) -> Vec<f64> {
+        match &self.k_weights {
+            Some(w) => w[1..].to_vec(),
+            None => vec![1.0; self.k.len().saturating_sub(1)],
+        }
+    }
+
+    /// max_k w_k |Q_ij(ik)| per element (w_k the k weights, 1 without them).
     pub fn element_scale(&self) -> DMatrix<f64> {
         let n = self.n();
-        DMatrix::from_fn(n, n, |i, j| self.q.iter().map(|m| m[(i, j)].norm()).fold(0.0, f64::max))
+        let w = self.k_weights.clone().unwrap_or_else(|| vec![1.0; self.k.len()]);
+        DMatrix::from_fn(n, n, |i, j| {
+            self.q
+                .iter()
+                .zip(&w)
+                .map(|(m, w)| w * m[(i, j)].norm())
+                .fold(0.0, f64::max)
+        })
     }
 
     /// Per-element weights of the fits.
@@ -224,11 +251,13 @@ pub fn report(
     let max = scale.max();
     let mut emax = DMatrix::<f64>::zeros(n, n);
     let mut erms = DMatrix::<f64>::zeros(n, n);
-    for (k, q) in table.k.iter().zip(&table.q) {
+    // with k weights, errors and scales are both weighted (what the fit minimised)
+    let wk = table.k_weights.clone().unwrap_or_else(|| vec![1.0; table.k.len()]);
+    for ((k, q), w) in table.k.iter().zip(&table.q).zip(&wk) {
         let f = eval(*k);
         for i in 0..n {
             for j in 0..n {
-                let e = (f[(i, j)] - q[(i, j)]).norm();
+                let e = w * (f[(i, j)] - q[(i, j)]).norm();
                 emax[(i, j)] = emax[(i, j)].max(e);
                 erms[(i, j)] += e * e;
             }
@@ -335,6 +364,7 @@ pub fn fit_gaf_set(gaf: &super::GafSet, settings: &RfaSettings) -> Result<RfaSet
         let table = GafTable {
             k: gaf.k.clone(),
             q: (0..gaf.k.len()).map(|i| gaf.q_matrix(m, i)).collect(),
+            k_weights: None,
         };
         table.check(2 + settings.n_lags)?;
         let lags = minimum_state::choose_lags(&table, settings)?;

@@ -1,4 +1,4 @@
-//! A plain continuous (or discrete) state space (A, B, C, D) and the few interconnections the
+//! A plain continuous (or discrete) state space (A, B, C, D) and the interconnections the
 //! mixed-sensitivity problem needs: block-diagonal append, series, linear fractional closure,
 //! and evaluation at a complex frequency.
 

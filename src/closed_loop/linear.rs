@@ -1,0 +1,166 @@
+//! The linear DWT loop in continuous time, one state space over velocity (issue "the linear loop"):
+//!
+//!   ideal:       structure(f) → [U; U̇; Ü] → [compensation] → aero(V) → f_ref → [band limit] → delay → f
+//!   controlled:  rig(V_amp) → [U; U̇; Ü] → ... → delay → e = f_ref − f_meas → H∞ K → V_amp
+//!
+//! Every block is an `lti::StateSpace`; the loop is their `append`, closed by one wiring matrix. Its
+//! eigenvalues at each V give the loop's stability; the lowest V where the spectral abscissa crosses zero is
+//! the loop's flutter (or divergence) speed. The delay is a Padé approximant here (exact shift register in
+//! the time-domain loop).
+
+use super::aero::LoopAero;
+use super::blocks;
+use crate::equivalence::Equivalence;
+use crate::lti::{pade, StateSpace, Wiring};
+use serde::{Deserialize, Serialize};
+
+/// How the force references reach the structure.
+#[derive(Debug, Clone)]
+pub enum Actuation {
+    /// f = f_ref: the structure alone, driven by point forces.
+    Ideal { structure: StateSpace },
+    /// Exciters under the H∞ controller: `rig` maps amplifier voltages to [U; U̇; Ü; f; I] (5j),
+    /// `controller` maps the force error to the voltages.
+    Controlled { rig: StateSpace, controller: StateSpace },
+}
+
+/// Options of the loop's signal path.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SignalPath {
+    /// Pure delay between measurement and applied force (s).
+    pub delay_s: f64,
+    /// Padé order of the delay in continuous time.
+    pub pade_order: usize,
+    /// Second-order Butterworth low-pass on the force references (Hz), if any.
+    pub band_limit_hz: Option<f64>,
+    /// Extrapolate the measured motion this far ahead (s) to compensate the delay (0: off).
+    pub compensation_s: f64,
+}
+
+impl SignalPath {
+    pub fn delay(delay_s: f64) -> SignalPath {
+        SignalPath {
+            delay_s,
+            pade_order: 6,
+            band_limit_hz: None,
+            compensation_s: 0.0,
+        }
+    }
+}
+
+pub struct LinearLoop {
+    pub actuation: Actuation,
+    pub aero: LoopAero,
+    pub eq: Equivalence,
+    pub path: SignalPath,
+    pub density_kg_m3: f64,
+}
+
+/// One point of the loop's stability: the spectral abscissa and the root that sets it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Abscissa {
+    pub velocity_m_s: f64,
+    /// Largest real part of the closed loop's eigenvalues (1/s).
+    pub growth_rate_1_s: f64,
+    /// Its imaginary part as a frequency (Hz; 0 for a real root: divergence).
+    pub frequency_hz: f64,
+    pub n_states: usize,
+}
+
+/// The loop's first instability over a velocity range.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LoopOnset {
+    pub velocity_m_s: f64,
+    pub frequency_hz: f64,
+    /// "flutter" (an oscillatory root) or "divergence" (a real one).
+    pub kind: &'static str,
+}
+
+impl LinearLoop {
+    /// The autonomous closed loop at flow velocity `v` (its A matrix is what matters; B, C keep the
+    /// external inputs and every block output for frequency responses).
+    pub fn closed(&self, v: f64) -> Result<StateSpace, String> {
+        let j = self.eq.n_points;
+        let aero = self.aero.block(&self.eq, v, self.density_kg_m3);
+        let comp = StateSpace::gain(blocks::extrapolation(self.path.compensation_s, j));
+        let mut forcing = comp.then(&aero);
+        if let Some(fc) = self.path.band_limit_hz {
+            forcing = forcing.then(&blocks::band_limit(fc, j)?);
+        }
+        let forcing = forcing.then(&pade(self.path.delay_s, self.path.pade_order, j)?);
+        // forcing: [U; U̇; Ü] (3j) → delayed force reference (j)
+        match &self.actuation {
+            Actuation::Ideal { structure } => {
+                // inputs [f (j), motion (3j)], outputs [motion (3j), f_ref delayed (j)]
+                let sys = structure.append(&forcing);
+                let w = Wiring::new(4 * j, 4 * j).connect(0, 3 * j, j, 1.0).connect(j, 0, 3 * j, 1.0);
+                sys.close(&w.h)
+            }
+            Actuation::Controlled { rig, controller } => {
+                // inputs [V (j), motion (3j), e (j)], outputs [rig y (5j), f_ref delayed (j), V_K (j)]
+                let sys = rig.append(&forcing).append(controller);
+                let w = Wiring::new(5 * j, 7 * j)
+                    .connect(0, 6 * j, j, 1.0) // amplifier voltages from the controller
+                    .connect(j, 0, 3 * j, 1.0) // sensors at the points
+                    .connect(4 * j, 5 * j, j, 1.0) // e = f_ref(delayed) ...
+                    .connect(4 * j, 3 * j, j, -1.0); // ... − f measured
+                sys.close(&w.h)
+            }
+        }
+    }
+
+    pub fn abscissa(&self, v: f64) -> Result<Abscissa, String> {
+        let cl = self.closed(v)?;
+        let ev = cl.poles("closed DWT loop").map_err(|e| e.to_string())?;
+        let top = ev
+            .iter()
+            .max_by(|a, b| a.re.total_cmp(&b.re))
+            .ok_or_else(|| "the closed loop has no states".to_string())?;
+        Ok(Abscissa {
+            velocity_m_s: v,
+            growth_rate_1_s: top.re,
+            frequency_hz: top.im.abs() / (2.0 * std::f64::consts::PI),
+            n_states: cl.n_states(),
+        })
+    }
+
+    /// The lowest velocity in `[v_lo, v_hi]` where the loop turns unstable: a scan of `n` speeds, then
+    /// bisection to 1e-6 relative. None when it is stable over the whole range; an error when it is
+    /// unstable already at `v_lo` (a spurious or real low-speed instability the caller must see).
+    pub fn onset(&self, v_lo: f64, v_hi: f64, n: usize) -> Result<Option<LoopOnset>, String> {
+        let first = self.abscissa(v_lo)?;
+        if first.growth_rate_1_s > 0.0 {
+            return Err(format!(
+                "the loop is unstable already at {v_lo:.1} m/s (root at {:.2} Hz growing at {:.3e} 1/s): lower the speed range or check the aero model",
+                first.frequency_hz, first.growth_rate_1_s
+            ));
+        }
+        let mut prev = v_lo;
+        for i in 1..=n.max(1) {
+            let v = v_lo + (v_hi - v_lo) * i as f64 / n.max(1) as f64;
+            let a = self.abscissa(v)?;
+            if a.growth_rate_1_s > 0.0 {
+                let (mut lo, mut hi, mut top) = (prev, v, a);
+                while hi - lo > 1e-6 * hi {
+                    let mid = 0.5 * (lo + hi);
+                    let am = self.abscissa(mid)?;
+                    if am.growth_rate_1_s > 0.0 {
+                        hi = mid;
+                        top = am;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                // the root that crossed is the one just above the boundary
+                let kind = if top.frequency_hz < 1e-6 { "divergence" } else { "flutter" };
+                return Ok(Some(LoopOnset {
+                    velocity_m_s: 0.5 * (lo + hi),
+                    frequency_hz: top.frequency_hz,
+                    kind,
+                }));
+            }
+            prev = v;
+        }
+        Ok(None)
+    }
+}

@@ -1,0 +1,401 @@
+//! The DWT loop stepped at a fixed rate (default 10 kHz), as the real-time computer runs it:
+//!
+//!   sample the sensors at t_k (displacement, velocity, acceleration at the points, with seeded white noise)
+//!   → delay compensation → estimator q̂ = Φ̂_j⁺ U (eq 27) → minimum-state aero at the current V → f_ref (eq 28)
+//!   → band limit → delay line (a shift register of whole samples) → ideal: f = f_ref, or the discrete H∞
+//!   controller on e = f_ref − f_measured → held over [t_k, t_k+1) by the ZOH structure or rig.
+//!
+//! The structure (or rig) is discretised exactly (ZOH); the aero lags exactly for the held q̂̇ at the
+//! current V (V may change every step: a ramp). The acceleration sampled at t_k sees the input held over
+//! the previous step (the sensor cannot see the force being computed from it).
+
+use super::linear::{Actuation, LinearLoop};
+use super::LoopError;
+use crate::control::discretise::{discretise, DiscreteController, Method};
+use crate::control::realisation::ControllerRuntime;
+use crate::rig::matvec::matvec;
+use nalgebra::DMatrix;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+/// Settings of a time-domain run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimeSettings {
+    /// Loop sample time (s).
+    pub step_s: f64,
+    /// Sensor noise ε: white, standard deviation ε × the RMS of that sensor's noise-free signal over the run.
+    pub sensor_noise: f64,
+    pub seed: u64,
+    /// The disturbance: the loop starts from rest in the static deflection under equal forces at every point
+    /// (a pluck), scaled to this largest point displacement (m), and is released at t = 0.
+    pub disturbance_m: f64,
+}
+
+impl Default for TimeSettings {
+    fn default() -> Self {
+        TimeSettings {
+            step_s: 1e-4,
+            sensor_noise: 0.0,
+            seed: 1,
+            disturbance_m: 1e-3,
+        }
+    }
+}
+
+/// Flow velocity over a run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Velocity {
+    Constant(f64),
+    /// V(t) = start + rate t (m/s, m/s²).
+    Ramp { start_m_s: f64, rate_m_s2: f64 },
+}
+
+impl Velocity {
+    pub fn at(&self, t: f64) -> f64 {
+        match *self {
+            Velocity::Constant(v) => v,
+            Velocity::Ramp { start_m_s, rate_m_s2 } => start_m_s + rate_m_s2 * t,
+        }
+    }
+}
+
+/// What a run records at every sample.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct Record {
+    pub step_s: f64,
+    pub n_points: usize,
+    /// Point displacements as measured (with the sensor noise), sample-major (n_samples × j).
+    pub displacement_m: Vec<f64>,
+    /// Force references and applied forces at the points (n_samples × j).
+    pub force_ref_n: Vec<f64>,
+    pub force_n: Vec<f64>,
+    /// RMS of each noise-free sensor signal over the run ([U; U̇; Ü], 3j).
+    pub sensor_rms: Vec<f64>,
+}
+
+impl Record {
+    pub fn n_samples(&self) -> usize {
+        self.displacement_m.len() / self.n_points.max(1)
+    }
+}
+
+/// The loop's matrices laid out for stepping.
+pub struct TimeLoop {
+    j: usize,
+    ns: usize,
+    step_s: f64,
+    /// [A_d | B_d] (ns × (ns + j)), column-major.
+    ab: Vec<f64>,
+    /// Sensors [C | D] over z = [x; u_prev] (3j × (ns + j)), column-major; ideal actuation also feeds the held
+    /// force into the acceleration.
+    cd: Vec<f64>,
+    /// Controlled: the measured force over z (j × (ns + j)).
+    cf: Option<Vec<f64>>,
+    controller: Option<ControllerRuntime>,
+    comp: Vec<f64>,
+    band: Option<Vec<ControllerRuntime>>,
+    delay_samples: usize,
+    // aero
+    m: usize,
+    est: DMatrix<f64>,
+    fmap: DMatrix<f64>,
+    a0: DMatrix<f64>,
+    a1: DMatrix<f64>,
+    a2: DMatrix<f64>,
+    d_rfa: DMatrix<f64>,
+    e_rfa: DMatrix<f64>,
+    lags: Vec<f64>,
+    b_ref_m: f64,
+    density_kg_m3: f64,
+    /// The released static deflection at unit disturbance (state, scaled so the largest point displacement is 1).
+    pluck: Vec<f64>,
+}
+
+fn col_major(m: &DMatrix<f64>) -> Vec<f64> {
+    m.as_slice().to_vec()
+}
+
+impl TimeLoop {
+    /// From a linear loop; `controller` is the discrete force controller of a controlled loop (its step must
+    /// be the loop's).
+    pub fn new(lin: &LinearLoop, controller: Option<&DiscreteController>, step_s: f64) -> Result<TimeLoop, LoopError> {
+        if !(step_s.is_finite() && step_s > 0.0) {
+            return Err(super::invalid("loop.step_s", step_s, "must be finite and > 0"));
+        }
+        let j = lin.eq.n_points;
+        let path = lin.path;
+        let d = path.delay_s / step_s;
+        let delay_samples = d.round();
+        if (d - delay_samples).abs() > 1e-6 * d.max(1.0) {
+            return Err(super::invalid(
+                "loop.delay_ms",
+                path.delay_s * 1e3,
+                format!(
+                    "the time-domain loop delays by whole samples of {} ms: use a multiple of it (e.g. {} ms)",
+                    step_s * 1e3,
+                    delay_samples * step_s * 1e3
+                ),
+            ));
+        }
+        let (a, b, c_s, d_s, cf, ctl) = match &lin.actuation {
+            Actuation::Ideal { structure } => {
+                (
+                    structure.a.clone(),
+                    structure.b.clone(),
+                    structure.c.clone(),
+                    structure.d.clone(),
+                    None,
+                    None,
+                )
+            }
+            Actuation::Controlled { rig, .. } => {
+                let k = controller.ok_or_else(|| {
+                    super::invalid("actuation", "controlled", "the time-domain loop needs the discrete controller")
+                })?;
+                if (k.step_s - step_s).abs() > 1e-12 * step_s {
+                    return Err(super::invalid(
+                        "control.sample_time_s",
+                        k.step_s,
+                        format!("the controller must run at the loop's step {step_s} s"),
+                    ));
+                }
+                (
+                    rig.a.clone(),
+                    rig.b.clone(),
+                    rig.c.rows(0, 3 * j).into_owned(),
+                    DMatrix::zeros(3 * j, j),
+                    Some(rig.c.rows(3 * j, j).into_owned()),
+                    Some(ControllerRuntime::new(k)),
+                )
+            }
+        };
+        let ns = a.nrows();
+        // x = −A⁻¹ B 1: at rest under a unit held input on every channel
+        let x_static = a
+            .clone()
+            .lu()
+            .solve(&(-(&b * nalgebra::DVector::from_element(j, 1.0))))
+            .ok_or_else(|| LoopError::Numerical("the structure's state matrix is singular (a rigid-body mode?)".into()))?;
+        let u_max = (c_s.rows(0, j) * &x_static).amax();
+        if !(u_max.is_finite() && u_max > 0.0) {
+            return Err(LoopError::Numerical("equal point forces do not move the points".into()));
+        }
+        let pluck = (x_static / u_max).as_slice().to_vec();
+        let zd = crate::rig::discrete::zoh(&a, &b, &c_s, step_s).map_err(|e| LoopError::Numerical(e.to_string()))?;
+        let mut ab = DMatrix::zeros(ns, ns + j);
+        ab.view_mut((0, 0), (ns, ns)).copy_from(&zd.ad);
+        ab.view_mut((0, ns), (ns, j)).copy_from(&zd.bd);
+        let mut cd = DMatrix::zeros(3 * j, ns + j);
+        cd.view_mut((0, 0), (3 * j, ns)).copy_from(&c_s);
+        cd.view_mut((0, ns), (3 * j, j)).copy_from(&d_s);
+        let cf = cf.map(|c| {
+            let mut m = DMatrix::zeros(j, ns + j);
+            m.view_mut((0, 0), (j, ns)).copy_from(&c);
+            col_major(&m)
+        });
+        let band = match path.band_limit_hz {
+            Some(fc) => {
+                let one = super::blocks::band_limit(fc, 1).map_err(LoopError::Numerical)?;
+                let dk = discretise(&one, step_s, Method::Tustin, Some(fc)).map_err(|e| LoopError::Numerical(e.to_string()))?;
+                Some((0..j).map(|_| ControllerRuntime::new(&dk)).collect())
+            }
+            None => None,
+        };
+        let am = lin.aero.matrices();
+        Ok(TimeLoop {
+            j,
+            ns,
+            step_s,
+            ab: col_major(&ab),
+            cd: col_major(&cd),
+            cf,
+            controller: ctl,
+            comp: col_major(&super::blocks::extrapolation(path.compensation_s, j)),
+            band,
+            delay_samples: delay_samples as usize,
+            m: lin.eq.n_aero_modes,
+            est: lin.eq.estimator.clone(),
+            fmap: lin.eq.force_map.clone(),
+            a0: am.a0,
+            a1: am.a1,
+            a2: am.a2,
+            d_rfa: am.d,
+            e_rfa: am.e,
+            lags: am.lags,
+            b_ref_m: lin.aero.b_ref_m,
+            density_kg_m3: lin.density_kg_m3,
+            pluck,
+        })
+    }
+
+    pub fn step_s(&self) -> f64 {
+        self.step_s
+    }
+
+    /// Flops of one step (multiply-adds × 2), for the benchmark's report.
+    pub fn flops_per_step(&self) -> usize {
+        let j = self.j;
+        let w = self.ns + j;
+        let mut f = 2 * (self.ns * w + 3 * j * w + 9 * j * j);
+        f += 2 * (3 * self.m * j + 4 * self.m * self.m + self.m * self.lags.len() * 2 + j * self.m);
+        if self.cf.is_some() {
+            f += 2 * j * w;
+        }
+        if let Some(c) = &self.controller {
+            f += 2 * (c.state().len() + c.n_outputs()) * (c.state().len() + c.n_inputs());
+        }
+        f
+    }
+
+    /// Run `n_samples` steps from the disturbance at `velocity`. With sensor noise the run is made twice: once
+    /// noise-free for each sensor's RMS, then with the noise.
+    pub fn run(&mut self, velocity: Velocity, n_samples: usize, settings: &TimeSettings) -> Record {
+        let clean = self.run_once(velocity, n_samples, settings, None);
+        if settings.sensor_noise <= 0.0 {
+            return clean;
+        }
+        let sd: Vec<f64> = clean.sensor_rms.iter().map(|r| settings.sensor_noise * r).collect();
+        let mut noisy = self.run_once(velocity, n_samples, settings, Some(&sd));
+        noisy.sensor_rms = clean.sensor_rms;
+        noisy
+    }
+
+    fn run_once(&mut self, velocity: Velocity, n_samples: usize, settings: &TimeSettings, noise_sd: Option<&[f64]>) -> Record {
+        let (j, ns, m) = (self.j, self.ns, self.m);
+        let nl = self.lags.len();
+        let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+        let mut z = vec![0.0; ns + j]; // [x; u held]
+        for (zi, p) in z.iter_mut().zip(&self.pluck) {
+            *zi = settings.disturbance_m * p;
+        }
+        let mut x_next = vec![0.0; ns];
+        let mut y = vec![0.0; 3 * j];
+        let mut yc = vec![0.0; 3 * j];
+        let mut f_meas = vec![0.0; j];
+        let mut xa = vec![0.0; nl];
+        let mut ring = vec![0.0; j * (self.delay_samples + 1)];
+        let mut head = 0usize;
+        let mut fref = vec![0.0; j];
+        let mut fb = vec![0.0; j];
+        let mut e = vec![0.0; j];
+        let mut u = vec![0.0; j];
+        let mut sq = vec![0.0; 3 * j];
+        if let Some(c) = self.controller.as_mut() {
+            c.reset();
+        }
+        if let Some(b) = self.band.as_mut() {
+            b.iter_mut().for_each(|r| r.reset());
+        }
+        let mut rec = Record {
+            step_s: self.step_s,
+            n_points: j,
+            displacement_m: Vec::with_capacity(n_samples * j),
+            force_ref_n: Vec::with_capacity(n_samples * j),
+            force_n: Vec::with_capacity(n_samples * j),
+            sensor_rms: vec![],
+        };
+        let (mut qh, mut qhd, mut qhdd) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+        let mut fbar = vec![0.0; m];
+        let mut exd = vec![0.0; nl];
+        for k in 0..n_samples {
+            let t = k as f64 * self.step_s;
+            let v = velocity.at(t);
+            let q_dyn = 0.5 * self.density_kg_m3 * v * v;
+            let tb = self.b_ref_m / v;
+            // sensors at t_k
+            matvec(&mut y, &self.cd, &z);
+            for (s, yi) in sq.iter_mut().zip(&y) {
+                *s += yi * yi;
+            }
+            if let Some(sd) = noise_sd {
+                for (yi, s) in y.iter_mut().zip(sd) {
+                    let n: f64 = StandardNormal.sample(&mut rng);
+                    *yi += s * n;
+                }
+            }
+            rec.displacement_m.extend_from_slice(&y[..j]);
+            matvec(&mut yc, &self.comp, &y);
+            // estimator (eq 27)
+            for r in 0..m {
+                let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+                for p in 0..j {
+                    let w = self.est[(r, p)];
+                    a += w * yc[p];
+                    b += w * yc[j + p];
+                    c += w * yc[2 * j + p];
+                }
+                qh[r] = a;
+                qhd[r] = b;
+                qhdd[r] = c;
+            }
+            // aero forces (eq 21 in the time domain) from the lag states at t_k
+            for r in 0..m {
+                let mut s = 0.0;
+                for c in 0..m {
+                    s += self.a0[(r, c)] * qh[c] + tb * self.a1[(r, c)] * qhd[c] + tb * tb * self.a2[(r, c)] * qhdd[c];
+                }
+                for l in 0..nl {
+                    s += self.d_rfa[(r, l)] * xa[l];
+                }
+                fbar[r] = q_dyn * s;
+            }
+            // lags over the step, exact for the held E q̂̇
+            for l in 0..nl {
+                let mut s = 0.0;
+                for c in 0..m {
+                    s += self.e_rfa[(l, c)] * qhd[c];
+                }
+                exd[l] = s;
+                let rate = self.lags[l] / tb;
+                let phi = (-rate * self.step_s).exp();
+                xa[l] = phi * xa[l] + (1.0 - phi) / rate * exd[l];
+            }
+            // force mapping (eq 28)
+            for p in 0..j {
+                let mut s = 0.0;
+                for r in 0..m {
+                    s += self.fmap[(p, r)] * fbar[r];
+                }
+                fref[p] = s;
+            }
+            if let Some(b) = self.band.as_mut() {
+                for p in 0..j {
+                    let mut o = [0.0];
+                    b[p].step(&[fref[p]], &mut o);
+                    fb[p] = o[0];
+                }
+            } else {
+                fb.copy_from_slice(&fref);
+            }
+            rec.force_ref_n.extend_from_slice(&fb);
+            // delay line: write now, read what was written delay_samples ago
+            let slots = self.delay_samples + 1;
+            ring[head * j..(head + 1) * j].copy_from_slice(&fb);
+            let read = (head + 1) % slots;
+            let delayed = &ring[read * j..(read + 1) * j];
+            head = read;
+            match (self.controller.as_mut(), self.cf.as_ref()) {
+                (Some(ctl), Some(cf)) => {
+                    matvec(&mut f_meas, cf, &z);
+                    for p in 0..j {
+                        e[p] = delayed[p] - f_meas[p];
+                    }
+                    ctl.step(&e, &mut u);
+                    rec.force_n.extend_from_slice(&f_meas);
+                }
+                _ => {
+                    u.copy_from_slice(delayed);
+                    rec.force_n.extend_from_slice(&u);
+                }
+            }
+            // hold u over [t_k, t_k+1)
+            z[ns..].copy_from_slice(&u);
+            matvec(&mut x_next, &self.ab, &z);
+            z[..ns].copy_from_slice(&x_next);
+        }
+        rec.sensor_rms = sq.iter().map(|s| (s / n_samples.max(1) as f64).sqrt()).collect();
+        rec
+    }
+}

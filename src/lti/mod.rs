@@ -1,0 +1,13 @@
+//! Linear time-invariant systems (A, B, C, D), shared by every stage that builds one: the rig, the force
+//! controller and its weights, the loop's aerodynamics, the delay, and the closed DWT loop. Blocks are
+//! stacked (`append`), chained (`then`), closed on themselves through a wiring matrix (`close`) or closed
+//! by a controller (`lft`).
+
+pub mod delay;
+mod interconnect;
+mod state_space;
+mod wiring;
+
+pub use delay::pade;
+pub use state_space::StateSpace;
+pub use wiring::Wiring;

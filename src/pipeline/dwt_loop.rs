@@ -1,0 +1,133 @@
+//! Glue from a case to the DWT loop: the truth (every structural mode with its GAFs on a k list that covers
+//! the loop's bandwidth, and the reference flutter), the candidate points, the case's exciter and controller
+//! inputs, and the choice of points.
+
+use crate::case::loop_section::PlacementChoice;
+use crate::case::LoadedCase;
+use crate::closed_loop::LoopError;
+use crate::dwt_flutter::Truth;
+use crate::placement::{by_hand, efi_placement, spillover_placement, Candidates, FlutterTarget, Placement, SpilloverSettings};
+
+/// What every loop command starts from: the truth (every structural mode with its GAFs, and its reference
+/// flutter) and the candidate points.
+pub struct LoopSetup {
+    pub name: String,
+    /// The case's `[loop]` section (defaults of the loop commands and the search settings).
+    pub section: crate::case::loop_section::LoopSection,
+    pub truth: Truth,
+    pub candidates: Candidates,
+    /// aero.n_modes of the case (the default ceiling of m).
+    pub case_aero_modes: usize,
+    /// The case's RFA settings (the loop's aero model is fitted with them).
+    pub rfa: crate::aero::rfa::RfaSettings,
+    /// Exciter parameters of every loop point (the case's exciter defaults) and the force controller spec.
+    pub exciter: crate::exciters::ExciterParams,
+    pub control: crate::control::ControlSpec,
+    pub rig_step_s: f64,
+    /// Largest k of the case's own list (the loop's RFA weights k above it less).
+    pub case_k_max: f64,
+}
+
+/// How far beyond the top aero mode's reduced frequency at the lowest speed the truth's k list reaches.
+const K_MARGIN: f64 = 1.25;
+
+pub fn loop_setup(lc: &LoadedCase) -> Result<LoopSetup, LoopError> {
+    let modal = crate::pipeline::modal_model(lc)?;
+    let settings = crate::pipeline::flutter_settings(lc)?;
+    let aero = crate::pipeline::aero_section(lc)?;
+    let case_aero_modes = aero.n_modes.unwrap_or(modal.n_modes()).min(modal.n_modes());
+    // the truth carries every mode of the structure, with its GAFs
+    // and a k list that covers the loop's aero modes at the lowest speed (the loop's RFA is fitted over it)
+    let f_top_hz = modal.modes[case_aero_modes.max(1) - 1].frequency_hz;
+    let v_lo = settings.velocities_m_s.first().cloned().unwrap_or(1.0);
+    let mut truth_case = lc.clone();
+    if let Some(a) = truth_case.case.aero.as_mut() {
+        a.n_modes = Some(modal.n_modes());
+        a.reduced_frequencies =
+            crate::dwt_flutter::truth::loop_k_list(&a.reduced_frequencies, f_top_hz, v_lo, a.b_ref_m(), K_MARGIN);
+    }
+    let gaf = crate::pipeline::gaf_set_for(&truth_case, &modal)?;
+    let candidates = Candidates::out_of_plane(&modal, None).map_err(|e| LoopError::Stage(e.to_string()))?;
+    let truth = Truth::new(modal, gaf, &settings).map_err(|e| LoopError::Stage(e.to_string()))?;
+    Ok(LoopSetup {
+        name: lc.case.case.name.clone(),
+        section: lc.case.dwt_loop.clone(),
+        truth,
+        candidates,
+        case_aero_modes,
+        rfa: aero.rfa.clone(),
+        exciter: lc.case.exciter_defaults.params(),
+        control: crate::pipeline::control_spec(lc)?,
+        rig_step_s: lc.case.rig.internal_step_s,
+        case_k_max: aero.reduced_frequencies.iter().cloned().fold(0.0, f64::max),
+    })
+}
+
+/// The points of a loop command: by hand, EfI, or the spillover-aware search seeded from EfI.
+pub fn choose_points(
+    s: &LoopSetup,
+    nodes: Option<&[u32]>,
+    j: usize,
+    m: usize,
+    kind: PlacementChoice,
+) -> Result<Placement, LoopError> {
+    let c = &s.candidates;
+    if m > s.truth.n_modes() {
+        return Err(crate::closed_loop::invalid(
+            "loop.modes",
+            m,
+            format!("the structure carries only {} modes", s.truth.n_modes()),
+        ));
+    }
+    let p = match nodes {
+        Some(n) => by_hand(c, n, m),
+        None => efi_placement(c, j, m),
+    }
+    .map_err(|e| LoopError::Stage(e.to_string()))?;
+    if nodes.is_some() || kind == PlacementChoice::Efi {
+        return Ok(p);
+    }
+    let target = FlutterTarget {
+        solver: s.truth.solver(),
+        reference: s.truth.start,
+        n_modes: s.truth.n_modes(),
+    };
+    let search = SpilloverSettings {
+        noise_relative: s.section.search_noise_percent / 100.0,
+        seeds: s.section.search_seeds,
+        max_condition: s.section.max_condition,
+        ..SpilloverSettings::default()
+    };
+    Ok(spillover_placement(c, &p, &target, &search)
+        .map_err(|e| LoopError::Stage(e.to_string()))?
+        .placement)
+}
+
+
+impl LoopSetup {
+    /// The loop's aero model in `m` modes: the case's RFA settings with `loop.aero_lags` lags, fitted on Q_mm
+    /// over the truth's (extended) k list, the case's own k range at full weight.
+    pub fn loop_aero(&self, m: usize) -> Result<crate::closed_loop::LoopAero, LoopError> {
+        let mut rfa = self.rfa.clone();
+        rfa.n_lags = self.section.aero_lags;
+        rfa.lags = None;
+        Ok(crate::closed_loop::LoopAero::fit(
+            &self.truth.gaf,
+            self.truth.mach,
+            m,
+            &rfa,
+            self.case_k_max,
+        )?)
+    }
+
+    /// The rig of the loop's points (the case's exciter defaults at each) and the H∞ force controller
+    /// designed for it with the case's [control] spec.
+    pub fn loop_controller(
+        &self,
+        spec: &crate::dwt_flutter::LoopSpec,
+    ) -> Result<(crate::rig::RigDesign, crate::control::ControllerDesign), LoopError> {
+        let rig = crate::closed_loop::loop_rig(&self.truth, spec, std::slice::from_ref(&self.exciter), self.rig_step_s)?;
+        let design = crate::control::design::design(&rig, &self.control).map_err(|e| LoopError::Control(e.to_string()))?;
+        Ok((rig, design))
+    }
+}
