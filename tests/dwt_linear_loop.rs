@@ -146,7 +146,7 @@ fn ctl_diag() {
     let lin = closed_loop::controlled(&s.truth, &s.candidates, &sp, &aero, SignalPath::delay(0.0), &rig, &design.controller).unwrap();
     let on = lin.onset(100.0, 500.0, 80).unwrap().unwrap();
     let mut tl = TimeLoop::new(&lin, Some(&design.discrete), 1e-4).unwrap();
-    println!("flops/step {}", tl.flops_per_step());
+    println!("flops/step {} modal {:?}", tl.flops_per_step(), tl.modal());
     let t0 = std::time::Instant::now();
     let _ = tl.run(Velocity::Constant(200.0), 100000, &TimeSettings::default());
     println!("10 s run: {:.3} s", t0.elapsed().as_secs_f64());

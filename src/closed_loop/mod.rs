@@ -9,6 +9,7 @@ pub mod aero;
 pub mod blocks;
 pub mod detect;
 pub mod linear;
+mod stepper;
 pub mod time_domain;
 
 pub use aero::LoopAero;

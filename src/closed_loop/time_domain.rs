@@ -13,6 +13,7 @@ use super::linear::{Actuation, LinearLoop};
 use super::LoopError;
 use crate::control::discretise::{discretise, DiscreteController, Method};
 use crate::control::realisation::ControllerRuntime;
+use super::stepper::LtiStepper;
 use crate::rig::matvec::matvec;
 use nalgebra::DMatrix;
 use rand::SeedableRng;
@@ -81,40 +82,39 @@ impl Record {
     }
 }
 
-/// The loop's matrices laid out for stepping.
+/// Row-major copy of a matrix (the inner loops below walk rows).
+fn rows(m: &DMatrix<f64>) -> Vec<f64> {
+    m.transpose().as_slice().to_vec()
+}
+
+/// The loop laid out for stepping.
 pub struct TimeLoop {
     j: usize,
-    ns: usize,
     step_s: f64,
-    /// [A_d | B_d] (ns × (ns + j)), column-major.
-    ab: Vec<f64>,
-    /// Sensors [C | D] over z = [x; u_prev] (3j × (ns + j)), column-major; ideal actuation also feeds the held
-    /// force into the acceleration.
-    cd: Vec<f64>,
-    /// Controlled: the measured force over z (j × (ns + j)).
-    cf: Option<Vec<f64>>,
-    controller: Option<ControllerRuntime>,
-    comp: Vec<f64>,
+    /// Structure or rig, discretised (ZOH): outputs [U; U̇; Ü] (3j), and for a controlled loop the measured
+    /// force (j) after them. The sensors see the input held over the previous step.
+    plant: LtiStepper,
+    controlled: bool,
+    controller: Option<LtiStepper>,
+    /// Delay compensation (extrapolation) on the sensors, None when off.
+    comp: Option<Vec<f64>>,
     band: Option<Vec<ControllerRuntime>>,
     delay_samples: usize,
-    // aero
+    // aero, row-major
     m: usize,
-    est: DMatrix<f64>,
-    fmap: DMatrix<f64>,
-    a0: DMatrix<f64>,
-    a1: DMatrix<f64>,
-    a2: DMatrix<f64>,
-    d_rfa: DMatrix<f64>,
-    e_rfa: DMatrix<f64>,
+    nl: usize,
+    est: Vec<f64>,
+    fmap: Vec<f64>,
+    a0: Vec<f64>,
+    a1: Vec<f64>,
+    a2: Vec<f64>,
+    d_rfa: Vec<f64>,
+    e_rfa: Vec<f64>,
     lags: Vec<f64>,
     b_ref_m: f64,
     density_kg_m3: f64,
-    /// The released static deflection at unit disturbance (state, scaled so the largest point displacement is 1).
+    /// The released static deflection at unit disturbance (physical state, largest point displacement 1).
     pluck: Vec<f64>,
-}
-
-fn col_major(m: &DMatrix<f64>) -> Vec<f64> {
-    m.as_slice().to_vec()
 }
 
 impl TimeLoop {
@@ -139,17 +139,15 @@ impl TimeLoop {
                 ),
             ));
         }
-        let (a, b, c_s, d_s, cf, ctl) = match &lin.actuation {
-            Actuation::Ideal { structure } => {
-                (
-                    structure.a.clone(),
-                    structure.b.clone(),
-                    structure.c.clone(),
-                    structure.d.clone(),
-                    None,
-                    None,
-                )
-            }
+        // plant outputs: sensors (3j), then the measured force (j) when controlled
+        let (a, b, c, dm, ctl) = match &lin.actuation {
+            Actuation::Ideal { structure } => (
+                structure.a.clone(),
+                structure.b.clone(),
+                structure.c.clone(),
+                structure.d.clone(),
+                None,
+            ),
             Actuation::Controlled { rig, .. } => {
                 let k = controller.ok_or_else(|| {
                     super::invalid("actuation", "controlled", "the time-domain loop needs the discrete controller")
@@ -164,36 +162,29 @@ impl TimeLoop {
                 (
                     rig.a.clone(),
                     rig.b.clone(),
-                    rig.c.rows(0, 3 * j).into_owned(),
-                    DMatrix::zeros(3 * j, j),
-                    Some(rig.c.rows(3 * j, j).into_owned()),
-                    Some(ControllerRuntime::new(k)),
+                    rig.c.rows(0, 4 * j).into_owned(),
+                    DMatrix::zeros(4 * j, j),
+                    Some(LtiStepper::new(&k.ss)),
                 )
             }
         };
-        let ns = a.nrows();
         // x = −A⁻¹ B 1: at rest under a unit held input on every channel
         let x_static = a
             .clone()
             .lu()
             .solve(&(-(&b * nalgebra::DVector::from_element(j, 1.0))))
             .ok_or_else(|| LoopError::Numerical("the structure's state matrix is singular (a rigid-body mode?)".into()))?;
-        let u_max = (c_s.rows(0, j) * &x_static).amax();
+        let u_max = (c.rows(0, j) * &x_static).amax();
         if !(u_max.is_finite() && u_max > 0.0) {
             return Err(LoopError::Numerical("equal point forces do not move the points".into()));
         }
         let pluck = (x_static / u_max).as_slice().to_vec();
-        let zd = crate::rig::discrete::zoh(&a, &b, &c_s, step_s).map_err(|e| LoopError::Numerical(e.to_string()))?;
-        let mut ab = DMatrix::zeros(ns, ns + j);
-        ab.view_mut((0, 0), (ns, ns)).copy_from(&zd.ad);
-        ab.view_mut((0, ns), (ns, j)).copy_from(&zd.bd);
-        let mut cd = DMatrix::zeros(3 * j, ns + j);
-        cd.view_mut((0, 0), (3 * j, ns)).copy_from(&c_s);
-        cd.view_mut((0, ns), (3 * j, j)).copy_from(&d_s);
-        let cf = cf.map(|c| {
-            let mut m = DMatrix::zeros(j, ns + j);
-            m.view_mut((0, 0), (j, ns)).copy_from(&c);
-            col_major(&m)
+        let zd = crate::rig::discrete::zoh(&a, &b, &c, step_s).map_err(|e| LoopError::Numerical(e.to_string()))?;
+        let plant = LtiStepper::new(&crate::lti::StateSpace {
+            a: zd.ad,
+            b: zd.bd,
+            c,
+            d: dm,
         });
         let band = match path.band_limit_hz {
             Some(fc) => {
@@ -206,23 +197,23 @@ impl TimeLoop {
         let am = lin.aero.matrices();
         Ok(TimeLoop {
             j,
-            ns,
             step_s,
-            ab: col_major(&ab),
-            cd: col_major(&cd),
-            cf,
+            plant,
+            controlled: ctl.is_some(),
             controller: ctl,
-            comp: col_major(&super::blocks::extrapolation(path.compensation_s, j)),
+            comp: (path.compensation_s != 0.0)
+                .then(|| super::blocks::extrapolation(path.compensation_s, j).as_slice().to_vec()),
             band,
             delay_samples: delay_samples as usize,
             m: lin.eq.n_aero_modes,
-            est: lin.eq.estimator.clone(),
-            fmap: lin.eq.force_map.clone(),
-            a0: am.a0,
-            a1: am.a1,
-            a2: am.a2,
-            d_rfa: am.d,
-            e_rfa: am.e,
+            nl: am.lags.len(),
+            est: rows(&lin.eq.estimator),
+            fmap: rows(&lin.eq.force_map),
+            a0: rows(&am.a0),
+            a1: rows(&am.a1),
+            a2: rows(&am.a2),
+            d_rfa: rows(&am.d),
+            e_rfa: rows(&am.e),
             lags: am.lags,
             b_ref_m: lin.aero.b_ref_m,
             density_kg_m3: lin.density_kg_m3,
@@ -234,19 +225,20 @@ impl TimeLoop {
         self.step_s
     }
 
-    /// Flops of one step (multiply-adds × 2), for the benchmark's report.
+    /// Whether the plant and the controller step in modal form (what the benchmark reports).
+    pub fn modal(&self) -> (bool, Option<bool>) {
+        (self.plant.modal, self.controller.as_ref().map(|c| c.modal))
+    }
+
+    /// Flops of one step (2 × multiply-adds), for the benchmark's report.
     pub fn flops_per_step(&self) -> usize {
-        let j = self.j;
-        let w = self.ns + j;
-        let mut f = 2 * (self.ns * w + 3 * j * w + 9 * j * j);
-        f += 2 * (3 * self.m * j + 4 * self.m * self.m + self.m * self.lags.len() * 2 + j * self.m);
-        if self.cf.is_some() {
-            f += 2 * j * w;
-        }
+        let (j, m, nl) = (self.j, self.m, self.nl);
+        let mut macs = self.plant.macs_per_step() + 9 * j * j;
+        macs += 3 * m * j + 3 * m * m + m * nl + nl * m + j * m;
         if let Some(c) = &self.controller {
-            f += 2 * (c.state().len() + c.n_outputs()) * (c.state().len() + c.n_inputs());
+            macs += c.macs_per_step();
         }
-        f
+        2 * macs
     }
 
     /// Run `n_samples` steps from the disturbance at `velocity`. With sensor noise the run is made twice: once
@@ -263,31 +255,24 @@ impl TimeLoop {
     }
 
     fn run_once(&mut self, velocity: Velocity, n_samples: usize, settings: &TimeSettings, noise_sd: Option<&[f64]>) -> Record {
-        let (j, ns, m) = (self.j, self.ns, self.m);
-        let nl = self.lags.len();
+        let (j, m, nl) = (self.j, self.m, self.nl);
         let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-        let mut z = vec![0.0; ns + j]; // [x; u held]
-        for (zi, p) in z.iter_mut().zip(&self.pluck) {
-            *zi = settings.disturbance_m * p;
-        }
-        let mut x_next = vec![0.0; ns];
-        let mut y = vec![0.0; 3 * j];
-        let mut yc = vec![0.0; 3 * j];
-        let mut f_meas = vec![0.0; j];
-        let mut xa = vec![0.0; nl];
-        let mut ring = vec![0.0; j * (self.delay_samples + 1)];
-        let mut head = 0usize;
-        let mut fref = vec![0.0; j];
-        let mut fb = vec![0.0; j];
-        let mut e = vec![0.0; j];
-        let mut u = vec![0.0; j];
-        let mut sq = vec![0.0; 3 * j];
+        let x0: Vec<f64> = self.pluck.iter().map(|p| settings.disturbance_m * p).collect();
+        self.plant.reset(&x0);
         if let Some(c) = self.controller.as_mut() {
-            c.reset();
+            let zero = vec![0.0; c_states(c)];
+            c.reset(&zero);
         }
         if let Some(b) = self.band.as_mut() {
             b.iter_mut().for_each(|r| r.reset());
         }
+        let mut y = vec![0.0; self.plant.n_outputs()];
+        let mut yc = vec![0.0; 3 * j];
+        let mut xa = vec![0.0; nl];
+        let mut ring = vec![0.0; j * (self.delay_samples + 1)];
+        let mut head = 0usize;
+        let (mut fref, mut fb, mut e, mut u, mut u_prev) = (vec![0.0; j], vec![0.0; j], vec![0.0; j], vec![0.0; j], vec![0.0; j]);
+        let mut sq = vec![0.0; 3 * j];
         let mut rec = Record {
             step_s: self.step_s,
             n_points: j,
@@ -298,15 +283,16 @@ impl TimeLoop {
         };
         let (mut qh, mut qhd, mut qhdd) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
         let mut fbar = vec![0.0; m];
-        let mut exd = vec![0.0; nl];
+        let slots = self.delay_samples + 1;
+        let (mut lag_v, mut lag_phi, mut lag_gain) = (f64::NAN, vec![0.0; nl], vec![0.0; nl]);
         for k in 0..n_samples {
             let t = k as f64 * self.step_s;
             let v = velocity.at(t);
             let q_dyn = 0.5 * self.density_kg_m3 * v * v;
             let tb = self.b_ref_m / v;
-            // sensors at t_k
-            matvec(&mut y, &self.cd, &z);
-            for (s, yi) in sq.iter_mut().zip(&y) {
+            // sensors at t_k (and the measured force), seeing the input held over the last step
+            self.plant.output(&u_prev, &mut y);
+            for (s, yi) in sq.iter_mut().zip(&y[..3 * j]) {
                 *s += yi * yi;
             }
             if let Some(sd) = noise_sd {
@@ -316,15 +302,18 @@ impl TimeLoop {
                 }
             }
             rec.displacement_m.extend_from_slice(&y[..j]);
-            matvec(&mut yc, &self.comp, &y);
+            match &self.comp {
+                Some(c) => matvec(&mut yc, c, &y[..3 * j]),
+                None => yc.copy_from_slice(&y[..3 * j]),
+            }
             // estimator (eq 27)
             for r in 0..m {
+                let row = &self.est[r * j..(r + 1) * j];
                 let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
                 for p in 0..j {
-                    let w = self.est[(r, p)];
-                    a += w * yc[p];
-                    b += w * yc[j + p];
-                    c += w * yc[2 * j + p];
+                    a += row[p] * yc[p];
+                    b += row[p] * yc[j + p];
+                    c += row[p] * yc[2 * j + p];
                 }
                 qh[r] = a;
                 qhd[r] = b;
@@ -332,33 +321,33 @@ impl TimeLoop {
             }
             // aero forces (eq 21 in the time domain) from the lag states at t_k
             for r in 0..m {
+                let (r0, r1, r2) = (&self.a0[r * m..(r + 1) * m], &self.a1[r * m..(r + 1) * m], &self.a2[r * m..(r + 1) * m]);
                 let mut s = 0.0;
                 for c in 0..m {
-                    s += self.a0[(r, c)] * qh[c] + tb * self.a1[(r, c)] * qhd[c] + tb * tb * self.a2[(r, c)] * qhdd[c];
+                    s += r0[c] * qh[c] + tb * (r1[c] * qhd[c] + tb * r2[c] * qhdd[c]);
                 }
-                for l in 0..nl {
-                    s += self.d_rfa[(r, l)] * xa[l];
+                for (dl, x) in self.d_rfa[r * nl..(r + 1) * nl].iter().zip(&xa) {
+                    s += dl * x;
                 }
                 fbar[r] = q_dyn * s;
             }
-            // lags over the step, exact for the held E q̂̇
-            for l in 0..nl {
-                let mut s = 0.0;
-                for c in 0..m {
-                    s += self.e_rfa[(l, c)] * qhd[c];
+            // lags over the step, exact for the held E q̂̇ (the decay factors change only with V)
+            if v != lag_v {
+                lag_v = v;
+                for l in 0..nl {
+                    let rate = self.lags[l] / tb;
+                    let phi = (-rate * self.step_s).exp();
+                    lag_phi[l] = phi;
+                    lag_gain[l] = (1.0 - phi) / rate;
                 }
-                exd[l] = s;
-                let rate = self.lags[l] / tb;
-                let phi = (-rate * self.step_s).exp();
-                xa[l] = phi * xa[l] + (1.0 - phi) / rate * exd[l];
+            }
+            for l in 0..nl {
+                let ex: f64 = self.e_rfa[l * m..(l + 1) * m].iter().zip(&qhd).map(|(a, b)| a * b).sum();
+                xa[l] = lag_phi[l] * xa[l] + lag_gain[l] * ex;
             }
             // force mapping (eq 28)
             for p in 0..j {
-                let mut s = 0.0;
-                for r in 0..m {
-                    s += self.fmap[(p, r)] * fbar[r];
-                }
-                fref[p] = s;
+                fref[p] = self.fmap[p * m..(p + 1) * m].iter().zip(&fbar).map(|(a, b)| a * b).sum();
             }
             if let Some(b) = self.band.as_mut() {
                 for p in 0..j {
@@ -371,31 +360,32 @@ impl TimeLoop {
             }
             rec.force_ref_n.extend_from_slice(&fb);
             // delay line: write now, read what was written delay_samples ago
-            let slots = self.delay_samples + 1;
             ring[head * j..(head + 1) * j].copy_from_slice(&fb);
             let read = (head + 1) % slots;
-            let delayed = &ring[read * j..(read + 1) * j];
             head = read;
-            match (self.controller.as_mut(), self.cf.as_ref()) {
-                (Some(ctl), Some(cf)) => {
-                    matvec(&mut f_meas, cf, &z);
-                    for p in 0..j {
-                        e[p] = delayed[p] - f_meas[p];
-                    }
-                    ctl.step(&e, &mut u);
-                    rec.force_n.extend_from_slice(&f_meas);
+            let delayed = &ring[read * j..(read + 1) * j];
+            if self.controlled {
+                let f_meas = &y[3 * j..4 * j];
+                for p in 0..j {
+                    e[p] = delayed[p] - f_meas[p];
                 }
-                _ => {
-                    u.copy_from_slice(delayed);
-                    rec.force_n.extend_from_slice(&u);
-                }
+                let ctl = self.controller.as_mut().expect("controlled loop has a controller");
+                ctl.output(&e, &mut u);
+                ctl.advance(&e);
+                rec.force_n.extend_from_slice(f_meas);
+            } else {
+                u.copy_from_slice(delayed);
+                rec.force_n.extend_from_slice(&u);
             }
             // hold u over [t_k, t_k+1)
-            z[ns..].copy_from_slice(&u);
-            matvec(&mut x_next, &self.ab, &z);
-            z[..ns].copy_from_slice(&x_next);
+            self.plant.advance(&u);
+            u_prev.copy_from_slice(&u);
         }
         rec.sensor_rms = sq.iter().map(|s| (s / n_samples.max(1) as f64).sqrt()).collect();
         rec
     }
+}
+
+fn c_states(c: &LtiStepper) -> usize {
+    c.n_states()
 }

@@ -4,6 +4,7 @@
 //! by a controller (`lft`).
 
 pub mod delay;
+pub mod modal;
 mod interconnect;
 mod state_space;
 mod wiring;
