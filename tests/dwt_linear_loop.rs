@@ -1,9 +1,11 @@
-//! The linear DWT loop (closed_loop::linear) against the frequency-domain loop and against its own pieces.
+//! The DWT loop as a dynamic system (closed_loop): the frequency-domain answer (exact aero), the eigenvalues of
+//! the linear loop (minimum-state aero, Padé delay) and the time-domain detection against each other.
 
-use dwt::closed_loop::{self, LoopAero, SignalPath};
+use dwt::closed_loop::{self, SignalPath};
 use dwt::dwt_flutter::{loops, LoopSpec};
 use dwt::pipeline::dwt_loop::{choose_points, loop_setup, LoopSetup};
-use nalgebra::DMatrix;
+use dwt::closed_loop::detect::{bisect, growth_rate, DetectSettings};
+use dwt::closed_loop::time_domain::{TimeLoop, TimeSettings, Velocity};
 use std::sync::OnceLock;
 
 fn paper() -> &'static LoopSetup {
@@ -17,139 +19,132 @@ fn spec(j: usize) -> LoopSpec {
     LoopSpec::nominal(p.node_ids(), j)
 }
 
-#[test]
-fn diagnose() {
+fn ideal(sp: &LoopSpec, path: SignalPath) -> closed_loop::LinearLoop {
     let s = paper();
-    let kfull = 0.6;
-    let nl: usize = std::env::var("NL").unwrap().parse().unwrap();
+    let aero = s.loop_aero(sp.aero_modes).unwrap();
+    closed_loop::ideal(&s.truth, &s.candidates, sp, &aero, path).unwrap()
+}
+
+fn frequency(sp: &LoopSpec, path: &SignalPath) -> f64 {
+    let s = paper();
+    let eq = loops::equivalence(&s.truth, &s.candidates, sp).unwrap();
+    closed_loop::frequency::onset(&s.truth, &eq, path, None).unwrap().velocity_m_s
+}
+
+fn time_speed(lin: &closed_loop::LinearLoop, controller: Option<&dwt::control::discretise::DiscreteController>, noise: f64, seed: u64) -> f64 {
+    let s = paper();
+    let mut tl = TimeLoop::new(lin, controller, 1e-4).unwrap();
+    let ts = TimeSettings { sensor_noise: noise, seed, ..TimeSettings::default() };
+    bisect(&mut tl, s.truth.start.velocity_m_s, &ts, &DetectSettings::default()).unwrap().velocity_m_s
+}
+
+/// The first check: frequency-domain p-k on Q_dwt (exact DLM aero, no RFA), the eigenvalues of the
+/// linear loop (minimum-state aero), and the time-domain detection (10 kHz stepping, growth rate, bisection)
+/// agree within 0.5 % for every number of points. The frequency answer shares nothing with the other two
+/// but the structure and the GAF table; the time answer brackets from the truth's reference, not from the
+/// eigenvalues.
+#[test]
+fn three_answers_agree_without_noise_or_delay() {
+    let s = paper();
+    let v = &s.truth.settings.velocities_m_s;
     for j in 2..=5 {
         let sp = spec(j);
-        let f = loops::solve(&s.truth, &s.candidates, &sp).unwrap();
-        let mut rfa = s.rfa.clone();
-        rfa.n_lags = nl;
-        rfa.max_iterations = 20000;
-        if let Ok(g) = std::env::var("G0") {
-            let (g0, g1): (f64, f64) = (g.parse().unwrap(), std::env::var("G1").unwrap().parse().unwrap());
-            rfa.lags = Some((0..nl).map(|i| g0 * (g1 / g0).powf(i as f64 / (nl - 1) as f64)).collect());
-        }
-        let t0 = std::time::Instant::now();
-        let Ok(aero) = LoopAero::fit(&s.truth.gaf, s.truth.mach, j, &rfa, kfull) else { println!("j {j} no conv"); continue };
-        let tf = t0.elapsed().as_secs_f64();
-        let m = aero.fit.clone();
-        let mut worst: f64 = 0.0;
-        for &k in &[0.2, 0.3, 0.4, 0.5] {
-            let q = s.truth.spline.value(k).view((0, 0), (j, j)).into_owned();
-            worst = worst.max((&q - m.eval(k)).norm() / q.norm());
-        }
-        let lin = closed_loop::ideal(&s.truth, &s.candidates, &sp, &aero, SignalPath::delay(0.0)).unwrap();
-        let on = lin.onset(100.0, 500.0, 80);
-        let fv = f.flutter_speed_m_s.unwrap();
-        match on {
-            Ok(Some(o)) => println!("j {j} nl {nl}: fit {tf:.2}s lags {:.3?} err {worst:.4}; eigen {:.2} {:.3} Hz freq {fv:.2} {:.3} Hz: {:+.3} %", m.lags, o.velocity_m_s, o.frequency_hz, f.flutter_frequency_hz.unwrap(), 100.0*(o.velocity_m_s/fv-1.0)),
-            other => println!("j {j}: {other:?}"),
-        }
+        let path = SignalPath::delay(0.0);
+        let f = frequency(&sp, &path);
+        let lin = ideal(&sp, path);
+        let e = lin.onset(v[0], v[v.len() - 1], 80).unwrap().unwrap();
+        assert_eq!(e.kind, "flutter");
+        let t = time_speed(&lin, None, 0.0, 1);
+        println!("j {j}: frequency {f:.3}, eigen {:.3}, time {t:.3} m/s", e.velocity_m_s);
+        assert!((e.velocity_m_s / f - 1.0).abs() < 5e-3, "j {j}: eigen {} vs frequency {f}", e.velocity_m_s);
+        assert!((t / f - 1.0).abs() < 5e-3, "j {j}: time {t} vs frequency {f}");
     }
 }
 
+/// With the H∞ controller and Table-1 exciters: eigenvalues and time-domain detection agree within 1 %, and
+/// the shift from the ideal loop is what the force loop's tracking explains: the frequency-domain loop with
+/// f = T(iω) f_ref (T from the controller design's plant and controller, an independent evaluation) moves by
+/// the same amount.
 #[test]
-fn print_q() {
+fn controlled_loop_is_the_ideal_one_through_the_force_tracking() {
     let s = paper();
-    for (i, &k) in s.truth.gaf.k.iter().enumerate() {
-        let q = s.truth.gaf.q_matrix(0, i);
-        println!("k {k:.3}: Q11 {:.3e} Q22 {:.3e} Q12 {:.3e} Q44 {:.3e}  Q10,10 {:.3e}", q[(0,0)], q[(1,1)], q[(0,1)], q[(3,3)], q[(9,9)]);
-    }
-}
-
-#[test]
-fn roger_diag() {
-    use dwt::aero::rfa::{GafTable, RogerFit};
-    let s = paper();
-    let g = &s.truth.gaf;
-    for narrow in [true, false] {
-        let nk = if narrow { 10 } else { g.k.len() };
-        let table = GafTable {
-            k: g.k[..nk].to_vec(),
-            q: (0..nk).map(|i| g.q_matrix(0, i).view((0, 0), (4, 4)).into_owned()).collect(),
-            k_weights: None,
-        };
-        for nl in [2usize, 4, 6] {
-            let kmax = g.k[nk - 1];
-            let lags: Vec<f64> = (0..nl).map(|i| 0.1 * (kmax / 0.1f64).powf(i as f64 / (nl.max(2) - 1) as f64)).collect();
-            let r = RogerFit::fit(&table, &lags, &s.rfa).unwrap();
-            let mut worst: f64 = 0.0;
-            let mut tail: f64 = 0.0;
-            for &k in &[0.2, 0.3, 0.4, 0.5] {
-                let q = s.truth.spline.value(k).view((0, 0), (4, 4)).into_owned();
-                worst = worst.max((&q - r.eval(k)).norm() / q.norm());
-            }
-            for &k in &[1.0, 2.0, 3.0, 5.0] {
-                let q = s.truth.spline.value(k).view((0, 0), (4, 4)).into_owned();
-                tail = tail.max((&q - r.eval(k)).norm() / q.norm());
-            }
-            println!("roger narrow={narrow} nl {nl} lags {lags:.3?}: flutter {worst:.4} tail {tail:.4}");
-        }
-    }
-}
-
-#[test]
-fn time_diag() {
-    use dwt::closed_loop::detect::{bisect, growth_rate, DetectSettings};
-    use dwt::closed_loop::time_domain::{TimeLoop, TimeSettings, Velocity};
-    let s = paper();
+    let v = &s.truth.settings.velocities_m_s;
     let sp = spec(4);
-    let aero = s.loop_aero(4).unwrap();
-    let lin = closed_loop::ideal(&s.truth, &s.candidates, &sp, &aero, SignalPath::delay(0.0)).unwrap();
-    let on = lin.onset(100.0, 500.0, 80).unwrap().unwrap();
-    let mut tl = TimeLoop::new(&lin, None, 1e-4).unwrap();
-    let ds = DetectSettings::default();
-    for frac in [0.5, 0.95, 1.0, 1.05] {
-        let v = frac * on.velocity_m_s;
-        let t0 = std::time::Instant::now();
-        let rec = tl.run(Velocity::Constant(v), 60000, &TimeSettings::default());
-        let el = t0.elapsed().as_secs_f64();
-        let ab = lin.abscissa(v).unwrap();
-        println!("V {v:.1}: sigma time {:.4} eigen {:.4} ({el:.3} s)", growth_rate(&rec, &ds), ab.growth_rate_1_s);
-    }
-    for noise in [0.0, 0.1] {
-        let ts = TimeSettings { sensor_noise: noise, ..TimeSettings::default() };
-        let t0 = std::time::Instant::now();
-        let d = bisect(&mut tl, s.truth.start.velocity_m_s, &ts, &ds).unwrap();
-        println!("noise {noise}: bisect {:.3} vs eigen {:.3} ({:+.3} %), {} runs, {:.2} s", d.velocity_m_s, on.velocity_m_s, 100.0 * (d.velocity_m_s / on.velocity_m_s - 1.0), d.runs, t0.elapsed().as_secs_f64());
-    }
-}
-
-#[test]
-fn env_diag() {
-    use dwt::closed_loop::detect::envelope;
-    use dwt::closed_loop::time_domain::{TimeLoop, TimeSettings, Velocity};
-    let s = paper();
-    let sp = spec(4);
-    let aero = s.loop_aero(4).unwrap();
-    let lin = closed_loop::ideal(&s.truth, &s.candidates, &sp, &aero, SignalPath::delay(0.0)).unwrap();
-    let mut tl = TimeLoop::new(&lin, None, 1e-4).unwrap();
-    for v in [200.0, 240.0, 255.0] {
-        let rec = tl.run(Velocity::Constant(v), 60000, &TimeSettings { sensor_noise: 0.1, ..TimeSettings::default() });
-        let env = envelope(&rec, 0.25);
-        println!("V {v}: rms {:?}", rec.sensor_rms.iter().map(|x| format!("{x:.1e}")).collect::<Vec<_>>());
-        println!("  env {:?}", env.iter().map(|p| (p.1 * 100.0).round() / 100.0).collect::<Vec<_>>());
-    }
-}
-
-#[test]
-fn ctl_diag() {
-    use dwt::closed_loop::detect::{bisect, DetectSettings};
-    use dwt::closed_loop::time_domain::{TimeLoop, TimeSettings, Velocity};
-    let s = paper();
-    let sp = spec(4);
+    let path = SignalPath::delay(0.0);
     let aero = s.loop_aero(4).unwrap();
     let (rig, design) = s.loop_controller(&sp).unwrap();
-    let lin = closed_loop::controlled(&s.truth, &s.candidates, &sp, &aero, SignalPath::delay(0.0), &rig, &design.controller).unwrap();
-    let on = lin.onset(100.0, 500.0, 80).unwrap().unwrap();
-    let mut tl = TimeLoop::new(&lin, Some(&design.discrete), 1e-4).unwrap();
-    println!("flops/step {} modal {:?}", tl.flops_per_step(), tl.modal());
-    let t0 = std::time::Instant::now();
-    let _ = tl.run(Velocity::Constant(200.0), 100000, &TimeSettings::default());
-    println!("10 s run: {:.3} s", t0.elapsed().as_secs_f64());
-    let d = bisect(&mut tl, s.truth.start.velocity_m_s, &TimeSettings::default(), &DetectSettings::default()).unwrap();
-    println!("ctl: bisect {:.3} vs eigen {:.3} ({:+.3} %)", d.velocity_m_s, on.velocity_m_s, 100.0 * (d.velocity_m_s / on.velocity_m_s - 1.0));
+    let lin_c = closed_loop::controlled(&s.truth, &s.candidates, &sp, &aero, path, &rig, &design.controller).unwrap();
+    let e_c = lin_c.onset(v[0], v[v.len() - 1], 80).unwrap().unwrap().velocity_m_s;
+    let t_c = time_speed(&lin_c, Some(&design.discrete), 0.0, 1);
+    assert!((t_c / e_c - 1.0).abs() < 1e-2, "time {t_c} vs eigen {e_c}");
+    let e_i = ideal(&sp, path).onset(v[0], v[v.len() - 1], 80).unwrap().unwrap().velocity_m_s;
+    let eq = loops::equivalence(&s.truth, &s.candidates, &sp).unwrap();
+    let f_i = closed_loop::frequency::onset(&s.truth, &eq, &path, None).unwrap().velocity_m_s;
+    let f_c = closed_loop::frequency::onset(&s.truth, &eq, &path, Some((&design.plant, &design.controller)))
+        .unwrap()
+        .velocity_m_s;
+    println!("ideal: eigen {e_i:.3} frequency {f_i:.3}; controlled: eigen {e_c:.3} time {t_c:.3} frequency with T(iω) {f_c:.3}");
+    // the controller moves the speed (it is not a no-op) and the tracking explains the move to 0.02 % of V
+    assert!((e_c - e_i).abs() > 1e-4 * e_i, "controlled {e_c} equals ideal {e_i}");
+    assert!(((e_c - e_i) - (f_c - f_i)).abs() < 2e-4 * e_i, "eigen moved {} but tracking explains {}", e_c - e_i, f_c - f_i);
+}
+
+/// The loop's aero model is stable at every speed of the range (lags > 0 at any V), the ideal loop has no
+/// unstable root anywhere below its flutter speed (no spurious branch from the RFA's tail), and the
+/// time-domain loop at half the reference speed decays from the pluck.
+#[test]
+fn the_loop_is_stable_below_flutter_and_decays_at_half_speed() {
+    let s = paper();
+    let sp = spec(4);
+    let lin = ideal(&sp, SignalPath::delay(0.0));
+    assert!(lin.aero.fit.lags.iter().all(|&g| g > 0.0), "{:?}", lin.aero.fit.lags);
+    let v_lo = s.truth.settings.velocities_m_s[0];
+    let v_f = lin.onset(v_lo, 500.0, 80).unwrap().unwrap().velocity_m_s;
+    for i in 0..60 {
+        let v = v_lo + (0.995 * v_f - v_lo) * i as f64 / 59.0;
+        let a = lin.abscissa(v).unwrap();
+        assert!(a.growth_rate_1_s < 0.0, "unstable root at {v:.1} m/s, {:.1} Hz", a.frequency_hz);
+        let aero = lin.aero.block(&lin.eq, v, lin.density_kg_m3);
+        assert!(aero.poles("aero").unwrap().iter().all(|p| p.re < 0.0));
+    }
+    let mut tl = TimeLoop::new(&lin, None, 1e-4).unwrap();
+    let rec = tl.run(Velocity::Constant(0.5 * s.truth.start.velocity_m_s), 30_000, &TimeSettings::default());
+    let d = &rec.displacement_m;
+    let peak = |r: &[f64]| r.iter().map(|x| x.abs()).fold(0.0, f64::max);
+    assert!(peak(&d[d.len() - 2000..]) < 1e-3 * peak(&d[..2000]), "no decay at half speed");
+    assert!(growth_rate(&rec, &DetectSettings::default()) < -1.0);
+}
+
+/// 10 % white sensor noise (ε × each sensor's RMS) moves the detected speed by little: the mean over three
+/// seeds within 0.5 % of the noise-free detection, and each run within 1 %.
+#[test]
+fn sensor_noise_barely_moves_the_detected_speed() {
+    let sp = spec(4);
+    let lin = ideal(&sp, SignalPath::delay(0.0));
+    let clean = time_speed(&lin, None, 0.0, 1);
+    let noisy: Vec<f64> = (1..=3).map(|seed| time_speed(&lin, None, 0.1, seed)).collect();
+    let mean = noisy.iter().sum::<f64>() / 3.0;
+    println!("clean {clean:.3}, noisy {noisy:.3?}");
+    assert!((mean / clean - 1.0).abs() < 5e-3);
+    assert!(noisy.iter().all(|v| (v / clean - 1.0).abs() < 1e-2));
+}
+
+/// A delay of 1 ms: the Padé eigenvalues, the exact e^{−iωτ} of the frequency domain and the time loop's
+/// 10-sample shift register agree within 0.5 %; a delay that is not whole loop samples is refused by name.
+#[test]
+fn a_delay_is_the_same_in_all_three_and_must_be_whole_samples() {
+    let s = paper();
+    let mut sp = spec(4);
+    sp.delay_s = 1e-3;
+    let path = SignalPath::delay(1e-3);
+    let f = frequency(&sp, &path);
+    let lin = ideal(&sp, path);
+    let v = &s.truth.settings.velocities_m_s;
+    let e = lin.onset(v[0], v[v.len() - 1], 80).unwrap().unwrap();
+    let t = time_speed(&lin, None, 0.0, 1);
+    println!("1 ms: frequency {f:.3}, eigen {:.3} ({}), time {t:.3}", e.velocity_m_s, e.kind);
+    assert!((e.velocity_m_s / f - 1.0).abs() < 5e-3 && (t / f - 1.0).abs() < 5e-3);
+    let odd = ideal(&sp, SignalPath::delay(1.05e-4));
+    let err = TimeLoop::new(&odd, None, 1e-4).err().unwrap().to_string();
+    assert!(err.contains("loop.delay_ms") && err.contains("0.105") && err.contains("whole samples"), "{err}");
 }

@@ -4,8 +4,9 @@
 use super::{output, CaseArgs};
 use anyhow::{anyhow, Result};
 use clap::{Args, ValueEnum};
-use dwt::dwt_flutter::{loops, LoopSpec};
+use dwt::dwt_flutter::LoopSpec;
 use dwt::placement::Placement;
+use super::loop_methods::{compute, LoopOptions, Method};
 use serde_json::json;
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -18,16 +19,22 @@ pub enum PlacementKind {
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
 pub enum LoopMethod {
-    /// p-k on Q_dwt(ik) = P Q_mm(ik) T e^{−iωτ} (continuation from the reference, and a full p-k sweep).
+    /// p-k on Q_dwt(ik) = P Q_mm(ik) T e^{−iωτ} (exact aero; with real exciters the force loop's T(iω) too).
     Frequency,
     /// Eigenvalues of the linear loop (structure or rig + H∞ controller, minimum-state aero, Padé delay) over velocity.
     Eigen,
+    /// The 10 kHz time-domain loop: growth rate after a pluck, bisection on velocity (sensor noise possible).
+    Time,
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
 pub enum NoiseModel {
     /// Mode-shape error: Φ̂_j = Φ_j ∘ (1 + ε N), seeded (Fig. 9).
     Shape,
+    /// Sensor noise: white, ε × the RMS of each sensor's noise-free signal over the run (time method).
+    Sensor,
+    /// Both, with the same ε and seed.
+    Both,
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -69,6 +76,15 @@ pub struct LoopArgs {
     /// Seed of the noise draw [default: loop.seed, 1].
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Second-order Butterworth low-pass on the force references, Hz (none by default).
+    #[arg(long)]
+    pub band_limit_hz: Option<f64>,
+    /// Compensate the delay by extrapolating the measured motion τ ahead (U + τU̇ + τ²Ü/2).
+    #[arg(long)]
+    pub compensate: bool,
+    /// Time method: also ramp the velocity at this rate (m/s²) from 97 % of the detected speed.
+    #[arg(long)]
+    pub ramp_rate: Option<f64>,
 }
 
 pub use dwt::pipeline::dwt_loop::{loop_setup as setup_lib, LoopSetup};
@@ -102,8 +118,23 @@ pub fn run(args: &LoopArgs) -> Result<()> {
     if let Some(d) = args.delay_ms.filter(|d| !(d.is_finite() && *d >= 0.0)) {
         return Err(anyhow!("--delay-ms {d}: must be finite and >= 0"));
     }
+    if let Some(f) = args.band_limit_hz.filter(|f| !(f.is_finite() && *f > 0.0)) {
+        return Err(anyhow!("--band-limit-hz {f}: must be finite and > 0"));
+    }
+    if let Some(r) = args.ramp_rate.filter(|r| !(r.is_finite() && *r > 0.0)) {
+        return Err(anyhow!("--ramp-rate {r}: must be finite and > 0"));
+    }
     if args.points == Some(0) {
         return Err(anyhow!("--points 0: at least one point"));
+    }
+    let sensor = matches!(args.noise_model, NoiseModel::Sensor | NoiseModel::Both);
+    if sensor && args.method != LoopMethod::Time && args.noise_percent.unwrap_or(0.0) > 0.0 {
+        return Err(anyhow!(
+            "--noise-model sensor/both: sensor noise lives in the time-domain loop; use --method time"
+        ));
+    }
+    if args.ramp_rate.is_some() && args.method != LoopMethod::Time {
+        return Err(anyhow!("--ramp-rate: a velocity ramp is a time-domain run; use --method time"));
     }
     let lc = args.case.load()?;
     let s = setup(&lc)?;
@@ -120,125 +151,119 @@ pub fn run(args: &LoopArgs) -> Result<()> {
     let delay_ms = args.delay_ms.unwrap_or(sec.delay_ms);
     let seed = args.seed.unwrap_or(sec.seed);
     let placement = choose_points(&s, nodes.as_deref(), j, m, kind)?;
+    let shape = matches!(args.noise_model, NoiseModel::Shape | NoiseModel::Both);
     let spec = LoopSpec {
         points: placement.node_ids(),
         aero_modes: m,
         delay_s: delay_ms * 1e-3,
-        shape_noise: noise_percent / 100.0,
+        shape_noise: if shape { noise_percent / 100.0 } else { 0.0 },
         seed,
     };
-    let r = loops::solve(&s.truth, &s.candidates, &spec).map_err(|e| anyhow!("{e}"))?;
-    // the full p-k sweep on Q_dwt e^{−iωτ} checks the continuation and sees every branch
-    let pk = {
-        let eq = loops::equivalence(&s.truth, &s.candidates, &spec).map_err(|e| anyhow!("{e}"))?;
-        let gaf = eq.dwt_gaf_set(&s.truth.gaf).map_err(|e| anyhow!("{e}"))?;
-        Some(s.truth.pk(&gaf, spec.delay_s).map_err(|e| anyhow!("{e}"))?)
+    let method = match args.method {
+        LoopMethod::Frequency => Method::Frequency,
+        LoopMethod::Eigen => Method::Eigen,
+        LoopMethod::Time => Method::Time,
     };
-    let v_ref = s.truth.start.velocity_m_s;
-    // the frequency-domain answer: the p-k sweep's onset when there is one (it sees every branch), else the continuation
-    let (f_speed, f_freq) = match pk.as_ref().and_then(|p| p.flutter.as_ref()) {
-        Some(f) => (Some(f.velocity_m_s), Some(f.frequency_hz)),
-        None => (r.flutter_speed_m_s, r.flutter_frequency_hz),
-    };
-    if args.actuation == Actuation::Controlled && args.method == LoopMethod::Frequency {
-        return Err(anyhow!(
-            "--actuation controlled: the frequency-domain loop is ideal by construction; use --method eigen"
-        ));
+    let mut path = dwt::closed_loop::SignalPath::delay(spec.delay_s);
+    path.band_limit_hz = args.band_limit_hz;
+    if args.compensate {
+        path.compensation_s = spec.delay_s;
     }
-    let eigen = match args.method {
-        LoopMethod::Frequency => None,
-        LoopMethod::Eigen => Some(super::loop_methods::eigen(
-            &s,
-            &spec,
-            args.actuation == Actuation::Controlled,
-            dwt::closed_loop::SignalPath::delay(spec.delay_s),
-        )?),
+    let opts = LoopOptions {
+        method,
+        controlled: args.actuation == Actuation::Controlled,
+        path,
+        sensor_noise: if sensor { noise_percent / 100.0 } else { 0.0 },
+        seed,
+        ramp_rate_m_s2: args.ramp_rate,
     };
-    let (speed, freq, first) = match &eigen {
-        Some(e) => (
-            e.onset.map(|o| o.velocity_m_s),
-            e.onset.map(|o| o.frequency_hz),
-            e.onset.map_or("none", |o| o.kind),
-        ),
-        None => {
-            let first = match (f_speed, r.divergence_speed_m_s) {
-                (Some(v), Some(d)) if d < v => "divergence",
-                (None, Some(_)) => "divergence",
-                (Some(_), _) => "flutter",
-                (None, None) => "none",
-            };
-            (f_speed, f_freq, first)
-        }
-    };
-    let out = json!({
+    let ans = compute(&s, &spec, &opts)?;
+    let v_ref = s.truth.start.velocity_m_s;
+    let speed = ans.speed_m_s;
+    let method_name = ["frequency", "eigen", "time"][args.method as usize];
+    let noise_name = ["shape", "sensor", "both"][args.noise_model as usize];
+    let mut out = json!({
         "case": s.name,
-        "method": match args.method { LoopMethod::Frequency => "frequency", LoopMethod::Eigen => "eigen" },
+        "method": method_name,
         "actuation": match args.actuation { Actuation::Ideal => "ideal", Actuation::Controlled => "controlled" },
-        "frequency_domain_speed_m_s": f_speed,
-        "loop_states": eigen.as_ref().map(|e| e.n_states),
-        "aero_fit_worst_error": eigen.as_ref().map(|e| e.aero.worst_error()),
-        "aero_fit_k_max": eigen.as_ref().map(|e| e.aero.k_max),
-        "controller_order": eigen.as_ref().and_then(|e| e.controller.as_ref().map(|c| c.order)),
-        "controller_gamma": eigen.as_ref().and_then(|e| e.controller.as_ref().map(|c| c.gamma)),
         "placement": match (nodes.is_some(), kind) { (true, _) => "by_hand", (_, PlacementKind::Efi) => "efi", _ => "spillover" },
         "points": spec.points,
         "modes": m,
         "truth_modes": s.truth.n_modes(),
-        "cond_phi_hat": r.cond_phi_hat,
         "delay_ms": delay_ms,
+        "band_limit_hz": args.band_limit_hz,
+        "compensated": args.compensate,
         "noise_percent": noise_percent,
-        "noise_model": "shape",
+        "noise_model": noise_name,
         "seed": seed,
         "flutter_speed_m_s": speed,
-        "flutter_frequency_hz": freq,
+        "flutter_frequency_hz": ans.frequency_hz,
         "reference_speed_m_s": v_ref,
         "reference_frequency_hz": s.truth.start.frequency_hz(),
         "error_percent": speed.map(|v| 100.0 * (v / v_ref - 1.0)),
-        "continuation_speed_m_s": r.flutter_speed_m_s,
-        "pk_speed_m_s": pk.as_ref().and_then(|p| p.flutter.as_ref().map(|f| f.velocity_m_s)),
-        "pk_flutter_mode": pk.as_ref().and_then(|p| p.flutter.as_ref().map(|f| f.mode)),
-        "divergence_speed_m_s": r.divergence_speed_m_s,
-        "first_instability": first,
+        "frequency_domain_speed_m_s": ans.frequency_domain_m_s,
+        "first_instability": ans.first,
         "efi": placement.points.iter().map(|p| p.efi).collect::<Vec<_>>(),
     });
+    if let (Some(o), Some(d)) = (out.as_object_mut(), ans.details.as_object()) {
+        for (k, v) in d {
+            o.insert(k.clone(), v.clone());
+        }
+    }
     let dir = output::out_dir(&args.case.out, &s.name)?;
+    let mut files = vec!["loop.json".to_string()];
+    if let (Some(mut tl), Some(v)) = (ans.time_loop, speed) {
+        files.extend(super::loop_plots::free_decays(&dir, &mut tl, v, &opts)?);
+        if let Some(r) = &ans.ramp {
+            files.extend(super::loop_plots::ramp(&dir, r)?);
+        }
+    }
+    out["files"] = json!(files);
     output::write_json(&dir.join("loop.json"), &out)?;
     if args.case.json {
         output::print_json(&out);
-    } else {
-        println!(
-            "{}: {} points {:?} ({}), aero model in {m} of {} truth modes, cond(Φ̂_j) {:.2}",
-            s.name,
-            spec.points.len(),
-            spec.points,
-            out["placement"].as_str().unwrap_or(""),
-            s.truth.n_modes(),
-            r.cond_phi_hat
-        );
-        println!(
-            "reference (p-k on the {}-mode truth): {:.3} m/s, {:.3} Hz",
-            s.truth.n_modes(),
-            v_ref,
-            s.truth.start.frequency_hz()
-        );
-        match speed {
-            Some(v) => println!(
-                "DWT ({}, {}), delay {} ms, {} % shape noise (seed {}): {:.3} m/s, {:.3} Hz, error {:+.3} %",
-                out["method"].as_str().unwrap_or(""),
-                out["actuation"].as_str().unwrap_or(""),
-                delay_ms,
-                noise_percent,
-                seed,
-                v,
-                freq.unwrap_or(f64::NAN),
-                100.0 * (v / v_ref - 1.0)
-            ),
-            None => println!("DWT: no flutter found near the reference"),
-        }
-        if let Some(d) = r.divergence_speed_m_s {
-            println!("loop static divergence: {d:.1} m/s");
-        }
-        println!("first instability: {first}; files in {}: loop.json", dir.display());
+        return Ok(());
     }
+    println!(
+        "{}: {} points {:?} ({}), aero model in {m} of {} truth modes, cond(Φ̂_j) {:.2}",
+        s.name,
+        spec.points.len(),
+        spec.points,
+        out["placement"].as_str().unwrap_or(""),
+        s.truth.n_modes(),
+        out["cond_phi_hat"].as_f64().unwrap_or(f64::NAN)
+    );
+    println!(
+        "reference (p-k on the {}-mode truth): {:.3} m/s, {:.3} Hz",
+        s.truth.n_modes(),
+        v_ref,
+        s.truth.start.frequency_hz()
+    );
+    let freq = ans.frequency_hz.map_or(String::new(), |f| format!(", {f:.3} Hz"));
+    match speed {
+        Some(v) => println!(
+            "DWT ({method_name}, {}), delay {delay_ms} ms, {noise_percent} % {} noise (seed {seed}): {v:.3} m/s{freq}, error {:+.3} %",
+            out["actuation"].as_str().unwrap_or(""),
+            out["noise_model"].as_str().unwrap_or(""),
+            100.0 * (v / v_ref - 1.0)
+        ),
+        None => println!("DWT: no instability found in the velocity range"),
+    }
+    if args.method != LoopMethod::Frequency {
+        if let Some(f) = ans.frequency_domain_m_s {
+            println!("the same loop in the frequency domain (exact aero): {f:.3} m/s");
+        }
+    }
+    if let Some(r) = out.get("ramp").and_then(|r| r.get("onset_m_s")).and_then(|v| v.as_f64()) {
+        println!(
+            "velocity ramp at {} m/s²: growth starts at {r:.2} m/s (bias {:+.2} m/s against the bisection)",
+            args.ramp_rate.unwrap_or(0.0),
+            r - speed.unwrap_or(f64::NAN)
+        );
+    }
+    if let Some(d) = out["divergence_speed_m_s"].as_f64() {
+        println!("loop static divergence: {d:.1} m/s");
+    }
+    println!("first instability: {}; files in {}: {}", ans.first, dir.display(), files.join(", "));
     Ok(())
 }

@@ -5,6 +5,7 @@ pub mod controller;
 pub mod demo;
 pub mod dwt_loop;
 pub mod loop_methods;
+pub mod loop_plots;
 pub mod flutter;
 pub mod loop_study;
 pub mod modes;

@@ -160,13 +160,14 @@ pub fn ramp(lp: &mut TimeLoop, start_m_s: f64, rate_m_s2: f64, run_s: f64, time:
     let vel = Velocity::Ramp { start_m_s, rate_m_s2 };
     let rec = lp.run(vel, n, time);
     let env = envelope(&rec, s.window_s);
+    // the first window holds the pluck's fast transients; a minimum at either end is no onset inside the ramp
     let (i, _) = env
         .iter()
         .enumerate()
-        .filter(|(_, p)| p.0 >= s.skip_s)
+        .skip(1)
         .min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))?;
-    if i + 1 >= env.len() || env[i].0 - s.window_s < s.skip_s {
-        return None; // the minimum is at an end: no onset inside the ramp
+    if i < 2 || i + 1 >= env.len() {
+        return None;
     }
     let (y0, y1, y2) = (env[i - 1].1, env[i].1, env[i + 1].1);
     let den = y0 - 2.0 * y1 + y2;

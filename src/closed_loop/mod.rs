@@ -8,6 +8,7 @@
 pub mod aero;
 pub mod blocks;
 pub mod detect;
+pub mod frequency;
 pub mod linear;
 mod stepper;
 pub mod time_domain;

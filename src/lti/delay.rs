@@ -25,23 +25,21 @@ pub fn pade(delay_s: f64, order: usize, channels: usize) -> Result<StateSpace, S
     }
     let c = pade_coefficients(order);
     let n = order;
-    // den(s) = Σ c_k τ^k s^k, monic after dividing by c_n τ^n
-    let lead = c[n] * delay_s.powi(n as i32);
-    let den: Vec<f64> = (0..=n).map(|k| c[k] * delay_s.powi(k as i32) / lead).collect();
-    let num: Vec<f64> = (0..=n)
-        .map(|k| c[k] * (-delay_s).powi(k as i32) / lead)
-        .collect();
+    // realised in σ = sτ, where the coefficients are O(1) (in s they span τ^n, and the companion matrix's
+    // eigenvalues would be noise), then A and B scaled by 1/τ: H(s) = C (sτ I − A_σ)⁻¹ B_σ + D.
+    let den: Vec<f64> = (0..=n).map(|k| c[k] / c[n]).collect();
+    let num: Vec<f64> = (0..=n).map(|k| c[k] * (-1f64).powi(k as i32) / c[n]).collect();
     // H = num/den = d + (num − d den)/den with d = num_n (den_n = 1)
     let d = num[n];
     let mut a = DMatrix::zeros(n, n);
     for i in 0..n - 1 {
-        a[(i, i + 1)] = 1.0;
+        a[(i, i + 1)] = 1.0 / delay_s;
     }
     for k in 0..n {
-        a[(n - 1, k)] = -den[k];
+        a[(n - 1, k)] = -den[k] / delay_s;
     }
     let mut b = DMatrix::zeros(n, 1);
-    b[(n - 1, 0)] = 1.0;
+    b[(n - 1, 0)] = 1.0 / delay_s;
     let cm = DMatrix::from_fn(1, n, |_, k| num[k] - d * den[k]);
     let one = StateSpace {
         a,

@@ -1,0 +1,79 @@
+//! Plots of the time-domain loop: free decays just below and above the detected flutter speed (the paper's
+//! Fig. 17), and the envelope of a velocity ramp.
+
+use super::loop_methods::LoopOptions;
+use super::output;
+use super::plot::{lines, stacked, Series};
+use anyhow::{anyhow, Result};
+use dwt::closed_loop::detect::RampOnset;
+use dwt::closed_loop::time_domain::{TimeLoop, TimeSettings, Velocity};
+use std::path::Path;
+
+/// Responses at 0.98 and 1.02 × the flutter speed: the displacement of point 1 over 3 s, CSV and PNG.
+pub fn free_decays(dir: &Path, tl: &mut TimeLoop, v_f: f64, o: &LoopOptions) -> Result<Vec<String>> {
+    let ts = TimeSettings {
+        sensor_noise: o.sensor_noise,
+        seed: o.seed,
+        ..TimeSettings::default()
+    };
+    let n = (3.0 / tl.step_s()).round() as usize;
+    let mut series = Vec::new();
+    let mut cols = Vec::new();
+    for f in [0.98, 1.02] {
+        let v = f * v_f;
+        let rec = tl.run(Velocity::Constant(v), n, &ts);
+        let j = rec.n_points;
+        let pts: Vec<(f64, f64)> = (0..n)
+            .step_by(5)
+            .map(|k| (k as f64 * rec.step_s, rec.displacement_m[k * j] * 1e3))
+            .collect();
+        cols.push(pts.clone());
+        series.push(Series {
+            name: format!("{v:.1} m/s ({:+.0} %)", 100.0 * (f - 1.0)),
+            points: pts,
+            markers: false,
+            colour: None,
+        });
+    }
+    output::write_csv(
+        &dir.join("loop_decays.csv"),
+        &["time_s".into(), "below_mm".into(), "above_mm".into()],
+        (0..cols[0].len()).map(|i| vec![cols[0][i].0, cols[0][i].1, cols[1][i].1]),
+    )?;
+    let above = series.pop().expect("two runs");
+    let below = series.pop().expect("two runs");
+    stacked(
+        &dir.join("loop_decays.png"),
+        &format!("Time-domain DWT loop after a pluck, 2 % below and above {v_f:.1} m/s"),
+        "time [s]",
+        ("point 1 [mm]", &[below]),
+        ("point 1 [mm]", &[above]),
+    )
+    .map_err(|e| anyhow!(e))?;
+    Ok(vec!["loop_decays.csv".into(), "loop_decays.png".into()])
+}
+
+pub fn ramp(dir: &Path, r: &RampOnset) -> Result<Vec<String>> {
+    let pts: Vec<(f64, f64)> = r.envelope.iter().map(|p| (p.0, p.1 / std::f64::consts::LN_10)).collect();
+    output::write_csv(
+        &dir.join("loop_ramp.csv"),
+        &["time_s".into(), "log10_rms_m".into()],
+        pts.iter().map(|p| vec![p.0, p.1]),
+    )?;
+    lines(
+        &dir.join("loop_ramp.png"),
+        &format!("Velocity ramp at {} m/s²: growth from {:.1} m/s (t = {:.2} s)", r.rate_m_s2, r.velocity_m_s, r.time_s),
+        "time [s]",
+        "log10 RMS point displacement [log10 m]",
+        &[Series {
+            name: "envelope".into(),
+            points: pts,
+            markers: false,
+            colour: None,
+        }],
+        false,
+        false,
+    )
+    .map_err(|e| anyhow!(e))?;
+    Ok(vec!["loop_ramp.csv".into(), "loop_ramp.png".into()])
+}
