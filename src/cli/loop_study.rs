@@ -39,6 +39,9 @@ pub struct DelayStudyArgs {
     /// Points of the loop.
     #[arg(long, default_value_t = 4)]
     pub n_points: usize,
+    /// Cut-off of the band limit (second-order Butterworth on the force references) in the remedies panel, Hz.
+    #[arg(long, default_value_t = 60.0)]
+    pub band_limit_hz: f64,
 }
 
 const PLACEMENTS: [(PlacementKind, &str); 2] = [(PlacementKind::Efi, "efi"), (PlacementKind::Spillover, "spillover")];
@@ -401,7 +404,94 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
             "k_in_list": r.flutter.as_ref().map(|f| f.k_in_list),
         }));
     }
+    // what a band limit and a delay compensation buy: the linear loop's eigenvalues see every branch
+    if !(a.band_limit_hz.is_finite() && a.band_limit_hz > 0.0) {
+        return Err(anyhow!("--band-limit-hz {}: must be finite and > 0", a.band_limit_hz));
+    }
+    let aero = super::loop_methods::loop_aero(&s, m)?;
+    let nominal = LoopSpec::nominal(pl.node_ids(), m);
+    let v = &s.truth.settings.velocities_m_s;
+    let remedies: [(&str, bool, bool); 4] = [
+        ("delay alone", false, false),
+        ("band limit", true, false),
+        ("compensation", false, true),
+        ("band limit + compensation", true, true),
+    ];
+    let pb = progress_bar((a.delay_ms.len() * remedies.len()) as u64, "remedies");
+    let mut remedy_rows = Vec::new();
+    for &(name, band, comp) in &remedies {
+        for &d in &a.delay_ms {
+            let mut path = dwt::closed_loop::SignalPath::delay(d * 1e-3);
+            if band {
+                path.band_limit_hz = Some(a.band_limit_hz);
+            }
+            if comp {
+                path.compensation_s = d * 1e-3;
+            }
+            let lin = dwt::closed_loop::ideal(&s.truth, &s.candidates, &nominal, &aero, path).map_err(|e| anyhow!("{e}"))?;
+            let on = lin.onset(v[0], v[v.len() - 1], 80);
+            let (speed, freq, kind, note) = match on {
+                Ok(Some(o)) => (Some(o.velocity_m_s), Some(o.frequency_hz), o.kind, None),
+                Ok(None) => (None, None, "none", None),
+                // unstable already at the lowest speed: the first instability is at or below it
+                Err(e) => (Some(v[0]), None, "at or below the lowest speed", Some(e)),
+            };
+            remedy_rows.push(json!({
+                "remedy": name, "delay_ms": d, "speed_m_s": speed, "frequency_hz": freq, "kind": kind, "note": note,
+                "error_percent": speed.map(|v| 100.0 * (v / s.truth.start.velocity_m_s - 1.0)),
+            }));
+            pb.inc(1);
+        }
+    }
+    pb.finish_and_clear();
     let dir = out_dir(&a.study.case.out, &s.name)?;
+    {
+        // text columns: written by hand
+        let mut text = String::from("remedy,delay_ms,speed_m_s,frequency_hz,error_pct,kind\n");
+        for r in &remedy_rows {
+            text += &format!(
+                "{},{},{},{},{},{}\n",
+                r["remedy"].as_str().unwrap_or(""),
+                r["delay_ms"],
+                r["speed_m_s"].as_f64().map_or(String::new(), |v| format!("{v:.4}")),
+                r["frequency_hz"].as_f64().map_or(String::new(), |v| format!("{v:.4}")),
+                r["error_percent"].as_f64().map_or(String::new(), |v| format!("{v:.4}")),
+                r["kind"].as_str().unwrap_or("")
+            );
+        }
+        std::fs::write(dir.join("delay_remedies.csv"), text)?;
+    }
+    let remedy_series: Vec<Series> = remedies
+        .iter()
+        .enumerate()
+        .map(|(i, (name, _, _))| Series {
+            name: if name.contains("band") {
+                format!("{name} ({} Hz)", a.band_limit_hz)
+            } else {
+                name.to_string()
+            },
+            points: remedy_rows
+                .iter()
+                .filter(|r| r["remedy"] == *name)
+                .filter_map(|r| Some((r["delay_ms"].as_f64()?, r["error_percent"].as_f64()?)))
+                .collect(),
+            markers: false,
+            colour: Some(i),
+        })
+        .collect();
+    lines(
+        &dir.join("delay_remedies.png"),
+        &format!(
+            "{}: first instability against delay, with a band limit and compensation (floor: unstable at {:.0} m/s)",
+            s.name, v[0]
+        ),
+        "delay [ms]",
+        "error of the first instability [%]",
+        &remedy_series,
+        false,
+        false,
+    )
+    .map_err(|e| anyhow!("delay_remedies.png: {e}"))?;
     write_csv(
         &dir.join("delay.csv"),
         &[
@@ -463,7 +553,8 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
     .map_err(|e| anyhow!("delay.png: {e}"))?;
     let elapsed = t0.elapsed().as_secs_f64();
     let out = json!({"case": s.name, "points": pl.node_ids(), "modes": m, "reference_speed_m_s": s.truth.start.velocity_m_s,
-        "cells": cells, "sweeps": sweeps, "elapsed_s": elapsed, "files": ["delay.csv", "delay.png", "delay.json"], "output_dir": dir.display().to_string()});
+        "cells": cells, "sweeps": sweeps, "remedies": remedy_rows, "band_limit_hz": a.band_limit_hz, "elapsed_s": elapsed,
+        "files": ["delay.csv", "delay.png", "delay_remedies.csv", "delay_remedies.png", "delay.json"], "output_dir": dir.display().to_string()});
     write_json(&dir.join("delay.json"), &out)?;
     if a.study.case.json {
         print_json(&out);
@@ -508,8 +599,23 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
                 None => println!("  delay {:>5} ms: no flutter in range", w["delay_ms"]),
             }
         }
+        println!("first instability of the linear loop (eigenvalues, every branch), with the remedies:");
+        for r in &remedy_rows {
+            match r["speed_m_s"].as_f64() {
+                Some(v) => println!(
+                    "  {:<26} {:>5} ms: {:.2} m/s ({:+.2} %), {:.1} Hz {}",
+                    r["remedy"].as_str().unwrap_or(""),
+                    r["delay_ms"],
+                    v,
+                    r["error_percent"].as_f64().unwrap_or(f64::NAN),
+                    r["frequency_hz"].as_f64().unwrap_or(f64::NAN),
+                    r["kind"].as_str().unwrap_or("")
+                ),
+                None => println!("  {:<26} {:>5} ms: {}", r["remedy"].as_str().unwrap_or(""), r["delay_ms"], r["kind"].as_str().unwrap_or("")),
+            }
+        }
         println!(
-            "{:.1} s; files in {}: delay.csv, delay.png, delay.json",
+            "{:.1} s; files in {}: delay.csv, delay.png, delay_remedies.csv, delay_remedies.png, delay.json",
             elapsed,
             dir.display()
         );
