@@ -95,8 +95,12 @@ fn spillover_placement_meets_the_targets_on_a_richer_truth_and_under_noise() {
     assert!(best_rich < 1.0, "{best_rich}");
 }
 
+/// Fig. 14's sudden jump: up to 2 ms the loop flutters on the flutter branch (below 20 Hz); from 3 ms a
+/// branch above 100 Hz (spilled high modes) goes unstable first, at 5 ms at half the reference speed. The
+/// p-k sweep on the exact GAFs and the linear loop's eigenvalues (minimum-state aero, Padé delay) see the
+/// same branch.
 #[test]
-fn a_two_millisecond_delay_destabilises_a_high_frequency_branch() {
+fn a_delay_of_a_few_milliseconds_destabilises_a_high_frequency_branch() {
     let v = json_of(&[
         "study",
         "delay",
@@ -106,26 +110,29 @@ fn a_two_millisecond_delay_destabilises_a_high_frequency_branch() {
         "--noise-percent",
         "0",
         "--delay-ms",
-        "0,1,2",
+        "0,1,2,3,5",
     ]);
     let sweeps = v["sweeps"].as_array().unwrap();
     let reference = v["reference_speed_m_s"].as_f64().unwrap();
-    let at = |i: usize| &sweeps[i];
-    // up to 1 ms the loop flutters on the flutter branch (below 20 Hz); at 2 ms a branch far above it
-    // goes unstable at a much lower speed: the sudden jump of the paper's Fig. 14
-    for i in 0..2 {
-        assert!(
-            at(i)["first_flutter_frequency_hz"].as_f64().unwrap() < 20.0,
-            "{}",
-            at(i)
-        );
+    let freq = |i: usize| sweeps[i]["first_flutter_frequency_hz"].as_f64().unwrap();
+    let speed = |i: usize| sweeps[i]["first_flutter_speed_m_s"].as_f64().unwrap();
+    for i in 0..3 {
+        assert!(freq(i) < 20.0, "{}", sweeps[i]);
     }
-    let f2 = at(2)["first_flutter_frequency_hz"].as_f64().unwrap();
-    let v2 = at(2)["first_flutter_speed_m_s"].as_f64().unwrap();
-    assert!(f2 > 100.0 && v2 < 0.8 * reference, "{}", at(2));
+    assert!(freq(3) > 100.0 && speed(3) < reference, "{}", sweeps[3]);
+    assert!(freq(4) > 100.0 && speed(4) < 0.6 * reference, "{}", sweeps[4]);
     // the continuation follows the flutter branch: at 1 ms it equals the sweep's onset there
     let cont_1ms = v["cells"][1]["mean_speed_m_s"].as_f64().unwrap();
-    assert!((cont_1ms / at(1)["first_flutter_speed_m_s"].as_f64().unwrap() - 1.0).abs() < 1e-6);
+    assert!((cont_1ms / speed(1) - 1.0).abs() < 1e-6);
+    // the linear loop's first instability at 3 ms: the same branch
+    let r = v["remedies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["remedy"] == "delay alone" && r["delay_ms"].as_f64() == Some(3.0))
+        .unwrap();
+    let (fe, ve) = (r["frequency_hz"].as_f64().unwrap(), r["speed_m_s"].as_f64().unwrap());
+    assert!((fe / freq(3) - 1.0).abs() < 0.02 && (ve / speed(3) - 1.0).abs() < 0.03, "{r} vs {}", sweeps[3]);
 }
 
 #[test]
@@ -176,4 +183,43 @@ fn the_loop_section_holds_the_defaults_and_flags_win() {
         &dwt(&["check", "paper-plate", "--set", "loop.points=0"]),
         &["loop.points = 0", ">= 1"],
     );
+}
+
+/// The three methods through the CLI on the default loop (4 EfI points): the headline keys, the same speed
+/// within 0.5 % (eigen: minimum-state aero; time: 10 kHz stepping), and the method named in the output.
+#[test]
+fn eigen_and_time_methods_agree_with_the_frequency_domain() {
+    let f = json_of(&["loop", "paper-plate"]);
+    let vf = f["flutter_speed_m_s"].as_f64().unwrap();
+    for method in ["eigen", "time"] {
+        let v = json_of(&["loop", "paper-plate", "--method", method]);
+        assert_eq!(v["method"], method);
+        let s = v["flutter_speed_m_s"].as_f64().unwrap();
+        assert!((s / vf - 1.0).abs() < 5e-3, "{method}: {s} vs frequency {vf}");
+        assert_eq!(v["frequency_domain_speed_m_s"].as_f64().unwrap(), vf);
+        assert!(v["loop_states"].as_u64().unwrap() >= 2 * 10 + 4, "{v}");
+    }
+    // controlled: the H∞ controller's order and γ are reported, the speed moves by less than 0.5 %
+    let c = json_of(&["loop", "paper-plate", "--method", "eigen", "--actuation", "controlled"]);
+    assert_eq!(c["actuation"], "controlled");
+    assert!(c["controller"]["order"].as_u64().unwrap() > 0);
+    let sc = c["flutter_speed_m_s"].as_f64().unwrap();
+    assert!((sc / vf - 1.0).abs() < 5e-3 && sc != vf, "{sc} vs {vf}");
+}
+
+#[test]
+fn loop_method_misuse_is_one_clear_line() {
+    let cases: [(&[&str], &str); 4] = [
+        (&["loop", "paper-plate", "--method", "time", "--delay-ms", "0.05"], "whole samples"),
+        (&["loop", "paper-plate", "--noise-model", "sensor", "--noise-percent", "10"], "--method time"),
+        (&["loop", "paper-plate", "--actuation", "controlled", "--ramp-rate", "2"], "--method time"),
+        (&["loop", "paper-plate", "--band-limit-hz=-3"], "--band-limit-hz -3"),
+    ];
+    for (args, want) in cases {
+        let out = dwt(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+    }
 }

@@ -74,13 +74,14 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
     // continuation through the whole path otherwise
     let cont = closed_loop::frequency::onset(&s.truth, &eq, &o.path, tracking);
     let (mut f_speed, mut f_freq) = (cont.map(|p| p.velocity_m_s), cont.map(|p| p.frequency_hz()));
-    let mut pk_mode = None;
+    let (mut pk_mode, mut pk_speed) = (None, None);
     if plain_delay {
         let gaf = eq.dwt_gaf_set(&s.truth.gaf).map_err(|e| anyhow!("{e}"))?;
         if let Some(f) = s.truth.pk(&gaf, o.path.delay_s).map_err(|e| anyhow!("{e}"))?.flutter {
             f_speed = Some(f.velocity_m_s);
             f_freq = Some(f.frequency_hz);
             pk_mode = Some(f.mode);
+            pk_speed = Some(f.velocity_m_s);
         }
     }
     let divergence = loops::divergence_speed(&s.truth, &eq);
@@ -93,6 +94,7 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
         details: json!({
             "continuation_speed_m_s": cont.map(|p| p.velocity_m_s),
             "pk_flutter_mode": pk_mode,
+            "pk_speed_m_s": pk_speed,
             "divergence_speed_m_s": divergence,
             "cond_phi_hat": eq.cond_phi_hat,
             "controller": controller_json,

@@ -8,6 +8,7 @@ pub mod loop_methods;
 pub mod loop_plots;
 pub mod flutter;
 pub mod loop_study;
+pub mod noise_study;
 pub mod modes;
 pub mod output;
 pub mod placement;

@@ -31,6 +31,8 @@ pub enum StudyKind {
     Delay(super::loop_study::DelayStudyArgs),
     /// Fig. 7: reference and DWT flutter speeds over Mach.
     Mach(super::loop_study::MachStudyArgs),
+    /// Bias and spread of the DWT flutter speed for each noise model (shape, sensor, both), time domain.
+    Noise(super::noise_study::NoiseStudyArgs),
 }
 
 pub fn run(args: &StudyArgs) -> Result<()> {
@@ -41,6 +43,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
         StudyKind::Points(a) => super::loop_study::run_points(a),
         StudyKind::Delay(a) => super::loop_study::run_delay(a),
         StudyKind::Mach(a) => super::loop_study::run_mach(a),
+        StudyKind::Noise(a) => super::noise_study::run(a),
     }
 }
 
