@@ -16,7 +16,16 @@ fn time_domain(c: &mut Criterion) {
     let spec = LoopSpec::nominal(p.node_ids(), 4);
     let aero = s.loop_aero(4).unwrap();
     let (rig, design) = s.loop_controller(&spec).unwrap();
-    let lin = closed_loop::controlled(&s.truth, &s.candidates, &spec, &aero, SignalPath::delay(0.0), &rig, &design.controller).unwrap();
+    let lin = closed_loop::controlled(
+        &s.truth,
+        &s.candidates,
+        &spec,
+        &aero,
+        SignalPath::delay(0.0),
+        &rig,
+        &design.controller,
+    )
+    .unwrap();
     let mut tl = TimeLoop::new(&lin, Some(&design.discrete), 1e-4).unwrap();
     let v = 0.9 * s.truth.start.velocity_m_s;
     let n = 100_000;
@@ -24,8 +33,14 @@ fn time_domain(c: &mut Criterion) {
     // the run it times must be right: below flutter the plucked response decays
     let rec = tl.run(Velocity::Constant(v), n, &settings);
     let d = &rec.displacement_m;
-    let (head, tail) = (d[..4000].iter().map(|x| x.abs()).fold(0.0, f64::max), d[d.len() - 4000..].iter().map(|x| x.abs()).fold(0.0, f64::max));
-    assert!(d.iter().all(|x| x.is_finite()) && tail < 1e-2 * head, "the loop must decay at 0.9 V_f: {head:e} → {tail:e}");
+    let (head, tail) = (
+        d[..4000].iter().map(|x| x.abs()).fold(0.0, f64::max),
+        d[d.len() - 4000..].iter().map(|x| x.abs()).fold(0.0, f64::max),
+    );
+    assert!(
+        d.iter().all(|x| x.is_finite()) && tail < 1e-2 * head,
+        "the loop must decay at 0.9 V_f: {head:e} → {tail:e}"
+    );
     println!(
         "closed loop: {} plant states, controller order {}, modal stepping {:?}, {} flops per step",
         rig.modal.n_modes() * 2 + 4,

@@ -440,7 +440,13 @@ fn a_partial_override_of_a_missing_section_starts_from_its_defaults() {
     assert_eq!(w_p["order"], paper["order"], "{w_p}");
     assert_eq!(w_p["band_hz"], serde_json::json!([4.0, 18.0]));
     // a section with required fields cannot be made by --set: say which and what to do
-    let out = dwt(&["check", "experimental-plate", "--set", "flutter.n_velocities=10"]);
+    let bare = common::case_without("experimental-plate", "flutter");
+    let out = dwt(&[
+        "check",
+        bare.path().to_str().unwrap(),
+        "--set",
+        "flutter.n_velocities=10",
+    ]);
     common::assert_one_line_error(
         &out,
         &[

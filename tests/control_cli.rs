@@ -174,10 +174,11 @@ fn w_p_band_can_be_centred_on_the_flutter_frequency() {
     assert!((c["prewarp_hz"].as_f64().unwrap() - f).abs() < 1e-9);
     assert_eq!(c["closed_loop_stable"], true);
     // no [flutter] to take it from, or two centres
+    let bare = common::case_without("experimental-plate", "flutter");
     one_line_error(
         &dwt(&[
             "controller",
-            "experimental-plate",
+            bare.path().to_str().unwrap(),
             "-o",
             o,
             "--set",

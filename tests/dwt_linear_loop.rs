@@ -1,11 +1,11 @@
 //! The DWT loop as a dynamic system (closed_loop): the frequency-domain answer (exact aero), the eigenvalues of
 //! the linear loop (minimum-state aero, Padé delay) and the time-domain detection against each other.
 
+use dwt::closed_loop::detect::{bisect, growth_rate, DetectSettings};
+use dwt::closed_loop::time_domain::{TimeLoop, TimeSettings, Velocity};
 use dwt::closed_loop::{self, SignalPath};
 use dwt::dwt_flutter::{loops, LoopSpec};
 use dwt::pipeline::dwt_loop::{choose_points, loop_setup, LoopSetup};
-use dwt::closed_loop::detect::{bisect, growth_rate, DetectSettings};
-use dwt::closed_loop::time_domain::{TimeLoop, TimeSettings, Velocity};
 use std::sync::OnceLock;
 
 fn paper() -> &'static LoopSetup {
@@ -28,14 +28,27 @@ fn ideal(sp: &LoopSpec, path: SignalPath) -> closed_loop::LinearLoop {
 fn frequency(sp: &LoopSpec, path: &SignalPath) -> f64 {
     let s = paper();
     let eq = loops::equivalence(&s.truth, &s.candidates, sp).unwrap();
-    closed_loop::frequency::onset(&s.truth, &eq, path, None).unwrap().velocity_m_s
+    closed_loop::frequency::onset(&s.truth, &eq, path, None)
+        .unwrap()
+        .velocity_m_s
 }
 
-fn time_speed(lin: &closed_loop::LinearLoop, controller: Option<&dwt::control::discretise::DiscreteController>, noise: f64, seed: u64) -> f64 {
+fn time_speed(
+    lin: &closed_loop::LinearLoop,
+    controller: Option<&dwt::control::discretise::DiscreteController>,
+    noise: f64,
+    seed: u64,
+) -> f64 {
     let s = paper();
     let mut tl = TimeLoop::new(lin, controller, 1e-4).unwrap();
-    let ts = TimeSettings { sensor_noise: noise, seed, ..TimeSettings::default() };
-    bisect(&mut tl, s.truth.start.velocity_m_s, &ts, &DetectSettings::default()).unwrap().velocity_m_s
+    let ts = TimeSettings {
+        sensor_noise: noise,
+        seed,
+        ..TimeSettings::default()
+    };
+    bisect(&mut tl, s.truth.start.velocity_m_s, &ts, &DetectSettings::default())
+        .unwrap()
+        .velocity_m_s
 }
 
 /// The first check: frequency-domain p-k on Q_dwt (exact DLM aero, no RFA), the eigenvalues of the
@@ -56,7 +69,11 @@ fn three_answers_agree_without_noise_or_delay() {
         assert_eq!(e.kind, "flutter");
         let t = time_speed(&lin, None, 0.0, 1);
         println!("j {j}: frequency {f:.3}, eigen {:.3}, time {t:.3} m/s", e.velocity_m_s);
-        assert!((e.velocity_m_s / f - 1.0).abs() < 5e-3, "j {j}: eigen {} vs frequency {f}", e.velocity_m_s);
+        assert!(
+            (e.velocity_m_s / f - 1.0).abs() < 5e-3,
+            "j {j}: eigen {} vs frequency {f}",
+            e.velocity_m_s
+        );
         assert!((t / f - 1.0).abs() < 5e-3, "j {j}: time {t} vs frequency {f}");
     }
 }
@@ -77,16 +94,27 @@ fn controlled_loop_is_the_ideal_one_through_the_force_tracking() {
     let e_c = lin_c.onset(v[0], v[v.len() - 1], 80).unwrap().unwrap().velocity_m_s;
     let t_c = time_speed(&lin_c, Some(&design.discrete), 0.0, 1);
     assert!((t_c / e_c - 1.0).abs() < 1e-2, "time {t_c} vs eigen {e_c}");
-    let e_i = ideal(&sp, path).onset(v[0], v[v.len() - 1], 80).unwrap().unwrap().velocity_m_s;
+    let e_i = ideal(&sp, path)
+        .onset(v[0], v[v.len() - 1], 80)
+        .unwrap()
+        .unwrap()
+        .velocity_m_s;
     let eq = loops::equivalence(&s.truth, &s.candidates, &sp).unwrap();
-    let f_i = closed_loop::frequency::onset(&s.truth, &eq, &path, None).unwrap().velocity_m_s;
+    let f_i = closed_loop::frequency::onset(&s.truth, &eq, &path, None)
+        .unwrap()
+        .velocity_m_s;
     let f_c = closed_loop::frequency::onset(&s.truth, &eq, &path, Some((&design.plant, &design.controller)))
         .unwrap()
         .velocity_m_s;
     println!("ideal: eigen {e_i:.3} frequency {f_i:.3}; controlled: eigen {e_c:.3} time {t_c:.3} frequency with T(iω) {f_c:.3}");
     // the controller moves the speed (it is not a no-op) and the tracking explains the move to 0.02 % of V
     assert!((e_c - e_i).abs() > 1e-4 * e_i, "controlled {e_c} equals ideal {e_i}");
-    assert!(((e_c - e_i) - (f_c - f_i)).abs() < 2e-4 * e_i, "eigen moved {} but tracking explains {}", e_c - e_i, f_c - f_i);
+    assert!(
+        ((e_c - e_i) - (f_c - f_i)).abs() < 2e-4 * e_i,
+        "eigen moved {} but tracking explains {}",
+        e_c - e_i,
+        f_c - f_i
+    );
 }
 
 /// The loop's aero model is stable at every speed of the range (lags > 0 at any V), the ideal loop has no
@@ -103,15 +131,26 @@ fn the_loop_is_stable_below_flutter_and_decays_at_half_speed() {
     for i in 0..60 {
         let v = v_lo + (0.995 * v_f - v_lo) * i as f64 / 59.0;
         let a = lin.abscissa(v).unwrap();
-        assert!(a.growth_rate_1_s < 0.0, "unstable root at {v:.1} m/s, {:.1} Hz", a.frequency_hz);
+        assert!(
+            a.growth_rate_1_s < 0.0,
+            "unstable root at {v:.1} m/s, {:.1} Hz",
+            a.frequency_hz
+        );
         let aero = lin.aero.block(&lin.eq, v, lin.density_kg_m3);
         assert!(aero.poles("aero").unwrap().iter().all(|p| p.re < 0.0));
     }
     let mut tl = TimeLoop::new(&lin, None, 1e-4).unwrap();
-    let rec = tl.run(Velocity::Constant(0.5 * s.truth.start.velocity_m_s), 30_000, &TimeSettings::default());
+    let rec = tl.run(
+        Velocity::Constant(0.5 * s.truth.start.velocity_m_s),
+        30_000,
+        &TimeSettings::default(),
+    );
     let d = &rec.displacement_m;
     let peak = |r: &[f64]| r.iter().map(|x| x.abs()).fold(0.0, f64::max);
-    assert!(peak(&d[d.len() - 2000..]) < 1e-3 * peak(&d[..2000]), "no decay at half speed");
+    assert!(
+        peak(&d[d.len() - 2000..]) < 1e-3 * peak(&d[..2000]),
+        "no decay at half speed"
+    );
     assert!(growth_rate(&rec, &DetectSettings::default()) < -1.0);
 }
 
@@ -142,9 +181,60 @@ fn a_delay_is_the_same_in_all_three_and_must_be_whole_samples() {
     let v = &s.truth.settings.velocities_m_s;
     let e = lin.onset(v[0], v[v.len() - 1], 80).unwrap().unwrap();
     let t = time_speed(&lin, None, 0.0, 1);
-    println!("1 ms: frequency {f:.3}, eigen {:.3} ({}), time {t:.3}", e.velocity_m_s, e.kind);
+    println!(
+        "1 ms: frequency {f:.3}, eigen {:.3} ({}), time {t:.3}",
+        e.velocity_m_s, e.kind
+    );
     assert!((e.velocity_m_s / f - 1.0).abs() < 5e-3 && (t / f - 1.0).abs() < 5e-3);
     let odd = ideal(&sp, SignalPath::delay(1.05e-4));
     let err = TimeLoop::new(&odd, None, 1e-4).err().unwrap().to_string();
-    assert!(err.contains("loop.delay_ms") && err.contains("0.105") && err.contains("whole samples"), "{err}");
+    assert!(
+        err.contains("loop.delay_ms") && err.contains("0.105") && err.contains("whole samples"),
+        "{err}"
+    );
+}
+
+/// The paper's experiment (Sect. 5): two exciters on the clamped 1.2 × 0.7 × 0.005 m plate. The paper's DWT
+/// brackets the flutter speed between 207 and 213 m/s (Fig. 17); ours (frequency domain, exact aero) lands
+/// inside, and the eigenvalues agree within 0.5 %. The time-domain loop samples its sensors as a real-time
+/// computer does (the acceleration sees the force held over the last step): on this light plate that
+/// latency moves the speed by an amount first order in the step, which halving the step halves.
+#[test]
+fn the_experimental_plate_flutters_inside_the_papers_bracket() {
+    let s = loop_setup(&dwt::case::load("experimental-plate", &[]).unwrap()).unwrap();
+    let sp = LoopSpec::nominal(vec![44, 48], 2);
+    let eq = loops::equivalence(&s.truth, &s.candidates, &sp).unwrap();
+    let path = SignalPath::delay(0.0);
+    let f = closed_loop::frequency::onset(&s.truth, &eq, &path, None)
+        .unwrap()
+        .velocity_m_s;
+    assert!((207.0..=213.0).contains(&f), "DWT {f} m/s outside the paper's 207-213");
+    let aero = s.loop_aero(2).unwrap();
+    let lin = closed_loop::ideal(&s.truth, &s.candidates, &sp, &aero, path).unwrap();
+    let e = lin.onset(100.0, 400.0, 80).unwrap().unwrap().velocity_m_s;
+    assert!((e / f - 1.0).abs() < 5e-3, "eigen {e} vs frequency {f}");
+    let at = |dt: f64| {
+        let mut tl = TimeLoop::new(&lin, None, dt).unwrap();
+        let ts = TimeSettings {
+            step_s: dt,
+            ..TimeSettings::default()
+        };
+        bisect(&mut tl, s.truth.start.velocity_m_s, &ts, &DetectSettings::default())
+            .unwrap()
+            .velocity_m_s
+    };
+    let (t1, t2) = (at(1e-4), at(5e-5));
+    println!("experimental plate: frequency {f:.3}, eigen {e:.3}, time 10 kHz {t1:.3}, 20 kHz {t2:.3}");
+    assert!((t1 / e - 1.0).abs() < 1e-2, "10 kHz {t1} vs eigen {e}");
+    let ratio = (t2 - e) / (t1 - e);
+    assert!(
+        (0.35..0.65).contains(&ratio),
+        "latency error not first order in the step: {t1} → {t2} (eigen {e})"
+    );
+    // Fig. 17: a pluck decays at 207 m/s and grows at 213 m/s
+    let mut tl = TimeLoop::new(&lin, None, 1e-4).unwrap();
+    let ds = DetectSettings::default();
+    let g =
+        |tl: &mut TimeLoop, v: f64| growth_rate(&tl.run(Velocity::Constant(v), 60_000, &TimeSettings::default()), &ds);
+    assert!(g(&mut tl, 207.0) < 0.0 && g(&mut tl, 213.0) > 0.0);
 }

@@ -132,7 +132,11 @@ fn a_delay_of_a_few_milliseconds_destabilises_a_high_frequency_branch() {
         .find(|r| r["remedy"] == "delay alone" && r["delay_ms"].as_f64() == Some(3.0))
         .unwrap();
     let (fe, ve) = (r["frequency_hz"].as_f64().unwrap(), r["speed_m_s"].as_f64().unwrap());
-    assert!((fe / freq(3) - 1.0).abs() < 0.02 && (ve / speed(3) - 1.0).abs() < 0.03, "{r} vs {}", sweeps[3]);
+    assert!(
+        (fe / freq(3) - 1.0).abs() < 0.02 && (ve / speed(3) - 1.0).abs() < 0.03,
+        "{r} vs {}",
+        sweeps[3]
+    );
 }
 
 #[test]
@@ -210,9 +214,25 @@ fn eigen_and_time_methods_agree_with_the_frequency_domain() {
 #[test]
 fn loop_method_misuse_is_one_clear_line() {
     let cases: [(&[&str], &str); 4] = [
-        (&["loop", "paper-plate", "--method", "time", "--delay-ms", "0.05"], "whole samples"),
-        (&["loop", "paper-plate", "--noise-model", "sensor", "--noise-percent", "10"], "--method time"),
-        (&["loop", "paper-plate", "--actuation", "controlled", "--ramp-rate", "2"], "--method time"),
+        (
+            &["loop", "paper-plate", "--method", "time", "--delay-ms", "0.05"],
+            "whole samples",
+        ),
+        (
+            &[
+                "loop",
+                "paper-plate",
+                "--noise-model",
+                "sensor",
+                "--noise-percent",
+                "10",
+            ],
+            "--method time",
+        ),
+        (
+            &["loop", "paper-plate", "--actuation", "controlled", "--ramp-rate", "2"],
+            "--method time",
+        ),
         (&["loop", "paper-plate", "--band-limit-hz=-3"], "--band-limit-hz -3"),
     ];
     for (args, want) in cases {

@@ -151,8 +151,10 @@ fn bad_flutter_input_names_key_and_value() {
         common::assert_one_line_error(&out, &needles);
     }
     // a case with no [flutter] section
+    let bare = common::case_without("experimental-plate", "flutter");
+    let bare = bare.path().to_str().unwrap();
     for extra in [&[][..], &["--method", "pk"][..]] {
-        let mut args = vec!["flutter", "experimental-plate", "-o", o];
+        let mut args = vec!["flutter", bare, "-o", o];
         args.extend_from_slice(extra);
         common::assert_one_line_error(&dwt(&args), &["flutter", "no [flutter] section"]);
     }

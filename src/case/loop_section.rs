@@ -27,6 +27,9 @@ pub struct LoopSection {
     /// Modes m of the loop's aerodynamic model (default min(j, aero.n_modes)).
     #[serde(default)]
     pub modes: Option<usize>,
+    /// Which truth modes (1-based) the aero model carries, instead of the first m (e.g. the two that flutter).
+    #[serde(default)]
+    pub aero_mode_list: Option<Vec<usize>>,
     /// Relative mode-shape error ε in percent.
     #[serde(default)]
     pub noise_percent: f64,
@@ -49,6 +52,9 @@ pub struct LoopSection {
     /// more than the reference RFA of [aero.rfa]).
     #[serde(default = "d_aero_lags")]
     pub aero_lags: usize,
+    /// The two speeds (m/s) of the time method's free-decay plot (default ±2 % of the detected speed).
+    #[serde(default)]
+    pub decay_speeds_m_s: Option<[f64; 2]>,
 }
 
 fn d_points() -> usize {
@@ -77,6 +83,7 @@ impl Default for LoopSection {
             nodes: None,
             placement: PlacementChoice::default(),
             modes: None,
+            aero_mode_list: None,
             noise_percent: 0.0,
             delay_ms: 0.0,
             seed: d_seed(),
@@ -84,6 +91,7 @@ impl Default for LoopSection {
             search_seeds: d_search_seeds(),
             max_condition: d_max_condition(),
             aero_lags: d_aero_lags(),
+            decay_speeds_m_s: None,
         }
     }
 }
@@ -101,6 +109,15 @@ impl LoopSection {
         }
         if self.modes == Some(0) {
             return Err(("loop.modes", "0".into(), "must be >= 1"));
+        }
+        if let Some(l) = &self.aero_mode_list {
+            if l.is_empty() || l.contains(&0) || l.iter().enumerate().any(|(k, i)| l[..k].contains(i)) {
+                return Err((
+                    "loop.aero_mode_list",
+                    format!("{l:?}"),
+                    "name distinct modes, numbered from 1",
+                ));
+            }
         }
         for (key, v) in [
             ("loop.noise_percent", self.noise_percent),
@@ -126,6 +143,11 @@ impl LoopSection {
                 self.max_condition.to_string(),
                 "must be finite and >= 1 (a condition number is at least 1)",
             ));
+        }
+        if let Some(d) = self.decay_speeds_m_s {
+            if d.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+                return Err(("loop.decay_speeds_m_s", format!("{d:?}"), "two speeds, finite and > 0"));
+            }
         }
         if self.aero_lags == 0 || self.aero_lags > 20 {
             return Err(("loop.aero_lags", self.aero_lags.to_string(), "must be in 1..=20"));

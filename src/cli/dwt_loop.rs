@@ -1,12 +1,12 @@
 //! `dwt loop CASE`: the DWT's flutter speed for a set of points, against the reference on the same truth
 //! (paper Sects. 3-4; frequency domain, ideal actuation: Q_dwt = P Q_mm T e^{−iωτ}).
 
+use super::loop_methods::{compute, LoopOptions, Method};
 use super::{output, CaseArgs};
 use anyhow::{anyhow, Result};
 use clap::{Args, ValueEnum};
 use dwt::dwt_flutter::LoopSpec;
 use dwt::placement::Placement;
-use super::loop_methods::{compute, LoopOptions, Method};
 use serde_json::json;
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -61,6 +61,10 @@ pub struct LoopArgs {
     /// Modes m of the loop's aerodynamic model [default: loop.modes, else min(j, aero.n_modes)].
     #[arg(long)]
     pub modes: Option<usize>,
+    /// Which truth modes (1-based, comma-separated) the aero model carries, instead of the first m
+    /// [default: loop.aero_mode_list].
+    #[arg(long, value_delimiter = ',')]
+    pub aero_modes: Option<Vec<usize>>,
     /// Relative noise level ε in percent [default: loop.noise_percent, 0].
     #[arg(long)]
     pub noise_percent: Option<f64>,
@@ -82,6 +86,10 @@ pub struct LoopArgs {
     /// Compensate the delay by extrapolating the measured motion τ ahead (U + τU̇ + τ²Ü/2).
     #[arg(long)]
     pub compensate: bool,
+    /// Time method: the two speeds of the free-decay plot, m/s [default: loop.decay_speeds_m_s, else ±2 % of
+    /// the detected speed].
+    #[arg(long, value_delimiter = ',', num_args = 2)]
+    pub decays: Option<Vec<f64>>,
     /// Time method: also ramp the velocity at this rate (m/s²) from 97 % of the detected speed.
     #[arg(long)]
     pub ramp_rate: Option<f64>,
@@ -104,7 +112,13 @@ impl From<PlacementKind> for dwt::case::loop_section::PlacementChoice {
 }
 
 /// The points of a loop command: by hand, EfI, or the spillover-aware search seeded from EfI.
-pub fn choose_points(s: &LoopSetup, nodes: Option<&[u32]>, j: usize, m: usize, kind: PlacementKind) -> Result<Placement> {
+pub fn choose_points(
+    s: &LoopSetup,
+    nodes: Option<&[u32]>,
+    j: usize,
+    m: usize,
+    kind: PlacementKind,
+) -> Result<Placement> {
     dwt::pipeline::dwt_loop::choose_points(s, nodes, j, m, kind.into()).map_err(|e| anyhow!("{e}"))
 }
 
@@ -133,8 +147,17 @@ pub fn run(args: &LoopArgs) -> Result<()> {
             "--noise-model sensor/both: sensor noise lives in the time-domain loop; use --method time"
         ));
     }
+    if let Some(d) = args
+        .decays
+        .as_ref()
+        .filter(|d| d.iter().any(|v| !(v.is_finite() && *v > 0.0)))
+    {
+        return Err(anyhow!("--decays {d:?}: two speeds, finite and > 0"));
+    }
     if args.ramp_rate.is_some() && args.method != LoopMethod::Time {
-        return Err(anyhow!("--ramp-rate: a velocity ramp is a time-domain run; use --method time"));
+        return Err(anyhow!(
+            "--ramp-rate: a velocity ramp is a time-domain run; use --method time"
+        ));
     }
     let lc = args.case.load()?;
     let s = setup(&lc)?;
@@ -142,7 +165,13 @@ pub fn run(args: &LoopArgs) -> Result<()> {
     let sec = &s.section;
     let nodes = args.nodes.clone().or_else(|| sec.nodes.clone());
     let j = nodes.as_ref().map_or(args.points.unwrap_or(sec.points), |n| n.len());
-    let m = args.modes.or(sec.modes).unwrap_or(j.min(s.case_aero_modes));
+    let mode_list = args.aero_modes.clone().or_else(|| sec.aero_mode_list.clone());
+    let m = mode_list
+        .as_ref()
+        .map(|l| l.len())
+        .or(args.modes)
+        .or(sec.modes)
+        .unwrap_or(j.min(s.case_aero_modes));
     let kind = args.placement.unwrap_or(match sec.placement {
         dwt::case::loop_section::PlacementChoice::Efi => PlacementKind::Efi,
         dwt::case::loop_section::PlacementChoice::Spillover => PlacementKind::Spillover,
@@ -158,6 +187,7 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         delay_s: delay_ms * 1e-3,
         shape_noise: if shape { noise_percent / 100.0 } else { 0.0 },
         seed,
+        aero_mode_list: mode_list.clone(),
     };
     let method = match args.method {
         LoopMethod::Frequency => Method::Frequency,
@@ -189,6 +219,7 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         "placement": match (nodes.is_some(), kind) { (true, _) => "by_hand", (_, PlacementKind::Efi) => "efi", _ => "spillover" },
         "points": spec.points,
         "modes": m,
+        "aero_modes": spec.aero_mode_indices().iter().map(|i| i + 1).collect::<Vec<_>>(),
         "truth_modes": s.truth.n_modes(),
         "delay_ms": delay_ms,
         "band_limit_hz": args.band_limit_hz,
@@ -213,7 +244,9 @@ pub fn run(args: &LoopArgs) -> Result<()> {
     let dir = output::out_dir(&args.case.out, &s.name)?;
     let mut files = vec!["loop.json".to_string()];
     if let (Some(mut tl), Some(v)) = (ans.time_loop, speed) {
-        files.extend(super::loop_plots::free_decays(&dir, &mut tl, v, &opts)?);
+        let decays = args.decays.clone().or_else(|| sec.decay_speeds_m_s.map(|d| d.to_vec()));
+        let decays = decays.map(|d| [d[0], d[1]]);
+        files.extend(super::loop_plots::free_decays(&dir, &mut tl, v, decays, &opts)?);
         if let Some(r) = &ans.ramp {
             files.extend(super::loop_plots::ramp(&dir, r)?);
         }
@@ -254,7 +287,11 @@ pub fn run(args: &LoopArgs) -> Result<()> {
             println!("the same loop in the frequency domain (exact aero): {f:.3} m/s");
         }
     }
-    if let Some(r) = out.get("ramp").and_then(|r| r.get("onset_m_s")).and_then(|v| v.as_f64()) {
+    if let Some(r) = out
+        .get("ramp")
+        .and_then(|r| r.get("onset_m_s"))
+        .and_then(|v| v.as_f64())
+    {
         println!(
             "velocity ramp at {} m/s²: growth starts at {r:.2} m/s (bias {:+.2} m/s against the bisection)",
             args.ramp_rate.unwrap_or(0.0),
@@ -264,6 +301,11 @@ pub fn run(args: &LoopArgs) -> Result<()> {
     if let Some(d) = out["divergence_speed_m_s"].as_f64() {
         println!("loop static divergence: {d:.1} m/s");
     }
-    println!("first instability: {}; files in {}: {}", ans.first, dir.display(), files.join(", "));
+    println!(
+        "first instability: {}; files in {}: {}",
+        ans.first,
+        dir.display(),
+        files.join(", ")
+    );
     Ok(())
 }

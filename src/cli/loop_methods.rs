@@ -57,7 +57,13 @@ pub fn loop_controller(s: &LoopSetup, spec: &LoopSpec) -> Result<(dwt::rig::RigD
     s.loop_controller(spec).map_err(|e| anyhow!("{e}"))
 }
 
-fn linear(s: &LoopSetup, spec: &LoopSpec, aero: &LoopAero, path: SignalPath, ctl: Option<&(dwt::rig::RigDesign, ControllerDesign)>) -> Result<LinearLoop> {
+fn linear(
+    s: &LoopSetup,
+    spec: &LoopSpec,
+    aero: &LoopAero,
+    path: SignalPath,
+    ctl: Option<&(dwt::rig::RigDesign, ControllerDesign)>,
+) -> Result<LinearLoop> {
     match ctl {
         Some((rig, d)) => closed_loop::controlled(&s.truth, &s.candidates, spec, aero, path, rig, &d.controller),
         None => closed_loop::ideal(&s.truth, &s.candidates, spec, aero, path),
@@ -67,7 +73,11 @@ fn linear(s: &LoopSetup, spec: &LoopSpec, aero: &LoopAero, path: SignalPath, ctl
 
 pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAnswer> {
     let eq = loops::equivalence(&s.truth, &s.candidates, spec).map_err(|e| anyhow!("{e}"))?;
-    let ctl = if o.controlled { Some(loop_controller(s, spec)?) } else { None };
+    let ctl = if o.controlled {
+        Some(loop_controller(s, spec)?)
+    } else {
+        None
+    };
     let tracking = ctl.as_ref().map(|(_, d)| (&d.plant, &d.controller));
     let plain_delay = o.path.band_limit_hz.is_none() && o.path.compensation_s == 0.0 && !o.controlled;
     // frequency domain: the full p-k sweep when the path is a pure delay (it sees every branch), the
@@ -85,7 +95,9 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
         }
     }
     let divergence = loops::divergence_speed(&s.truth, &eq);
-    let controller_json = ctl.as_ref().map(|(_, d)| json!({"order": d.order, "gamma": d.gamma, "hinf_norm": d.hinf_norm}));
+    let controller_json = ctl
+        .as_ref()
+        .map(|(_, d)| json!({"order": d.order, "gamma": d.gamma, "hinf_norm": d.hinf_norm}));
     let mut ans = LoopAnswer {
         speed_m_s: f_speed,
         frequency_hz: f_freq,
@@ -113,7 +125,7 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
             };
         }
         Method::Eigen | Method::Time => {
-            let aero = loop_aero(s, spec.aero_modes)?;
+            let aero = s.loop_aero_in(&spec.aero_mode_indices()).map_err(|e| anyhow!("{e}"))?;
             let lin = linear(s, spec, &aero, o.path, ctl.as_ref())?;
             let v = &s.truth.settings.velocities_m_s;
             let (v_lo, v_hi) = (v[0], v[v.len() - 1]);
@@ -129,7 +141,8 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
             ans.frequency_hz = onset.map(|o| o.frequency_hz);
             ans.first = onset.map_or("none", |o| o.kind);
             if o.method == Method::Time {
-                let mut tl = TimeLoop::new(&lin, ctl.as_ref().map(|(_, d)| &d.discrete), LOOP_STEP_S).map_err(|e| anyhow!("{e}"))?;
+                let mut tl = TimeLoop::new(&lin, ctl.as_ref().map(|(_, d)| &d.discrete), LOOP_STEP_S)
+                    .map_err(|e| anyhow!("{e}"))?;
                 let ts = TimeSettings {
                     step_s: LOOP_STEP_S,
                     sensor_noise: o.sensor_noise,

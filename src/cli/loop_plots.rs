@@ -9,8 +9,15 @@ use dwt::closed_loop::detect::RampOnset;
 use dwt::closed_loop::time_domain::{TimeLoop, TimeSettings, Velocity};
 use std::path::Path;
 
-/// Responses at 0.98 and 1.02 × the flutter speed: the displacement of point 1 over 3 s, CSV and PNG.
-pub fn free_decays(dir: &Path, tl: &mut TimeLoop, v_f: f64, o: &LoopOptions) -> Result<Vec<String>> {
+/// Responses after a pluck at two speeds (default 0.98 and 1.02 × the flutter speed; the paper's Fig. 17 uses
+/// 207 and 213 m/s): the displacement of point 1 over 3 s, CSV and PNG.
+pub fn free_decays(
+    dir: &Path,
+    tl: &mut TimeLoop,
+    v_f: f64,
+    speeds: Option<[f64; 2]>,
+    o: &LoopOptions,
+) -> Result<Vec<String>> {
     let ts = TimeSettings {
         sensor_noise: o.sensor_noise,
         seed: o.seed,
@@ -19,8 +26,9 @@ pub fn free_decays(dir: &Path, tl: &mut TimeLoop, v_f: f64, o: &LoopOptions) -> 
     let n = (3.0 / tl.step_s()).round() as usize;
     let mut series = Vec::new();
     let mut cols = Vec::new();
-    for f in [0.98, 1.02] {
-        let v = f * v_f;
+    let speeds = speeds.unwrap_or([0.98 * v_f, 1.02 * v_f]);
+    for v in speeds {
+        let f = v / v_f;
         let rec = tl.run(Velocity::Constant(v), n, &ts);
         let j = rec.n_points;
         let pts: Vec<(f64, f64)> = (0..n)
@@ -29,7 +37,7 @@ pub fn free_decays(dir: &Path, tl: &mut TimeLoop, v_f: f64, o: &LoopOptions) -> 
             .collect();
         cols.push(pts.clone());
         series.push(Series {
-            name: format!("{v:.1} m/s ({:+.0} %)", 100.0 * (f - 1.0)),
+            name: format!("{v:.1} m/s ({:+.1} % of {v_f:.1})", 100.0 * (f - 1.0)),
             points: pts,
             markers: false,
             colour: None,
@@ -37,14 +45,21 @@ pub fn free_decays(dir: &Path, tl: &mut TimeLoop, v_f: f64, o: &LoopOptions) -> 
     }
     output::write_csv(
         &dir.join("loop_decays.csv"),
-        &["time_s".into(), "below_mm".into(), "above_mm".into()],
+        &[
+            "time_s".into(),
+            format!("at_{:.1}_m_s_mm", speeds[0]),
+            format!("at_{:.1}_m_s_mm", speeds[1]),
+        ],
         (0..cols[0].len()).map(|i| vec![cols[0][i].0, cols[0][i].1, cols[1][i].1]),
     )?;
     let above = series.pop().expect("two runs");
     let below = series.pop().expect("two runs");
     stacked(
         &dir.join("loop_decays.png"),
-        &format!("Time-domain DWT loop after a pluck, 2 % below and above {v_f:.1} m/s"),
+        &format!(
+            "Time-domain DWT loop after a pluck at {:.1} and {:.1} m/s (detected flutter {v_f:.1} m/s)",
+            speeds[0], speeds[1]
+        ),
         "time [s]",
         ("point 1 [mm]", &[below]),
         ("point 1 [mm]", &[above]),
@@ -54,7 +69,11 @@ pub fn free_decays(dir: &Path, tl: &mut TimeLoop, v_f: f64, o: &LoopOptions) -> 
 }
 
 pub fn ramp(dir: &Path, r: &RampOnset) -> Result<Vec<String>> {
-    let pts: Vec<(f64, f64)> = r.envelope.iter().map(|p| (p.0, p.1 / std::f64::consts::LN_10)).collect();
+    let pts: Vec<(f64, f64)> = r
+        .envelope
+        .iter()
+        .map(|p| (p.0, p.1 / std::f64::consts::LN_10))
+        .collect();
     output::write_csv(
         &dir.join("loop_ramp.csv"),
         &["time_s".into(), "log10_rms_m".into()],
@@ -62,7 +81,10 @@ pub fn ramp(dir: &Path, r: &RampOnset) -> Result<Vec<String>> {
     )?;
     lines(
         &dir.join("loop_ramp.png"),
-        &format!("Velocity ramp at {} m/s²: growth from {:.1} m/s (t = {:.2} s)", r.rate_m_s2, r.velocity_m_s, r.time_s),
+        &format!(
+            "Velocity ramp at {} m/s²: growth from {:.1} m/s (t = {:.2} s)",
+            r.rate_m_s2, r.velocity_m_s, r.time_s
+        ),
         "time [s]",
         "log10 RMS point displacement [log10 m]",
         &[Series {

@@ -428,7 +428,8 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
             if comp {
                 path.compensation_s = d * 1e-3;
             }
-            let lin = dwt::closed_loop::ideal(&s.truth, &s.candidates, &nominal, &aero, path).map_err(|e| anyhow!("{e}"))?;
+            let lin =
+                dwt::closed_loop::ideal(&s.truth, &s.candidates, &nominal, &aero, path).map_err(|e| anyhow!("{e}"))?;
             let on = lin.onset(v[0], v[v.len() - 1], 80);
             let (speed, freq, kind, note) = match on {
                 Ok(Some(o)) => (Some(o.velocity_m_s), Some(o.frequency_hz), o.kind, None),
@@ -611,7 +612,12 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
                     r["frequency_hz"].as_f64().unwrap_or(f64::NAN),
                     r["kind"].as_str().unwrap_or("")
                 ),
-                None => println!("  {:<26} {:>5} ms: {}", r["remedy"].as_str().unwrap_or(""), r["delay_ms"], r["kind"].as_str().unwrap_or("")),
+                None => println!(
+                    "  {:<26} {:>5} ms: {}",
+                    r["remedy"].as_str().unwrap_or(""),
+                    r["delay_ms"],
+                    r["kind"].as_str().unwrap_or("")
+                ),
             }
         }
         println!(

@@ -33,7 +33,11 @@ pub struct NoiseStudyArgs {
 const MODELS: [(&str, bool, bool); 3] = [("shape", true, false), ("sensor", false, true), ("both", true, true)];
 
 pub fn run(a: &NoiseStudyArgs) -> Result<()> {
-    if let Some(e) = a.noise_percent.iter().find(|e| !(e.is_finite() && (0.0..100.0).contains(*e))) {
+    if let Some(e) = a
+        .noise_percent
+        .iter()
+        .find(|e| !(e.is_finite() && (0.0..100.0).contains(*e)))
+    {
         return Err(anyhow!("--noise-percent {e}: must be in [0, 100)"));
     }
     if a.seeds == 0 || a.seeds > 1000 {
@@ -54,7 +58,8 @@ pub fn run(a: &NoiseStudyArgs) -> Result<()> {
             seed,
             ..LoopSpec::nominal(pl.node_ids(), m)
         };
-        let lin = closed_loop::ideal(&s.truth, &s.candidates, &spec, &aero, SignalPath::delay(0.0)).map_err(|e| anyhow!("{e}"))?;
+        let lin = closed_loop::ideal(&s.truth, &s.candidates, &spec, &aero, SignalPath::delay(0.0))
+            .map_err(|e| anyhow!("{e}"))?;
         let mut tl = TimeLoop::new(&lin, None, 1e-4).map_err(|e| anyhow!("{e}"))?;
         let ts = TimeSettings {
             sensor_noise: sensor,
@@ -63,7 +68,8 @@ pub fn run(a: &NoiseStudyArgs) -> Result<()> {
         };
         Ok(bisect(&mut tl, v_ref, &ts, &detect).map(|d| d.velocity_m_s))
     };
-    let clean = speed(0.0, 0.0, 0)?.ok_or_else(|| anyhow!("the noise-free time-domain loop shows no flutter near the reference"))?;
+    let clean = speed(0.0, 0.0, 0)?
+        .ok_or_else(|| anyhow!("the noise-free time-domain loop shows no flutter near the reference"))?;
     let cells: Vec<(&str, f64)> = MODELS
         .iter()
         .flat_map(|(name, _, _)| a.noise_percent.iter().map(move |e| (*name, *e)))
@@ -97,7 +103,8 @@ pub fn run(a: &NoiseStudyArgs) -> Result<()> {
     }
     pb.finish_and_clear();
     let dir = out_dir(&a.case.out, &s.name)?;
-    let mut csv = String::from("model,noise_percent,mean_error_pct,sd_error_pct,mean_abs_error_pct,bias_vs_clean_pct,failures\n");
+    let mut csv =
+        String::from("model,noise_percent,mean_error_pct,sd_error_pct,mean_abs_error_pct,bias_vs_clean_pct,failures\n");
     for r in &rows {
         csv += &format!(
             "{},{},{:.4},{:.4},{:.4},{:.4},{}\n",
@@ -139,7 +146,10 @@ pub fn run(a: &NoiseStudyArgs) -> Result<()> {
         print_json(&out);
     } else {
         print!("{md}");
-        println!("\n{elapsed:.1} s; files in {}: noise.csv, noise.md, noise.json", dir.display());
+        println!(
+            "\n{elapsed:.1} s; files in {}: noise.csv, noise.md, noise.json",
+            dir.display()
+        );
     }
     Ok(())
 }

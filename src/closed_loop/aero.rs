@@ -20,6 +20,8 @@ use serde::{Deserialize, Serialize};
 pub struct LoopAero {
     /// Modes m the model carries.
     pub n_modes: usize,
+    /// Which truth modes (0-based).
+    pub mode_indices: Vec<usize>,
     pub mach: f64,
     pub b_ref_m: f64,
     /// Largest reduced frequency of the fit.
@@ -42,29 +44,45 @@ impl LoopAero {
     /// Minimum-state fit of Q_mm (the first `m` modes of `gaf`) at `mach` over every k of `gaf`; k up to
     /// `k_full_weight` count fully, those above with weight (k_full_weight / k)^TAIL_EXPONENT (the tail beyond the flutter
     /// region only has to keep the high-frequency loop stable, not accurate to the last per cent).
-    pub fn fit(gaf: &GafSet, mach: f64, m: usize, settings: &RfaSettings, k_full_weight: f64) -> Result<LoopAero, AeroError> {
+    pub fn fit(
+        gaf: &GafSet,
+        mach: f64,
+        modes: &[usize],
+        settings: &RfaSettings,
+        k_full_weight: f64,
+    ) -> Result<LoopAero, AeroError> {
+        let m = modes.len();
         settings.validate()?;
         let mi = gaf
             .mach
             .iter()
             .position(|x| (x - mach).abs() < 1e-12)
             .ok_or_else(|| crate::aero::error::invalid("mach", mach, "not in the GAF set's Mach list"))?;
-        if m == 0 || m > gaf.n_modes {
+        if m == 0 || modes.iter().any(|&i| i >= gaf.n_modes) {
             return Err(crate::aero::error::invalid(
                 "loop.modes",
-                m,
+                format!("{modes:?}"),
                 format!("the GAF set carries {} modes", gaf.n_modes),
             ));
         }
         let table = GafTable {
             k: gaf.k.clone(),
             q: (0..gaf.k.len())
-                .map(|i| gaf.q_matrix(mi, i).view((0, 0), (m, m)).into_owned())
+                .map(|i| {
+                    let q = gaf.q_matrix(mi, i);
+                    DMatrix::from_fn(m, m, |r, c| q[(modes[r], modes[c])])
+                })
                 .collect(),
             k_weights: Some(
                 gaf.k
                     .iter()
-                    .map(|&k| if k <= k_full_weight { 1.0 } else { (k_full_weight / k).powf(TAIL_EXPONENT) })
+                    .map(|&k| {
+                        if k <= k_full_weight {
+                            1.0
+                        } else {
+                            (k_full_weight / k).powf(TAIL_EXPONENT)
+                        }
+                    })
                     .collect(),
             ),
         };
@@ -73,6 +91,7 @@ impl LoopAero {
         let fit = MinimumStateFit::fit(&table, &lags, settings)?;
         Ok(LoopAero {
             n_modes: m,
+            mode_indices: modes.to_vec(),
             mach,
             b_ref_m: gaf.b_ref_m,
             k_max: gaf.k.iter().cloned().fold(0.0, f64::max),
@@ -118,7 +137,8 @@ impl LoopAero {
         let mut d = DMatrix::zeros(j, 3 * j);
         d.view_mut((0, 0), (j, j)).copy_from(&(fm * &a.a0 * est * q));
         d.view_mut((0, j), (j, j)).copy_from(&(fm * &a.a1 * est * (q * tb)));
-        d.view_mut((0, 2 * j), (j, j)).copy_from(&(fm * &a.a2 * est * (q * tb * tb)));
+        d.view_mut((0, 2 * j), (j, j))
+            .copy_from(&(fm * &a.a2 * est * (q * tb * tb)));
         StateSpace {
             a: DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(nl, a.lags.iter().map(|g| -g / tb))),
             b,

@@ -7,7 +7,12 @@ use nalgebra::DMatrix;
 /// M q̈ + C q̇ + K q = Φ_jᵀ f: inputs the point forces f (j), outputs [U; U̇; Ü] (3j) at the points,
 /// states [q; q̇]. The acceleration feeds the force through (Ü = Φ_j M⁻¹ Φ_jᵀ f + ...).
 #[allow(non_snake_case)]
-pub fn structure(m: &DMatrix<f64>, c: &DMatrix<f64>, k: &DMatrix<f64>, phi_j: &DMatrix<f64>) -> Result<StateSpace, String> {
+pub fn structure(
+    m: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    k: &DMatrix<f64>,
+    phi_j: &DMatrix<f64>,
+) -> Result<StateSpace, String> {
     let n = m.nrows();
     let j = phi_j.nrows();
     let chol = m
@@ -106,7 +111,10 @@ mod tests {
         let f = band_limit(50.0, 1).unwrap();
         let w = 2.0 * std::f64::consts::PI * 50.0;
         let h = f.eval(Complex::new(0.0, w)).unwrap()[(0, 0)];
-        assert!((h.norm() - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12, "−3 dB at the cut-off");
+        assert!(
+            (h.norm() - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12,
+            "−3 dB at the cut-off"
+        );
         assert!((h - band_limit_response(50.0, w)).norm() < 1e-12);
         assert!((f.eval(Complex::new(0.0, 0.0)).unwrap()[(0, 0)].re - 1.0).abs() < 1e-12);
     }

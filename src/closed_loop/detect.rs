@@ -37,7 +37,10 @@ pub fn envelope(rec: &Record, window_s: f64) -> Vec<(f64, f64)> {
     let n = rec.n_samples();
     (0..n / w)
         .map(|i| {
-            let s: f64 = rec.displacement_m[i * w * j..(i + 1) * w * j].iter().map(|v| v * v).sum();
+            let s: f64 = rec.displacement_m[i * w * j..(i + 1) * w * j]
+                .iter()
+                .map(|v| v * v)
+                .sum();
             let t = (i as f64 + 0.5) * w as f64 * rec.step_s;
             (t, 0.5 * (s / (w * j) as f64).max(f64::MIN_POSITIVE).ln())
         })
@@ -49,7 +52,10 @@ fn slope(pts: &[(f64, f64)]) -> f64 {
     if n < 2.0 {
         return f64::NAN;
     }
-    let (mt, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let (mt, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
     let sxy: f64 = pts.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum();
     let sxx: f64 = pts.iter().map(|p| (p.0 - mt).powi(2)).sum();
     sxy / sxx
@@ -155,7 +161,14 @@ pub struct RampOnset {
 /// log-RMS envelope (a parabola through the lowest window and its neighbours). For a slowly varying loop
 /// d ln A/dt = σ(V(t)), so the minimum sits where σ crosses zero; the windows and the time the flutter mode
 /// needs to dominate bias it by about a window times the rate.
-pub fn ramp(lp: &mut TimeLoop, start_m_s: f64, rate_m_s2: f64, run_s: f64, time: &TimeSettings, s: &DetectSettings) -> Option<RampOnset> {
+pub fn ramp(
+    lp: &mut TimeLoop,
+    start_m_s: f64,
+    rate_m_s2: f64,
+    run_s: f64,
+    time: &TimeSettings,
+    s: &DetectSettings,
+) -> Option<RampOnset> {
     let n = (run_s / lp.step_s()).round() as usize;
     let vel = Velocity::Ramp { start_m_s, rate_m_s2 };
     let rec = lp.run(vel, n, time);

@@ -13,7 +13,12 @@ use nalgebra::DMatrix;
 
 /// H(ω) (j × j) of the signal path, with the tracking T(iω) = (I + G K)⁻¹ G K of the force loop (G: voltages
 /// → forces of the rig, K: the continuous controller) when given.
-pub fn path_response(path: &SignalPath, j: usize, tracking: Option<(&StateSpace, &StateSpace)>, omega: f64) -> DMatrix<C64> {
+pub fn path_response(
+    path: &SignalPath,
+    j: usize,
+    tracking: Option<(&StateSpace, &StateSpace)>,
+    omega: f64,
+) -> DMatrix<C64> {
     let mut scalar = C64::from_polar(1.0, -omega * path.delay_s);
     if let Some(fc) = path.band_limit_hz {
         scalar *= band_limit_response(fc, omega);
@@ -36,7 +41,12 @@ pub fn path_response(path: &SignalPath, j: usize, tracking: Option<(&StateSpace,
 }
 
 /// The loop's neutral point by continuation from the truth's flutter point through the whole path.
-pub fn onset(truth: &Truth, eq: &Equivalence, path: &SignalPath, tracking: Option<(&StateSpace, &StateSpace)>) -> Option<FlutterPoint> {
+pub fn onset(
+    truth: &Truth,
+    eq: &Equivalence,
+    path: &SignalPath,
+    tracking: Option<(&StateSpace, &StateSpace)>,
+) -> Option<FlutterPoint> {
     let j = eq.n_points;
     let h = |omega: f64| path_response(path, j, tracking, omega);
     truth.solver().dwt_point_path(truth.start, eq, &h)

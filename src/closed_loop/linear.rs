@@ -93,7 +93,9 @@ impl LinearLoop {
             Actuation::Ideal { structure } => {
                 // inputs [f (j), motion (3j)], outputs [motion (3j), f_ref delayed (j)]
                 let sys = structure.append(&forcing);
-                let w = Wiring::new(4 * j, 4 * j).connect(0, 3 * j, j, 1.0).connect(j, 0, 3 * j, 1.0);
+                let w = Wiring::new(4 * j, 4 * j)
+                    .connect(0, 3 * j, j, 1.0)
+                    .connect(j, 0, 3 * j, 1.0);
                 sys.close(&w.h)
             }
             Actuation::Controlled { rig, controller } => {
@@ -152,7 +154,11 @@ impl LinearLoop {
                     }
                 }
                 // the root that crossed is the one just above the boundary
-                let kind = if top.frequency_hz < 1e-6 { "divergence" } else { "flutter" };
+                let kind = if top.frequency_hz < 1e-6 {
+                    "divergence"
+                } else {
+                    "flutter"
+                };
                 return Ok(Some(LoopOnset {
                     velocity_m_s: 0.5 * (lo + hi),
                     frequency_hz: top.frequency_hz,

@@ -55,9 +55,18 @@ pub fn invalid(field: &str, value: impl ToString, reason: impl Into<String>) -> 
 }
 
 /// The rig of the loop: the truth's modes with one exciter at each point (tz), the case's parameters.
-pub fn loop_rig(truth: &Truth, spec: &LoopSpec, params: &[ExciterParams], internal_step_s: f64) -> Result<RigDesign, LoopError> {
+pub fn loop_rig(
+    truth: &Truth,
+    spec: &LoopSpec,
+    params: &[ExciterParams],
+    internal_step_s: f64,
+) -> Result<RigDesign, LoopError> {
     if params.is_empty() {
-        return Err(invalid("exciters", "none", "a controlled loop needs exciter parameters"));
+        return Err(invalid(
+            "exciters",
+            "none",
+            "a controlled loop needs exciter parameters",
+        ));
     }
     let exciters = spec
         .points
@@ -81,7 +90,13 @@ pub fn loop_rig(truth: &Truth, spec: &LoopSpec, params: &[ExciterParams], intern
 }
 
 /// The linear loop of `spec` with ideal actuation.
-pub fn ideal(truth: &Truth, c: &Candidates, spec: &LoopSpec, aero: &LoopAero, path: SignalPath) -> Result<LinearLoop, LoopError> {
+pub fn ideal(
+    truth: &Truth,
+    c: &Candidates,
+    spec: &LoopSpec,
+    aero: &LoopAero,
+    path: SignalPath,
+) -> Result<LinearLoop, LoopError> {
     let eq = equivalence(truth, c, spec)?;
     check_aero(aero, &eq)?;
     let phi_j = point_shapes(c, &spec.points, truth.n_modes())?;
@@ -129,11 +144,14 @@ pub fn controlled(
 }
 
 fn check_aero(aero: &LoopAero, eq: &crate::equivalence::Equivalence) -> Result<(), LoopError> {
-    if aero.n_modes != eq.n_aero_modes {
+    if aero.mode_indices != eq.aero_mode_indices {
         return Err(invalid(
             "loop.modes",
-            eq.n_aero_modes,
-            format!("the loop's aero model was fitted in {} modes", aero.n_modes),
+            format!("{:?}", eq.aero_mode_indices.iter().map(|i| i + 1).collect::<Vec<_>>()),
+            format!(
+                "the loop's aero model was fitted in modes {:?}",
+                aero.mode_indices.iter().map(|i| i + 1).collect::<Vec<_>>()
+            ),
         ));
     }
     Ok(())

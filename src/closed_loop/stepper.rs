@@ -24,7 +24,10 @@ pub struct LtiStepper {
 enum Dynamics {
     Modal(ModalStepper),
     /// [A | B] column-major over [x; u].
-    Dense { ab: Vec<f64>, next: Vec<f64> },
+    Dense {
+        ab: Vec<f64>,
+        next: Vec<f64>,
+    },
 }
 
 impl LtiStepper {

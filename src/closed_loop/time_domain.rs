@@ -10,10 +10,10 @@
 //! the previous step (the sensor cannot see the force being computed from it).
 
 use super::linear::{Actuation, LinearLoop};
+use super::stepper::LtiStepper;
 use super::LoopError;
 use crate::control::discretise::{discretise, DiscreteController, Method};
 use crate::control::realisation::ControllerRuntime;
-use super::stepper::LtiStepper;
 use crate::rig::matvec::matvec;
 use nalgebra::DMatrix;
 use rand::SeedableRng;
@@ -50,7 +50,10 @@ impl Default for TimeSettings {
 pub enum Velocity {
     Constant(f64),
     /// V(t) = start + rate t (m/s, m/s²).
-    Ramp { start_m_s: f64, rate_m_s2: f64 },
+    Ramp {
+        start_m_s: f64,
+        rate_m_s2: f64,
+    },
 }
 
 impl Velocity {
@@ -150,7 +153,11 @@ impl TimeLoop {
             ),
             Actuation::Controlled { rig, .. } => {
                 let k = controller.ok_or_else(|| {
-                    super::invalid("actuation", "controlled", "the time-domain loop needs the discrete controller")
+                    super::invalid(
+                        "actuation",
+                        "controlled",
+                        "the time-domain loop needs the discrete controller",
+                    )
                 })?;
                 if (k.step_s - step_s).abs() > 1e-12 * step_s {
                     return Err(super::invalid(
@@ -173,7 +180,9 @@ impl TimeLoop {
             .clone()
             .lu()
             .solve(&(-(&b * nalgebra::DVector::from_element(j, 1.0))))
-            .ok_or_else(|| LoopError::Numerical("the structure's state matrix is singular (a rigid-body mode?)".into()))?;
+            .ok_or_else(|| {
+                LoopError::Numerical("the structure's state matrix is singular (a rigid-body mode?)".into())
+            })?;
         let u_max = (c.rows(0, j) * &x_static).amax();
         if !(u_max.is_finite() && u_max > 0.0) {
             return Err(LoopError::Numerical("equal point forces do not move the points".into()));
@@ -189,7 +198,8 @@ impl TimeLoop {
         let band = match path.band_limit_hz {
             Some(fc) => {
                 let one = super::blocks::band_limit(fc, 1).map_err(LoopError::Numerical)?;
-                let dk = discretise(&one, step_s, Method::Tustin, Some(fc)).map_err(|e| LoopError::Numerical(e.to_string()))?;
+                let dk = discretise(&one, step_s, Method::Tustin, Some(fc))
+                    .map_err(|e| LoopError::Numerical(e.to_string()))?;
                 Some((0..j).map(|_| ControllerRuntime::new(&dk)).collect())
             }
             None => None,
@@ -254,7 +264,13 @@ impl TimeLoop {
         noisy
     }
 
-    fn run_once(&mut self, velocity: Velocity, n_samples: usize, settings: &TimeSettings, noise_sd: Option<&[f64]>) -> Record {
+    fn run_once(
+        &mut self,
+        velocity: Velocity,
+        n_samples: usize,
+        settings: &TimeSettings,
+        noise_sd: Option<&[f64]>,
+    ) -> Record {
         let (j, m, nl) = (self.j, self.m, self.nl);
         let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
         let x0: Vec<f64> = self.pluck.iter().map(|p| settings.disturbance_m * p).collect();
@@ -271,7 +287,8 @@ impl TimeLoop {
         let mut xa = vec![0.0; nl];
         let mut ring = vec![0.0; j * (self.delay_samples + 1)];
         let mut head = 0usize;
-        let (mut fref, mut fb, mut e, mut u, mut u_prev) = (vec![0.0; j], vec![0.0; j], vec![0.0; j], vec![0.0; j], vec![0.0; j]);
+        let (mut fref, mut fb, mut e, mut u, mut u_prev) =
+            (vec![0.0; j], vec![0.0; j], vec![0.0; j], vec![0.0; j], vec![0.0; j]);
         let mut sq = vec![0.0; 3 * j];
         let mut rec = Record {
             step_s: self.step_s,
@@ -321,7 +338,11 @@ impl TimeLoop {
             }
             // aero forces (eq 21 in the time domain) from the lag states at t_k
             for r in 0..m {
-                let (r0, r1, r2) = (&self.a0[r * m..(r + 1) * m], &self.a1[r * m..(r + 1) * m], &self.a2[r * m..(r + 1) * m]);
+                let (r0, r1, r2) = (
+                    &self.a0[r * m..(r + 1) * m],
+                    &self.a1[r * m..(r + 1) * m],
+                    &self.a2[r * m..(r + 1) * m],
+                );
                 let mut s = 0.0;
                 for c in 0..m {
                     s += r0[c] * qh[c] + tb * (r1[c] * qhd[c] + tb * r2[c] * qhdd[c]);
@@ -342,12 +363,20 @@ impl TimeLoop {
                 }
             }
             for l in 0..nl {
-                let ex: f64 = self.e_rfa[l * m..(l + 1) * m].iter().zip(&qhd).map(|(a, b)| a * b).sum();
+                let ex: f64 = self.e_rfa[l * m..(l + 1) * m]
+                    .iter()
+                    .zip(&qhd)
+                    .map(|(a, b)| a * b)
+                    .sum();
                 xa[l] = lag_phi[l] * xa[l] + lag_gain[l] * ex;
             }
             // force mapping (eq 28)
             for p in 0..j {
-                fref[p] = self.fmap[p * m..(p + 1) * m].iter().zip(&fbar).map(|(a, b)| a * b).sum();
+                fref[p] = self.fmap[p * m..(p + 1) * m]
+                    .iter()
+                    .zip(&fbar)
+                    .map(|(a, b)| a * b)
+                    .sum();
             }
             if let Some(b) = self.band.as_mut() {
                 for p in 0..j {

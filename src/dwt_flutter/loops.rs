@@ -20,6 +20,9 @@ pub struct LoopSpec {
     /// Relative mode-shape error ε of Φ̂_j (0.1 = 10 %).
     pub shape_noise: f64,
     pub seed: u64,
+    /// The truth modes (1-based) the aero model carries, when not the first `aero_modes`.
+    #[serde(default)]
+    pub aero_mode_list: Option<Vec<usize>>,
 }
 
 impl LoopSpec {
@@ -31,6 +34,15 @@ impl LoopSpec {
             delay_s: 0.0,
             shape_noise: 0.0,
             seed: 0,
+            aero_mode_list: None,
+        }
+    }
+
+    /// The 0-based truth modes of the aero model.
+    pub fn aero_mode_indices(&self) -> Vec<usize> {
+        match &self.aero_mode_list {
+            Some(l) => l.iter().map(|i| i.saturating_sub(1)).collect(),
+            None => (0..self.aero_modes).collect(),
         }
     }
 }
@@ -73,20 +85,37 @@ pub fn equivalence(truth: &Truth, c: &Candidates, spec: &LoopSpec) -> Result<Equ
             reason: format!("the truth carries only {} modes", truth.n_modes()),
         });
     }
-    let hat = phi_j.columns(0, spec.aero_modes).into_owned();
+    let idx = spec.aero_mode_indices();
+    if let Some(l) = &spec.aero_mode_list {
+        let bad = l.iter().find(|&&i| i == 0 || i > truth.n_modes());
+        let dup = l.iter().enumerate().any(|(k, i)| l[..k].contains(i));
+        if l.is_empty() || bad.is_some() || dup || l.len() != spec.aero_modes {
+            return Err(EquivalenceError::Invalid {
+                field: "loop.aero_mode_list".into(),
+                value: format!("{l:?}"),
+                reason: format!(
+                    "name {} distinct modes in 1..={} (the aero model's modes)",
+                    spec.aero_modes,
+                    truth.n_modes()
+                ),
+            });
+        }
+    }
+    let hat = phi_j.select_columns(&idx);
     let hat = if spec.shape_noise > 0.0 {
         perturbed_shapes(&hat, spec.shape_noise, spec.seed)
     } else {
         hat
     };
-    Equivalence::new(&phi_j, &hat)
+    let mut eq = Equivalence::new(&phi_j, &hat)?;
+    eq.aero_mode_indices = idx;
+    Ok(eq)
 }
 
 /// Static divergence of the loop: the lowest q∞ > 0 where K − q∞ Re Q_dwt(0) is singular, as a speed.
 pub fn divergence_speed(truth: &Truth, eq: &Equivalence) -> Option<f64> {
-    let m = eq.n_aero_modes;
     let q0 = truth.spline.value(0.0).map(|z| z.re);
-    let qd = &eq.p * q0.view((0, 0), (m, m)) * &eq.t;
+    let qd = &eq.p * eq.q_mm(&q0) * &eq.t;
     let kinv = truth.st.k.clone().try_inverse()?;
     let mu = crate::linalg::eigenvalues(&(kinv * qd), "K⁻¹ Q_dwt(0) (loop divergence)").ok()?;
     let scale = mu.iter().map(|z| z.norm()).fold(0.0, f64::max);
@@ -114,6 +143,5 @@ pub fn solve(truth: &Truth, c: &Candidates, spec: &LoopSpec) -> Result<LoopFlutt
 
 /// The loop's Q_dwt(ik) = P Q_mm(ik) T at one k (no delay), for tests and plots.
 pub fn q_dwt(truth: &Truth, eq: &Equivalence, k: f64) -> DMatrix<C64> {
-    let m = eq.n_aero_modes;
-    eq.p.map(C64::from) * truth.spline.value(k).view((0, 0), (m, m)) * eq.t.map(C64::from)
+    eq.p.map(C64::from) * eq.q_mm(&truth.spline.value(k)) * eq.t.map(C64::from)
 }

@@ -163,11 +163,9 @@ impl NeutralPointSolver<'_> {
         eq: &crate::equivalence::Equivalence,
         delay_s: f64,
     ) -> Option<FlutterPoint> {
-        let m = eq.n_aero_modes;
         let p = eq.p.map(C64::from);
         let t = eq.t.map(C64::from);
-        let map =
-            |q: &DMatrix<C64>, omega: f64| &p * q.view((0, 0), (m, m)) * &t * C64::from_polar(1.0, -omega * delay_s);
+        let map = |q: &DMatrix<C64>, omega: f64| &p * eq.q_mm(q) * &t * C64::from_polar(1.0, -omega * delay_s);
         self.continue_to(start, &map)
     }
 
@@ -180,11 +178,10 @@ impl NeutralPointSolver<'_> {
         eq: &crate::equivalence::Equivalence,
         path: &dyn Fn(f64) -> DMatrix<C64>,
     ) -> Option<FlutterPoint> {
-        let m = eq.n_aero_modes;
         let pt = eq.phi_j.transpose().map(C64::from);
         let fm = eq.force_map.map(C64::from);
         let t = eq.t.map(C64::from);
-        let map = |q: &DMatrix<C64>, omega: f64| &pt * path(omega) * &fm * q.view((0, 0), (m, m)) * &t;
+        let map = |q: &DMatrix<C64>, omega: f64| &pt * path(omega) * &fm * eq.q_mm(q) * &t;
         self.continue_to(start, &map)
     }
 }

@@ -63,6 +63,9 @@ pub struct Equivalence {
     pub cond_phi_hat: f64,
     /// The true shapes at the points Φ_j (j × n): what the structure feels the point forces through.
     pub phi_j: DMatrix<f64>,
+    /// Which truth modes (0-based) the aero model carries: the first m unless the loop names them.
+    #[serde(default)]
+    pub aero_mode_indices: Vec<usize>,
 }
 
 impl Equivalence {
@@ -113,7 +116,14 @@ impl Equivalence {
             p,
             cond_phi_hat: cond,
             phi_j: phi_j.clone(),
+            aero_mode_indices: (0..m).collect(),
         })
+    }
+
+    /// Q_mm: the rows and columns of a truth GAF matrix of the modes the aero model carries.
+    pub fn q_mm<T: nalgebra::Scalar + Copy>(&self, q: &DMatrix<T>) -> DMatrix<T> {
+        let idx = &self.aero_mode_indices;
+        DMatrix::from_fn(idx.len(), idx.len(), |r, c| q[(idx[r], idx[c])])
     }
 
     /// Q_dwt(ik) = P Q_mm(ik) T at every (Mach, k) of a truth GAF set (n × n; its top-left m × m block is the
@@ -136,7 +146,7 @@ impl Equivalence {
         );
         for (mi, row) in out.q.iter_mut().enumerate() {
             for (ki, q) in row.iter_mut().enumerate() {
-                let qmm = truth.q_matrix(mi, ki).view((0, 0), (m, m)).into_owned();
+                let qmm = self.q_mm(&truth.q_matrix(mi, ki));
                 *q = ComplexMatrix::from_matrix(&(&pc * qmm * &tc));
             }
         }

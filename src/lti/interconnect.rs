@@ -19,9 +19,9 @@ impl StateSpace {
             ));
         }
         let lhs = DMatrix::identity(p, p) - &self.d * h;
-        let mi = lhs
-            .try_inverse()
-            .ok_or_else(|| "I − D H is singular: the interconnection has an algebraic loop with no unique solution".to_string())?;
+        let mi = lhs.try_inverse().ok_or_else(|| {
+            "I − D H is singular: the interconnection has an algebraic loop with no unique solution".to_string()
+        })?;
         if mi.iter().any(|v| !v.is_finite()) {
             return Err("I − D H is not invertible to working precision".into());
         }

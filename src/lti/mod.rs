@@ -4,8 +4,8 @@
 //! by a controller (`lft`).
 
 pub mod delay;
-pub mod modal;
 mod interconnect;
+pub mod modal;
 mod state_space;
 mod wiring;
 

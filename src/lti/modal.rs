@@ -147,7 +147,11 @@ impl ModalStepper {
         let (n, m) = f.b.shape();
         let b = f.b.as_slice().to_vec();
         ModalStepper {
-            blocks: f.blocks.iter().map(|&(i, a, b)| (i, a, b.unwrap_or(0.0), b.is_some())).collect(),
+            blocks: f
+                .blocks
+                .iter()
+                .map(|&(i, a, b)| (i, a, b.unwrap_or(0.0), b.is_some()))
+                .collect(),
             m,
             b,
             xi: vec![0.0; n],
@@ -192,8 +196,8 @@ mod tests {
             5,
             5,
             &[
-                0.0, 1.0, 0.0, 0.0, 0.0, -40.0, -0.4, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 2.0, 0.0, -900.0, -1.2, 0.5,
-                0.0, 0.0, 0.0, 0.0, -7.0,
+                0.0, 1.0, 0.0, 0.0, 0.0, -40.0, -0.4, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 2.0, 0.0, -900.0, -1.2,
+                0.5, 0.0, 0.0, 0.0, 0.0, -7.0,
             ],
         );
         let b = DMatrix::from_fn(5, 2, |i, j| ((i + 2 * j) % 3) as f64 - 0.5);

@@ -6,7 +6,9 @@ use crate::case::loop_section::PlacementChoice;
 use crate::case::LoadedCase;
 use crate::closed_loop::LoopError;
 use crate::dwt_flutter::Truth;
-use crate::placement::{by_hand, efi_placement, spillover_placement, Candidates, FlutterTarget, Placement, SpilloverSettings};
+use crate::placement::{
+    by_hand, efi_placement, spillover_placement, Candidates, FlutterTarget, Placement, SpilloverSettings,
+};
 
 /// What every loop command starts from: the truth (every structural mode with its GAFs, and its reference
 /// flutter) and the candidate points.
@@ -27,6 +29,9 @@ pub struct LoopSetup {
     /// Largest k of the case's own list (the loop's RFA weights k above it less).
     pub case_k_max: f64,
 }
+
+/// Alternating least-squares iterations the loop's RFA may take at least.
+const LOOP_FIT_ITERATIONS: usize = 30_000;
 
 /// How far beyond the top aero mode's reduced frequency at the lowest speed the truth's k list reaches.
 const K_MARGIN: f64 = 1.25;
@@ -103,18 +108,24 @@ pub fn choose_points(
         .placement)
 }
 
-
 impl LoopSetup {
     /// The loop's aero model in `m` modes: the case's RFA settings with `loop.aero_lags` lags, fitted on Q_mm
     /// over the truth's (extended) k list, the case's own k range at full weight.
     pub fn loop_aero(&self, m: usize) -> Result<crate::closed_loop::LoopAero, LoopError> {
+        self.loop_aero_in(&(0..m).collect::<Vec<_>>())
+    }
+
+    /// The same in the given truth modes (0-based).
+    pub fn loop_aero_in(&self, modes: &[usize]) -> Result<crate::closed_loop::LoopAero, LoopError> {
         let mut rfa = self.rfa.clone();
         rfa.n_lags = self.section.aero_lags;
         rfa.lags = None;
+        // more lags over a wider k range than the reference RFA: give the alternating least squares room
+        rfa.max_iterations = rfa.max_iterations.max(LOOP_FIT_ITERATIONS);
         Ok(crate::closed_loop::LoopAero::fit(
             &self.truth.gaf,
             self.truth.mach,
-            m,
+            modes,
             &rfa,
             self.case_k_max,
         )?)
@@ -126,8 +137,10 @@ impl LoopSetup {
         &self,
         spec: &crate::dwt_flutter::LoopSpec,
     ) -> Result<(crate::rig::RigDesign, crate::control::ControllerDesign), LoopError> {
-        let rig = crate::closed_loop::loop_rig(&self.truth, spec, std::slice::from_ref(&self.exciter), self.rig_step_s)?;
-        let design = crate::control::design::design(&rig, &self.control).map_err(|e| LoopError::Control(e.to_string()))?;
+        let rig =
+            crate::closed_loop::loop_rig(&self.truth, spec, std::slice::from_ref(&self.exciter), self.rig_step_s)?;
+        let design =
+            crate::control::design::design(&rig, &self.control).map_err(|e| LoopError::Control(e.to_string()))?;
         Ok((rig, design))
     }
 }

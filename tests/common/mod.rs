@@ -191,3 +191,25 @@ pub fn dwt_within(args: &[&str], env: &[(&str, &str)], limit: std::time::Duratio
         stderr: err.join().unwrap(),
     }
 }
+
+/// A built-in case with one top-level section (and its sub-tables) cut out, written to a temp file.
+pub fn case_without(builtin: &str, section: &str) -> tempfile::NamedTempFile {
+    use std::io::Write;
+    let text = dwt::case::builtin::case(builtin).unwrap().text;
+    let mut out = String::new();
+    let mut skip = false;
+    for line in text.lines() {
+        let t = line.trim_start();
+        if t.starts_with('[') {
+            let name = t.trim_start_matches('[').trim_end_matches(']');
+            skip = name == section || name.starts_with(&format!("{section}."));
+        }
+        if !skip {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    let mut f = tempfile::Builder::new().suffix(".toml").tempfile().unwrap();
+    f.write_all(out.as_bytes()).unwrap();
+    f
+}

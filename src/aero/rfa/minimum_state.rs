@@ -64,8 +64,20 @@ fn a2_a1(ks: &[f64], wk: &[f64], v: &DVector<f64>) -> (f64, f64) {
     let nk = ks.len();
     let s4: f64 = ks.iter().zip(wk).map(|(k, w)| (w * k * k).powi(2)).sum();
     let s2: f64 = ks.iter().zip(wk).map(|(k, w)| (w * k).powi(2)).sum();
-    let a2: f64 = ks.iter().zip(wk).enumerate().map(|(r, (k, w))| -w * k * k * v[r]).sum::<f64>() / s4;
-    let a1: f64 = ks.iter().zip(wk).enumerate().map(|(r, (k, w))| w * k * v[nk + r]).sum::<f64>() / s2;
+    let a2: f64 = ks
+        .iter()
+        .zip(wk)
+        .enumerate()
+        .map(|(r, (k, w))| -w * k * k * v[r])
+        .sum::<f64>()
+        / s4;
+    let a1: f64 = ks
+        .iter()
+        .zip(wk)
+        .enumerate()
+        .map(|(r, (k, w))| w * k * v[nk + r])
+        .sum::<f64>()
+        / s2;
     (a2, a1)
 }
 
