@@ -116,8 +116,8 @@ fn a_delay_of_a_few_milliseconds_destabilises_a_high_frequency_branch() {
     let reference = v["reference_speed_m_s"].as_f64().unwrap();
     let freq = |i: usize| sweeps[i]["first_flutter_frequency_hz"].as_f64().unwrap();
     let speed = |i: usize| sweeps[i]["first_flutter_speed_m_s"].as_f64().unwrap();
-    for i in 0..3 {
-        assert!(freq(i) < 20.0, "{}", sweeps[i]);
+    for (i, w) in sweeps.iter().enumerate().take(3) {
+        assert!(freq(i) < 20.0, "{w}");
     }
     assert!(freq(3) > 100.0 && speed(3) < reference, "{}", sweeps[3]);
     assert!(freq(4) > 100.0 && speed(4) < 0.6 * reference, "{}", sweeps[4]);

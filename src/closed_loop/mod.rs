@@ -76,7 +76,7 @@ pub fn loop_rig(
             node_id,
             component: Component::Tz,
             // one parameter set per point when the case gives as many, else the first for all
-            params: params.get(i).unwrap_or(&params[0]).clone(),
+            params: *params.get(i).unwrap_or(&params[0]),
         })
         .collect();
     let rig = RigDesign {

@@ -337,7 +337,7 @@ impl TimeLoop {
                 qhdd[r] = c;
             }
             // aero forces (eq 21 in the time domain) from the lag states at t_k
-            for r in 0..m {
+            for (r, fb_r) in fbar.iter_mut().enumerate() {
                 let (r0, r1, r2) = (
                     &self.a0[r * m..(r + 1) * m],
                     &self.a1[r * m..(r + 1) * m],
@@ -350,7 +350,7 @@ impl TimeLoop {
                 for (dl, x) in self.d_rfa[r * nl..(r + 1) * nl].iter().zip(&xa) {
                     s += dl * x;
                 }
-                fbar[r] = q_dyn * s;
+                *fb_r = q_dyn * s;
             }
             // lags over the step, exact for the held E q̂̇ (the decay factors change only with V)
             if v != lag_v {
@@ -371,8 +371,8 @@ impl TimeLoop {
                 xa[l] = lag_phi[l] * xa[l] + lag_gain[l] * ex;
             }
             // force mapping (eq 28)
-            for p in 0..j {
-                fref[p] = self.fmap[p * m..(p + 1) * m]
+            for (p, f) in fref.iter_mut().enumerate() {
+                *f = self.fmap[p * m..(p + 1) * m]
                     .iter()
                     .zip(&fbar)
                     .map(|(a, b)| a * b)

@@ -101,7 +101,7 @@ impl ModalForm {
             return None;
         }
         let res = (&ss.a * &t - &t * &lam).norm() / (ss.a.norm() * t.norm()).max(1e-300);
-        if !(res < MAX_RESIDUAL) {
+        if res.is_nan() || res >= MAX_RESIDUAL {
             return None;
         }
         let ti = t.clone().try_inverse()?;
