@@ -60,6 +60,13 @@ impl LoadedCase {
         self.overridden.push((key.to_string(), flag.into()));
     }
 
+    /// Whether a command-line flag set `key` (or a table above it).
+    pub fn is_overridden(&self, key: &str) -> bool {
+        self.overridden
+            .iter()
+            .any(|(p, _)| key == p || key.starts_with(&format!("{p}.")))
+    }
+
     /// An error about the value at `key`, pointing at its line (or at the `--set` that made it).
     pub fn invalid(&self, key: &str, value: impl ToString, reason: impl Into<String>) -> CaseError {
         if let Some((_, arg)) = self

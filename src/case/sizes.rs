@@ -99,14 +99,15 @@ fn flutter(lc: &LoadedCase, limit: &MemoryLimit) -> Result<(), CaseError> {
     let v_points = f.n_velocities as f64 * n_mach * (count(Method::Pk) + count(Method::StateSpace));
     let k_points = f.k_points as f64 * n_mach * count(Method::K);
     // The branch count is only known after the modes; the case's own numbers are a lower bound.
-    let n_branches = c
-        .aero
-        .as_ref()
-        .and_then(|a| a.n_modes)
-        .or(c.structure.n_modes)
-        .unwrap_or(1);
+    let (branch_key, n_branches) = match c.aero.as_ref().and_then(|a| a.n_modes) {
+        Some(n) => ("aero.n_modes", n),
+        None => ("structure.n_modes", c.structure.n_modes.unwrap_or(1)),
+    };
     let e = limits::flutter_points(v_points + k_points, n_branches);
-    if v_points >= k_points {
+    // a branch count raised on the command line is what to blame, not a line of the file
+    if lc.is_overridden(branch_key) {
+        over(lc, branch_key, n_branches as f64, &e, limit, "use fewer modes")
+    } else if v_points >= k_points {
         over(
             lc,
             "flutter.n_velocities",
