@@ -171,6 +171,7 @@ fn result_json(r: &MethodResult, freqs: &[f64]) -> Value {
         "crossings": r.crossings,
         "divergence": r.divergence,
         "unstable_at_start": r.unstable_at_start,
+        "aero_free": r.aero_free,
         "warnings": r.warnings,
         "solve_time_s": r.solve_time_s,
         "tables": r.branches.iter().map(|b| json!({
@@ -310,6 +311,9 @@ fn print_text(case: &str, run: &dwt::pipeline::FlutterRun, dir: &std::path::Path
                 f.altitude_m.map(|h| format!(" (ISA {h:.0} m)")).unwrap_or_default(),
                 mechanism(f, &rep.vacuum_frequencies_hz)["text"].as_str().unwrap_or("")
             );
+        }
+        for e in &r.aero_free {
+            println!("    {}", dwt::flutter::aero_free::describe(e));
         }
         if let Some(d) = &r.divergence {
             match d.velocity_m_s {

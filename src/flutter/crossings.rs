@@ -50,6 +50,7 @@ pub fn branches(p: &dyn RootProblem, st: &Structure, sw: &Sweep, b_ref_m: f64) -
                     vg_point(v, sw.densities[i], r, b_ref_m, p.k_in_list(v, r.s), rs)
                 })
                 .collect(),
+            aero_free: false,
         })
         .collect()
 }

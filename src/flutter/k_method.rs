@@ -289,6 +289,7 @@ impl<'a> KMethod<'a> {
                 mode: b + 1,
                 vacuum_frequency_hz: self.st.vacuum_omega[b] / (2.0 * PI),
                 points: rs.iter().filter(|r| !r.ended).map(|r| self.point(r)).collect(),
+                aero_free: false,
             })
             .collect();
         let mut crossings = Vec::new();

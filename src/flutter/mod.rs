@@ -6,6 +6,7 @@
 //! Conventions as in `aero`: k = ω b / V with b the GAF set's reference semi-chord,
 //! f̄_aero = q∞ Q(ik) q; roots s = σ + iω (1/s), g = 2σ/ω.
 
+pub mod aero_free;
 pub mod atmosphere;
 pub mod crossings;
 pub mod error;
@@ -21,7 +22,7 @@ pub mod tracking;
 
 pub use atmosphere::Atmosphere;
 pub use error::FlutterError;
-pub use result::{Branch, Crossing, CrossingKind, Method, MethodResult, VgPoint, FLUTTER_FORMAT};
+pub use result::{AeroFreeBranch, Branch, Crossing, CrossingKind, Method, MethodResult, VgPoint, FLUTTER_FORMAT};
 pub use solve::{solve, DensitySpec, FlutterInput, FlutterReport, FlutterSettings};
 pub use structure::StructuralMatrices;
 

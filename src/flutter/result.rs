@@ -52,6 +52,29 @@ pub struct Branch {
     pub mode: usize,
     pub vacuum_frequency_hz: f64,
     pub points: Vec<VgPoint>,
+    /// The air does not touch this branch (see `aero_free`): its damping is the structure's.
+    #[serde(default)]
+    pub aero_free: bool,
+}
+
+/// A branch whose mode has no aerodynamic coupling (Q row and column nil, e.g. an in-plane mode
+/// of a flat plate): its damping is the structure's own, and any sign change of it is round-off,
+/// never an onset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AeroFreeBranch {
+    /// 1-based in-vacuo mode.
+    pub mode: usize,
+    pub vacuum_frequency_hz: f64,
+    /// Largest |Q̃| of the mode's row and column over the k list, relative to the largest |Q̃|.
+    pub q_relative: f64,
+    /// g of the structure alone, −c̃_jj/ω_j.
+    pub damping_g_structure: f64,
+    /// Largest |g − damping_g_structure| along the branch (round-off).
+    pub damping_g_spread: f64,
+    /// true: "neutral, aero-free" (no structural damping either).
+    pub neutral: bool,
+    /// Sign changes of its damping that were dropped from `crossings`.
+    pub ignored_crossings: usize,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -104,8 +127,11 @@ pub struct MethodResult {
     /// The lowest stable → unstable flutter crossing, if any in the range.
     pub flutter: Option<Crossing>,
     pub divergence: Option<Divergence>,
-    /// Branches already unstable at the first velocity (1-based modes).
+    /// Branches already unstable at the first velocity (1-based modes), aero-free ones excepted.
     pub unstable_at_start: Vec<usize>,
+    /// Branches the air does not touch, kept out of `flutter`, `crossings` and `unstable_at_start`.
+    #[serde(default)]
+    pub aero_free: Vec<AeroFreeBranch>,
     pub warnings: Vec<String>,
     pub solve_time_s: f64,
 }

@@ -1,6 +1,7 @@
 //! One flutter run: every requested method at every requested Mach number, from plain data
 //! (structural matrices, the GAF set, its RFA fits) to a serialisable report.
 
+use super::aero_free::{aero_free_modes, classify, AeroFreeMode};
 use super::atmosphere::Atmosphere;
 use super::crossings::{branches, crossings, divergence};
 use super::error::{invalid, FlutterError};
@@ -157,6 +158,7 @@ pub fn solve(
         atm.check(v[0], v[v.len() - 1])?;
         let q: Vec<_> = (0..input.gaf.k.len()).map(|i| input.gaf.q_matrix(mi, i)).collect();
         let spline = GafSpline::new(&input.gaf.k, &q)?;
+        let free = aero_free_modes(&st, &q);
         for &method in &set.methods {
             let label = format!("{} M {mach}", method.name());
             let t0 = Instant::now();
@@ -165,7 +167,7 @@ pub fn solve(
                     let mut p = PkProblem::new(&st, &spline, b);
                     p.delay_s = set.delay_s;
                     let a0 = spline.eval(0.0).0.map(|z| z.re);
-                    let mut res = velocity_sweep(&p, &st, &atm, set, b, method, mach, &label, progress)?;
+                    let mut res = velocity_sweep(&p, &st, &atm, set, b, method, mach, &free, &label, progress)?;
                     res.divergence = divergence(&st, &a0, &atm)?;
                     if spline.k_range().0 > 0.0 {
                         res.warnings.push(format!(
@@ -187,11 +189,11 @@ pub fn solve(
                         .minimum_state;
                     let p = StateSpaceProblem::new(&st, fit, b, spline.k_range().1);
                     let a0 = p.a0().clone();
-                    let mut res = velocity_sweep(&p, &st, &atm, set, b, method, mach, &label, progress)?;
+                    let mut res = velocity_sweep(&p, &st, &atm, set, b, method, mach, &free, &label, progress)?;
                     res.divergence = divergence(&st, &a0, &atm)?;
                     res
                 }
-                Method::K => k_sweep(&st, &spline, b, &atm, set, mach)?,
+                Method::K => k_sweep(&st, &spline, b, &atm, set, mach, &free)?,
             };
             r.solve_time_s = t0.elapsed().as_secs_f64();
             results.push(r);
@@ -220,6 +222,7 @@ fn velocity_sweep(
     b: f64,
     method: Method,
     mach: f64,
+    free: &[AeroFreeMode],
     label: &str,
     progress: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<MethodResult, FlutterError> {
@@ -227,15 +230,16 @@ fn velocity_sweep(
     let total = v.len();
     let sw = sweep(p, st, v, atm, &|i| progress(label, i + 1, total))?;
     let mut warnings = Vec::new();
-    let br = branches(p, st, &sw, b);
-    let cr = crossings(p, st, atm, &sw, b, &mut warnings);
-    let unstable_at_start: Vec<usize> = sw
+    let mut br = branches(p, st, &sw, b);
+    let mut cr = crossings(p, st, atm, &sw, b, &mut warnings);
+    let mut unstable_at_start: Vec<usize> = sw
         .roots
         .iter()
         .enumerate()
         .filter(|(_, r)| r[0].s.re > 0.0)
         .map(|(i, _)| i + 1)
         .collect();
+    let aero_free = classify(free, &mut br, &mut cr, &mut unstable_at_start);
     common_warnings(method, &br, &cr, &unstable_at_start, v, &mut warnings);
     let unconverged: usize = br
         .iter()
@@ -256,6 +260,7 @@ fn velocity_sweep(
         crossings: cr,
         divergence: None,
         unstable_at_start,
+        aero_free,
         warnings,
         solve_time_s: 0.0,
     })
@@ -323,6 +328,7 @@ fn k_sweep(
     atm: &Atmosphere,
     set: &FlutterSettings,
     mach: f64,
+    free: &[AeroFreeMode],
 ) -> Result<MethodResult, FlutterError> {
     let v = &set.velocities_m_s;
     let (v_lo, v_hi) = (v[0], v[v.len() - 1]);
@@ -363,11 +369,12 @@ fn k_sweep(
              bracket a flutter k below it; add smaller reduced frequencies to aero.reduced_frequencies"
         ));
     }
-    let unstable_at_start: Vec<usize> = branches
+    let mut unstable_at_start: Vec<usize> = branches
         .iter()
         .filter(|b| b.points.first().and_then(|p| p.damping_g).is_some_and(|g| g > 0.0))
         .map(|b| b.mode)
         .collect();
+    let aero_free = classify(free, &mut branches, &mut crossings, &mut unstable_at_start);
     common_warnings(Method::K, &branches, &crossings, &[], v, &mut warnings);
     for b in &mut branches {
         b.points.sort_by(|p, q| p.velocity_m_s.total_cmp(&q.velocity_m_s));
@@ -383,6 +390,7 @@ fn k_sweep(
         crossings,
         divergence: divergence(st, &a0, atm)?,
         unstable_at_start,
+        aero_free,
         warnings,
         solve_time_s: 0.0,
     })
