@@ -1,7 +1,19 @@
-//! The `[flutter]` section of a case: flight density (fixed or ISA matched point), the velocity
-//! sweep, the Mach numbers and the methods.
+//! The `[flutter]` section of a case: flight density (fixed, ISA matched point, or one per Mach
+//! number as wind-tunnel test points come), the velocity sweep, the Mach numbers and the methods.
+//!
+//! ```toml
+//! [flutter]
+//! velocity_range_m_s = [50.0, 300.0]
+//! [[flutter.conditions]]        # one per Mach number; `mach` defaults to these Mach numbers
+//! mach = 0.5
+//! density_kg_m3 = 1.1
+//! [[flutter.conditions]]
+//! mach = 0.8
+//! altitude_m = 4000.0           # or the ISA density at a (geopotential) altitude, troposphere
+//! ```
 
-use crate::flutter::{DensitySpec, Method};
+use crate::flutter::atmosphere::{isa_density_kg_m3, MATCHED_MAX_ALTITUDE_M};
+use crate::flutter::{DensitySpec, MachDensity, Method};
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -35,6 +47,31 @@ pub struct FlutterSection {
     /// Points of the k method's reduced-frequency grid.
     #[serde(default = "d_k_points")]
     pub k_points: usize,
+    /// Test density per Mach number; a Mach number without one takes `density_kg_m3`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub conditions: Vec<TestCondition>,
+}
+
+/// One Mach number's test density: given, or the ISA density at an altitude.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TestCondition {
+    pub mach: f64,
+    #[serde(default)]
+    pub density_kg_m3: Option<f64>,
+    #[serde(default)]
+    pub altitude_m: Option<f64>,
+}
+
+impl TestCondition {
+    /// The density (after `validate`).
+    pub fn density_kg_m3(&self) -> f64 {
+        match (self.density_kg_m3, self.altitude_m) {
+            (Some(rho), _) => rho,
+            (None, Some(h)) => isa_density_kg_m3(h),
+            (None, None) => f64::NAN,
+        }
+    }
 }
 
 fn d_n_velocities() -> usize {
@@ -54,6 +91,7 @@ fn d_k_points() -> usize {
 pub fn validate(lc: &super::LoadedCase) -> Result<(), super::CaseError> {
     let f = section(lc)?;
     let aero = lc.aero_section()?;
+    validate_conditions(lc, f, aero)?;
     match (f.atmosphere, f.density_kg_m3) {
         (AtmosphereKind::Fixed, Some(rho)) => {
             if !(rho.is_finite() && rho > 0.0) {
@@ -61,11 +99,25 @@ pub fn validate(lc: &super::LoadedCase) -> Result<(), super::CaseError> {
             }
         }
         (AtmosphereKind::Fixed, None) => {
-            return Err(lc.invalid(
-                "flutter.density_kg_m3",
-                "(none)",
-                "give the flight density, or atmosphere = \"matched\" for the ISA matched point",
-            ))
+            // with conditions, every analysed Mach number must have one
+            if let Some((i, m)) = f
+                .mach_list(aero)
+                .iter()
+                .enumerate()
+                .find(|(_, m)| f.condition(**m).is_none())
+            {
+                let (key, value) = if f.conditions.is_empty() {
+                    ("flutter.density_kg_m3".to_string(), "(none)".to_string())
+                } else {
+                    (format!("flutter.mach[{}]", i + 1), super::num(*m))
+                };
+                return Err(lc.invalid(
+                    &key,
+                    value,
+                    "give the flight density (density_kg_m3, or a [[flutter.conditions]] entry for this Mach \
+                     number), or atmosphere = \"matched\" for the ISA matched point",
+                ));
+            }
         }
         (AtmosphereKind::Matched, None) => {}
         (AtmosphereKind::Matched, Some(rho)) => return Err(lc.invalid(
@@ -118,6 +170,64 @@ pub fn validate(lc: &super::LoadedCase) -> Result<(), super::CaseError> {
     Ok(())
 }
 
+/// Every `[[flutter.conditions]]` entry: a Mach number of `[aero]` once, and one density.
+fn validate_conditions(
+    lc: &super::LoadedCase,
+    f: &FlutterSection,
+    aero: &super::AeroSection,
+) -> Result<(), super::CaseError> {
+    if f.conditions.is_empty() {
+        return Ok(());
+    }
+    if f.atmosphere == AtmosphereKind::Matched {
+        return Err(lc.invalid(
+            "flutter.atmosphere",
+            "matched",
+            "flutter.conditions give each Mach number its own density; remove atmosphere = \"matched\" or the conditions",
+        ));
+    }
+    for (i, c) in f.conditions.iter().enumerate() {
+        let key = |k: &str| format!("flutter.conditions[{}].{k}", i + 1);
+        if !aero.mach.iter().any(|a| (a - c.mach).abs() < 1e-12) {
+            return Err(lc.invalid(
+                &key("mach"),
+                c.mach,
+                format!("not among aero.mach {:?}: add it there", aero.mach),
+            ));
+        }
+        if f.conditions[..i].iter().any(|o| (o.mach - c.mach).abs() < 1e-12) {
+            return Err(lc.invalid(&key("mach"), c.mach, "given twice: one condition per Mach number"));
+        }
+        match (c.density_kg_m3, c.altitude_m) {
+            (Some(rho), None) => {
+                if !(rho.is_finite() && rho > 0.0) {
+                    return Err(lc.invalid(&key("density_kg_m3"), rho, "must be finite and > 0"));
+                }
+            }
+            (None, Some(h)) => {
+                if !(h.is_finite() && (0.0..=MATCHED_MAX_ALTITUDE_M).contains(&h)) {
+                    return Err(lc.invalid(
+                        &key("altitude_m"),
+                        h,
+                        format!("must be within the ISA troposphere, 0 to {MATCHED_MAX_ALTITUDE_M} m"),
+                    ));
+                }
+            }
+            (Some(rho), Some(_)) => {
+                return Err(lc.invalid(&key("density_kg_m3"), rho, "give density_kg_m3 or altitude_m, not both"))
+            }
+            (None, None) => {
+                return Err(lc.invalid(
+                    &key("density_kg_m3"),
+                    "(none)",
+                    "give the test density (density_kg_m3) or an altitude (altitude_m)",
+                ))
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The case's `[flutter]` section, or an error saying it has none.
 pub fn section(lc: &super::LoadedCase) -> Result<&FlutterSection, super::CaseError> {
     lc.case.flutter.as_ref().ok_or_else(|| {
@@ -130,14 +240,36 @@ pub fn section(lc: &super::LoadedCase) -> Result<&FlutterSection, super::CaseErr
 }
 
 impl FlutterSection {
-    /// `mach`, else every Mach number of `[aero]`.
+    /// `mach`, else the Mach numbers of `conditions`, else every Mach number of `[aero]`.
     pub fn mach_list(&self, aero: &super::AeroSection) -> Vec<f64> {
-        self.mach.clone().unwrap_or_else(|| aero.mach.clone())
+        match &self.mach {
+            Some(m) => m.clone(),
+            None if !self.conditions.is_empty() => self.conditions.iter().map(|c| c.mach).collect(),
+            None => aero.mach.clone(),
+        }
     }
 
-    /// The density rule (after `validate`).
-    pub fn density(&self) -> DensitySpec {
+    /// The condition given for a Mach number, if any.
+    pub fn condition(&self, mach: f64) -> Option<&TestCondition> {
+        self.conditions.iter().find(|c| (c.mach - mach).abs() < 1e-12)
+    }
+
+    /// The density rule for the Mach numbers of `mach_list` (after `validate`).
+    pub fn density(&self, aero: &super::AeroSection) -> DensitySpec {
         match (self.atmosphere, self.density_kg_m3) {
+            (AtmosphereKind::Fixed, _) if !self.conditions.is_empty() => DensitySpec::PerMach(
+                self.mach_list(aero)
+                    .into_iter()
+                    .map(|mach| MachDensity {
+                        mach,
+                        density_kg_m3: self
+                            .condition(mach)
+                            .map(|c| c.density_kg_m3())
+                            .or(self.density_kg_m3)
+                            .unwrap_or(f64::NAN),
+                    })
+                    .collect(),
+            ),
             (AtmosphereKind::Fixed, Some(rho)) => DensitySpec::Fixed(rho),
             _ => DensitySpec::Matched,
         }

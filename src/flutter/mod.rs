@@ -23,7 +23,7 @@ pub mod tracking;
 pub use atmosphere::Atmosphere;
 pub use error::FlutterError;
 pub use result::{AeroFreeBranch, Branch, Crossing, CrossingKind, Method, MethodResult, VgPoint, FLUTTER_FORMAT};
-pub use solve::{solve, DensitySpec, FlutterInput, FlutterReport, FlutterSettings};
+pub use solve::{solve, DensitySpec, FlutterInput, FlutterReport, FlutterSettings, MachDensity};
 pub use structure::StructuralMatrices;
 
 #[cfg(test)]

@@ -18,12 +18,22 @@ use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// How density is chosen (the atmosphere of each Mach number follows from it).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DensitySpec {
     Fixed(f64),
     /// ISA matched point at each Mach number.
     Matched,
+    /// A fixed density per Mach number, as wind-tunnel test points come; every analysed Mach
+    /// number needs one.
+    PerMach(Vec<MachDensity>),
+}
+
+/// The test density of one Mach number.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MachDensity {
+    pub mach: f64,
+    pub density_kg_m3: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -87,9 +97,26 @@ impl FlutterSettings {
                 "the range is empty: end must be above start",
             ));
         }
-        if let DensitySpec::Fixed(rho) = self.density {
-            if !(rho.is_finite() && rho > 0.0) {
-                return Err(invalid("flutter.density_kg_m3", rho, "must be finite and > 0"));
+        match &self.density {
+            DensitySpec::Fixed(rho) => {
+                if !(rho.is_finite() && *rho > 0.0) {
+                    return Err(invalid("flutter.density_kg_m3", rho, "must be finite and > 0"));
+                }
+            }
+            DensitySpec::Matched => {}
+            DensitySpec::PerMach(list) => {
+                for (i, c) in list.iter().enumerate() {
+                    if !(c.density_kg_m3.is_finite() && c.density_kg_m3 > 0.0) {
+                        return Err(invalid(
+                            format!("flutter.conditions[{}].density_kg_m3", i + 1),
+                            c.density_kg_m3,
+                            "must be finite and > 0",
+                        ));
+                    }
+                }
+                for m in &self.mach {
+                    self.atmosphere(*m)?;
+                }
             }
         }
         if self.methods.is_empty() {
@@ -115,10 +142,29 @@ impl FlutterSettings {
         Ok(())
     }
 
-    pub fn atmosphere(&self, mach: f64) -> Atmosphere {
-        match self.density {
-            DensitySpec::Fixed(density_kg_m3) => Atmosphere::Fixed { density_kg_m3 },
-            DensitySpec::Matched => Atmosphere::Matched { mach },
+    /// The atmosphere of one Mach number; an error when a per-Mach list has no entry for it.
+    pub fn atmosphere(&self, mach: f64) -> Result<Atmosphere, FlutterError> {
+        match &self.density {
+            DensitySpec::Fixed(density_kg_m3) => Ok(Atmosphere::Fixed {
+                density_kg_m3: *density_kg_m3,
+            }),
+            DensitySpec::Matched => Ok(Atmosphere::Matched { mach }),
+            DensitySpec::PerMach(list) => list
+                .iter()
+                .find(|c| (c.mach - mach).abs() < 1e-12)
+                .map(|c| Atmosphere::Fixed {
+                    density_kg_m3: c.density_kg_m3,
+                })
+                .ok_or_else(|| {
+                    invalid(
+                        "flutter.mach",
+                        mach,
+                        format!(
+                            "no test density for this Mach number: give one in flutter.conditions (Mach numbers {:?})",
+                            list.iter().map(|c| c.mach).collect::<Vec<_>>()
+                        ),
+                    )
+                }),
         }
     }
 }
@@ -153,7 +199,7 @@ pub fn solve(
                 format!("not in the GAF set's Mach list {:?} (aero.mach)", input.gaf.mach),
             ));
         };
-        let atm = set.atmosphere(mach);
+        let atm = set.atmosphere(mach)?;
         let v = &set.velocities_m_s;
         atm.check(v[0], v[v.len() - 1])?;
         let q: Vec<_> = (0..input.gaf.k.len()).map(|i| input.gaf.q_matrix(mi, i)).collect();

@@ -12,7 +12,7 @@ pub fn flutter_settings(lc: &LoadedCase) -> Result<FlutterSettings, CaseError> {
     let f = flutter_section::section(lc)?;
     let aero = lc.aero_section()?;
     Ok(FlutterSettings {
-        density: f.density(),
+        density: f.density(aero),
         velocities_m_s: f.velocities_m_s(),
         mach: f.mach_list(aero),
         methods: f.methods.clone(),
