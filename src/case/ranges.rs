@@ -127,12 +127,12 @@ fn fe_warnings(c: &super::Case, warn: &mut impl FnMut(String, f64, (f64, f64), &
         .trapezoid_plates
         .iter()
         .enumerate()
-        .map(|(i, p)| (format!("fe.trapezoid_plates[{}]", i + 1), p.thickness_m))
+        .filter_map(|(i, p)| Some((format!("fe.trapezoid_plates[{}]", i + 1), p.thickness_m?)))
         .chain(
             fe.rectangular_plates
                 .iter()
                 .enumerate()
-                .map(|(i, p)| (format!("fe.rectangular_plates[{}]", i + 1), p.thickness_m)),
+                .filter_map(|(i, p)| Some((format!("fe.rectangular_plates[{}]", i + 1), p.thickness_m?))),
         )
         .chain(
             fe.shells

@@ -86,7 +86,9 @@ pub fn fe_analysis(lc: &LoadedCase, n_modes: Option<usize>) -> Result<FeAnalysis
         FeError::Singular { .. } => lc.invalid("fe.constraints", "", e.to_string()),
         other => lc.invalid("fe", "", other.to_string()),
     };
-    let fc = section.build(&lc.case.case.name, n).map_err(to_case)?;
+    let fc = section
+        .build_in(&lc.case.case.name, n, lc.base_dir())
+        .map_err(to_case)?;
     let modes = crate::structure::fe::modal_analysis(&fc.model, &fc.settings).map_err(to_case)?;
     let description = format!(
         "FE modal analysis of case '{}' ({} nodes, {} shells, {} beams, {} masses; {} free DOFs): {}",

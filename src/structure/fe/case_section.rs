@@ -34,6 +34,7 @@ use super::generators::{BeamLine, TrapezoidMesh};
 use super::material::Material;
 use super::mesh::{Beam, BeamSection, Constraint, FeModel, FeNode, PointMass, Shell, Spring, ALL_COMPONENTS};
 use super::modal::{ModalOutput, ModalSettings};
+use super::thickness::{read_csv, ThicknessField, ThicknessTable};
 use crate::structure::modal_model::Component;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -128,7 +129,15 @@ pub struct TrapezoidPlateEntry {
     pub le_sweep_deg: Option<f64>,
     #[serde(default)]
     pub tip_le_offset_m: Option<f64>,
-    pub thickness_m: f64,
+    /// Uniform thickness; or give `thickness_table` or `thickness_csv`.
+    #[serde(default)]
+    pub thickness_m: Option<f64>,
+    /// Thickness over chord fraction × span fraction (in m, or t/c times the local chord).
+    #[serde(default)]
+    pub thickness_table: Option<ThicknessTable>,
+    /// CSV of `element_id, thickness_m` rows (relative to the case file).
+    #[serde(default)]
+    pub thickness_csv: Option<String>,
     pub material: String,
     pub elements_chordwise: usize,
     pub elements_spanwise: usize,
@@ -149,7 +158,15 @@ pub struct TrapezoidPlateEntry {
 pub struct RectangularPlateEntry {
     pub length_x_m: f64,
     pub width_y_m: f64,
-    pub thickness_m: f64,
+    /// Uniform thickness; or give `thickness_table` or `thickness_csv`.
+    #[serde(default)]
+    pub thickness_m: Option<f64>,
+    /// Thickness over x fraction × y fraction (in m, or t/c times length_x_m).
+    #[serde(default)]
+    pub thickness_table: Option<ThicknessTable>,
+    /// CSV of `element_id, thickness_m` rows (relative to the case file).
+    #[serde(default)]
+    pub thickness_csv: Option<String>,
     pub material: String,
     pub elements_x: usize,
     pub elements_y: usize,
@@ -307,9 +324,51 @@ fn finite_positive(key: &str, v: f64) -> Result<(), FeError> {
     }
 }
 
+/// A generator's thickness from its three exclusive keys; a CSV path is relative to `base_dir`.
+fn thickness_field(
+    key: &str,
+    uniform: Option<f64>,
+    table: &Option<ThicknessTable>,
+    csv: &Option<String>,
+    base_dir: Option<&std::path::Path>,
+) -> Result<ThicknessField, FeError> {
+    match (uniform, table, csv) {
+        (Some(t), None, None) => Ok(ThicknessField::Uniform(t)),
+        (None, Some(tab), None) => tab.field(&format!("{key}.thickness_table")),
+        (None, None, Some(path)) => {
+            let p = std::path::Path::new(path);
+            let full = match base_dir {
+                Some(d) if p.is_relative() => d.join(p),
+                _ => p.to_path_buf(),
+            };
+            Ok(ThicknessField::PerElement(read_csv(
+                &full,
+                &format!("{key}.thickness_csv"),
+            )?))
+        }
+        (None, None, None) => Err(invalid(
+            format!("{key}.thickness_m"),
+            "(none)",
+            "give the thickness: thickness_m, a thickness_table or a thickness_csv",
+        )),
+        _ => Err(invalid(
+            format!("{key}.thickness_m"),
+            uniform
+                .map(|t| t.to_string())
+                .unwrap_or_else(|| "(table or csv)".into()),
+            "give one of thickness_m, thickness_table and thickness_csv",
+        )),
+    }
+}
+
 impl FeSection {
     /// Build the model; `n_modes` comes from `[structure]`.
     pub fn build(&self, name: &str, n_modes: usize) -> Result<FeCase, FeError> {
+        self.build_in(name, n_modes, None)
+    }
+
+    /// As `build`, with files the section names (thickness CSVs) relative to `base_dir`.
+    pub fn build_in(&self, name: &str, n_modes: usize, base_dir: Option<&std::path::Path>) -> Result<FeCase, FeError> {
         let mut materials: HashMap<&str, usize> = HashMap::new();
         for (k, m) in self.materials.iter().enumerate() {
             let key = format!("fe.materials[{}]", k + 1);
@@ -413,7 +472,7 @@ impl FeSection {
                 tip_le_offset_m: offset,
                 elements_chordwise: p.elements_chordwise,
                 elements_spanwise: p.elements_spanwise,
-                thickness_m: p.thickness_m,
+                thickness: thickness_field(&key, p.thickness_m, &p.thickness_table, &p.thickness_csv, base_dir)?,
                 material: material(&p.material, &format!("{key}.material"))?,
                 triangles: p.triangles,
                 first_node_id: p.first_node_id,
@@ -435,7 +494,7 @@ impl FeSection {
                 tip_le_offset_m: 0.0,
                 elements_chordwise: p.elements_x,
                 elements_spanwise: p.elements_y,
-                thickness_m: p.thickness_m,
+                thickness: thickness_field(&key, p.thickness_m, &p.thickness_table, &p.thickness_csv, base_dir)?,
                 material: material(&p.material, &format!("{key}.material"))?,
                 triangles: p.triangles,
                 first_node_id: p.first_node_id,

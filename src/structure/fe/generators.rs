@@ -10,6 +10,7 @@
 
 use super::error::{invalid, FeError};
 use super::mesh::{Beam, BeamSection, FeNode, Shell};
+use super::thickness::ThicknessField;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrapezoidMesh {
@@ -20,7 +21,7 @@ pub struct TrapezoidMesh {
     pub tip_le_offset_m: f64,
     pub elements_chordwise: usize,
     pub elements_spanwise: usize,
-    pub thickness_m: f64,
+    pub thickness: ThicknessField,
     pub material: usize,
     pub triangles: bool,
     pub first_node_id: u32,
@@ -34,7 +35,6 @@ impl TrapezoidMesh {
             ("root_chord_m", self.root_chord_m),
             ("tip_chord_m", self.tip_chord_m),
             ("span_m", self.span_m),
-            ("thickness_m", self.thickness_m),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(invalid(format!("{key}.{name}"), v, "must be finite and > 0"));
@@ -46,6 +46,11 @@ impl TrapezoidMesh {
                 self.tip_le_offset_m,
                 "the leading-edge offset and origin must be finite",
             ));
+        }
+        if let ThicknessField::Uniform(t) = self.thickness {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(invalid(format!("{key}.thickness_m"), t, "must be finite and > 0"));
+            }
         }
         let (nc, ns) = (self.elements_chordwise, self.elements_spanwise);
         if nc == 0 {
@@ -84,28 +89,76 @@ impl TrapezoidMesh {
                 });
             }
         }
+        let chord = |eta: f64| self.root_chord_m + eta * (self.tip_chord_m - self.root_chord_m);
         let mut shells = Vec::new();
         let mut eid = self.first_element_id;
         for j in 0..ns {
             for i in 0..nc {
                 let q = [id(i, j)?, id(i + 1, j)?, id(i + 1, j + 1)?, id(i, j + 1)?];
-                let tris: Vec<Vec<u32>> = if !self.triangles {
-                    vec![q.to_vec()]
+                // (ξ, η) of the quad's corners, in the order of q
+                let (x0, x1) = (i as f64 / nc as f64, (i + 1) as f64 / nc as f64);
+                let (e0, e1) = (j as f64 / ns as f64, (j + 1) as f64 / ns as f64);
+                let pq = [(x0, e0), (x1, e0), (x1, e1), (x0, e1)];
+                let parts: Vec<Vec<usize>> = if !self.triangles {
+                    vec![vec![0, 1, 2, 3]]
                 } else if (i + j) % 2 == 0 {
-                    vec![vec![q[0], q[1], q[2]], vec![q[0], q[2], q[3]]]
+                    vec![vec![0, 1, 2], vec![0, 2, 3]]
                 } else {
-                    vec![vec![q[0], q[1], q[3]], vec![q[1], q[2], q[3]]]
+                    vec![vec![0, 1, 3], vec![1, 2, 3]]
                 };
-                for t in tris {
+                for part in parts {
+                    let thickness_m = match &self.thickness {
+                        ThicknessField::PerElement(map) => *map.get(&eid).ok_or_else(|| {
+                            invalid(
+                                format!("{key}.thickness_csv"),
+                                format!("element {eid}"),
+                                "the file gives no thickness for this element",
+                            )
+                        })?,
+                        f if part.len() == 4 => f.mean_quad([x0, x1], [e0, e1], &chord),
+                        f => {
+                            let xy = |c: usize| {
+                                let (xi, eta) = pq[c];
+                                [eta * self.tip_le_offset_m + xi * chord(eta), eta * self.span_m]
+                            };
+                            let back = |x: f64, y: f64| {
+                                let eta = y / self.span_m;
+                                let c = chord(eta);
+                                ((x - eta * self.tip_le_offset_m) / c, eta, c)
+                            };
+                            f.mean_triangle([xy(part[0]), xy(part[1]), xy(part[2])], &back)
+                        }
+                    };
+                    if !(thickness_m.is_finite() && thickness_m > 0.0) {
+                        return Err(invalid(
+                            format!("{key}.thickness_table"),
+                            format!("element {eid}: {thickness_m}"),
+                            "the element's mean thickness must be > 0 (a table of zeros there?)",
+                        ));
+                    }
                     shells.push(Shell {
                         id: eid,
-                        nodes: t,
-                        thickness_m: self.thickness_m,
+                        nodes: part.iter().map(|&c| q[c]).collect(),
+                        thickness_m,
                         material: self.material,
                         key: format!("{key} element {eid}"),
                     });
                     eid = eid.wrapping_add(1);
                 }
+            }
+        }
+        if let ThicknessField::PerElement(map) = &self.thickness {
+            let ids: std::collections::HashSet<u32> = shells.iter().map(|s| s.id).collect();
+            if let Some(extra) = map.keys().filter(|k| !ids.contains(k)).min() {
+                return Err(invalid(
+                    format!("{key}.thickness_csv"),
+                    format!("element {extra}"),
+                    format!(
+                        "not an element of this plate (its ids are {}..={})",
+                        self.first_element_id,
+                        eid.wrapping_sub(1)
+                    ),
+                ));
             }
         }
         Ok((nodes, shells))

@@ -28,6 +28,7 @@ pub mod matrix_market;
 pub mod mesh;
 pub mod modal;
 pub mod sparse;
+pub mod thickness;
 
 pub use error::FeError;
 pub use mesh::FeModel;
