@@ -138,7 +138,7 @@ fn fe_warnings(c: &super::Case, warn: &mut impl FnMut(String, f64, (f64, f64), &
             fe.shells
                 .iter()
                 .enumerate()
-                .map(|(i, s)| (format!("fe.shells[{}]", i + 1), s.thickness_m)),
+                .filter_map(|(i, s)| Some((format!("fe.shells[{}]", i + 1), s.thickness_m?))),
         );
     for (key, t) in plates {
         warn(format!("{key}.thickness_m"), t, THICKNESS_M, "m", "a plate's thickness");

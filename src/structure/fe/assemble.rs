@@ -45,7 +45,10 @@ pub fn assemble(model: &FeModel, auto_constrain: bool) -> Result<Assembled, FeEr
             s.key.clone()
         };
         let nodes: Vec<usize> = s.nodes.iter().map(|&n| pos(n)).collect();
-        let sec = ShellSection::new(&model.materials[s.material], s.thickness_m);
+        let sec = match &s.layup {
+            None => ShellSection::new(&model.materials[s.material], s.thickness_m),
+            Some(l) => ShellSection::laminate(&model.laminates[l.laminate], s.thickness_m, l.axis_direction, l.angle_deg),
+        };
         let em = if nodes.len() == 4 {
             mitc4::matrices(
                 &[xyz(nodes[0]), xyz(nodes[1]), xyz(nodes[2]), xyz(nodes[3])],

@@ -31,8 +31,9 @@ use std::collections::HashMap;
 use super::eigen::EigenSettings;
 use super::error::{invalid, FeError};
 use super::generators::{BeamLine, TrapezoidMesh};
+use super::laminate::{Laminate, OrthotropicMaterial, Ply};
 use super::material::Material;
-use super::mesh::{Beam, BeamSection, Constraint, FeModel, FeNode, PointMass, Shell, Spring, ALL_COMPONENTS};
+use super::mesh::{Beam, BeamSection, Constraint, FeModel, FeNode, PointMass, Shell, ShellLayup, Spring, ALL_COMPONENTS};
 use super::modal::{ModalOutput, ModalSettings};
 use super::thickness::{read_csv, ThicknessField, ThicknessTable};
 use crate::structure::modal_model::Component;
@@ -69,6 +70,12 @@ pub struct FeSection {
     pub output_components: Vec<Component>,
     #[serde(default)]
     pub materials: Vec<Material>,
+    /// NASTRAN MAT8-like orthotropic plate materials (names shared with `materials`).
+    #[serde(default)]
+    pub orthotropic_materials: Vec<OrthotropicMaterial>,
+    /// Ply lists (PCOMP-like), bottom surface up.
+    #[serde(default)]
+    pub laminates: Vec<LaminateEntry>,
     #[serde(default)]
     pub beam_sections: Vec<NamedBeamSection>,
     #[serde(default)]
@@ -138,7 +145,17 @@ pub struct TrapezoidPlateEntry {
     /// CSV of `element_id, thickness_m` rows (relative to the case file).
     #[serde(default)]
     pub thickness_csv: Option<String>,
-    pub material: String,
+    /// Isotropic or orthotropic material (or give `laminate`).
+    #[serde(default)]
+    pub material: Option<String>,
+    #[serde(default)]
+    pub laminate: Option<String>,
+    /// Material reference direction (global), projected on each element (default global x).
+    #[serde(default = "d_x")]
+    pub material_axis: [f64; 3],
+    /// The material axis turned from the projected reference direction about the normal.
+    #[serde(default)]
+    pub material_angle_deg: f64,
     pub elements_chordwise: usize,
     pub elements_spanwise: usize,
     #[serde(default)]
@@ -150,6 +167,50 @@ pub struct TrapezoidPlateEntry {
     pub first_node_id: u32,
     #[serde(default = "d_one")]
     pub first_element_id: u32,
+}
+
+/// What a plate or shell is made of: an isotropic or orthotropic `material`, or a `laminate`,
+/// with the material axis (NASTRAN MAT8 / PCOMP: ply angles from it).
+pub struct SectionRef<'a> {
+    pub material: &'a Option<String>,
+    pub laminate: &'a Option<String>,
+    pub material_axis: [f64; 3],
+    pub material_angle_deg: f64,
+}
+
+macro_rules! section_ref {
+    ($e:expr) => {
+        SectionRef {
+            material: &$e.material,
+            laminate: &$e.laminate,
+            material_axis: $e.material_axis,
+            material_angle_deg: $e.material_angle_deg,
+        }
+    };
+}
+
+fn d_x() -> [f64; 3] {
+    [1.0, 0.0, 0.0]
+}
+
+/// `[[fe.laminates]]`: plies from the bottom surface up; `symmetric` mirrors them (PCOMP LAM=SYM).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LaminateEntry {
+    pub name: String,
+    pub plies: Vec<PlyEntry>,
+    #[serde(default)]
+    pub symmetric: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlyEntry {
+    /// An orthotropic material's name.
+    pub material: String,
+    pub thickness_m: f64,
+    #[serde(default)]
+    pub angle_deg: f64,
 }
 
 /// Rectangle `length_x_m` × `width_y_m` in the x-y plane from `origin_m`.
@@ -167,7 +228,17 @@ pub struct RectangularPlateEntry {
     /// CSV of `element_id, thickness_m` rows (relative to the case file).
     #[serde(default)]
     pub thickness_csv: Option<String>,
-    pub material: String,
+    /// Isotropic or orthotropic material (or give `laminate`).
+    #[serde(default)]
+    pub material: Option<String>,
+    #[serde(default)]
+    pub laminate: Option<String>,
+    /// Material reference direction (global), projected on each element (default global x).
+    #[serde(default = "d_x")]
+    pub material_axis: [f64; 3],
+    /// The material axis turned from the projected reference direction about the normal.
+    #[serde(default)]
+    pub material_angle_deg: f64,
     pub elements_x: usize,
     pub elements_y: usize,
     #[serde(default)]
@@ -196,8 +267,20 @@ pub struct ShellEntry {
     #[serde(default)]
     pub id: Option<u32>,
     pub nodes: Vec<u32>,
-    pub thickness_m: f64,
-    pub material: String,
+    /// Optional with a laminate (its total thickness); plies scale with it otherwise.
+    #[serde(default)]
+    pub thickness_m: Option<f64>,
+    /// Isotropic or orthotropic material (or give `laminate`).
+    #[serde(default)]
+    pub material: Option<String>,
+    #[serde(default)]
+    pub laminate: Option<String>,
+    /// Material reference direction (global), projected on each element (default global x).
+    #[serde(default = "d_x")]
+    pub material_axis: [f64; 3],
+    /// The material axis turned from the projected reference direction about the normal.
+    #[serde(default)]
+    pub material_angle_deg: f64,
 }
 
 /// Beams from node `start_node` to node `end_node` with `n_elements − 1` new nodes between.
@@ -377,6 +460,60 @@ impl FeSection {
                 return Err(invalid(format!("{key}.name"), &m.name, "material name used twice"));
             }
         }
+        // orthotropic materials, each also a one-ply laminate (its thickness the shell's)
+        let mut ortho: HashMap<&str, usize> = HashMap::new();
+        for (k, m) in self.orthotropic_materials.iter().enumerate() {
+            let key = format!("fe.orthotropic_materials[{}]", k + 1);
+            m.validate(&key)?;
+            if materials.contains_key(m.name.as_str()) || ortho.insert(m.name.as_str(), k).is_some() {
+                return Err(invalid(format!("{key}.name"), &m.name, "material name used twice"));
+            }
+        }
+        let mut laminates: Vec<Laminate> = self
+            .orthotropic_materials
+            .iter()
+            .map(|m| Laminate {
+                name: m.name.clone(),
+                plies: vec![Ply {
+                    material: m.clone(),
+                    thickness_m: 1.0,
+                    angle_deg: 0.0,
+                }],
+            })
+            .collect();
+        let mut laminate_names: HashMap<&str, usize> = HashMap::new();
+        for (k, l) in self.laminates.iter().enumerate() {
+            let key = format!("fe.laminates[{}]", k + 1);
+            let mut plies = Vec::new();
+            for (i, p) in l.plies.iter().enumerate() {
+                let pk = format!("{key}.plies[{}]", i + 1);
+                let Some(&m) = ortho.get(p.material.as_str()) else {
+                    return Err(invalid(
+                        format!("{pk}.material"),
+                        format!("\"{}\"", p.material),
+                        "no such orthotropic material in [[fe.orthotropic_materials]]",
+                    ));
+                };
+                plies.push(Ply {
+                    material: self.orthotropic_materials[m].clone(),
+                    thickness_m: p.thickness_m,
+                    angle_deg: p.angle_deg,
+                });
+            }
+            if l.symmetric {
+                let mirror: Vec<Ply> = plies.iter().rev().cloned().collect();
+                plies.extend(mirror);
+            }
+            let lam = Laminate {
+                name: l.name.clone(),
+                plies,
+            };
+            lam.validate(&key)?;
+            if laminate_names.insert(l.name.as_str(), laminates.len()).is_some() {
+                return Err(invalid(format!("{key}.name"), &l.name, "laminate name used twice"));
+            }
+            laminates.push(lam);
+        }
         let material = |name: &str, key: &str| -> Result<usize, FeError> {
             materials.get(name).copied().ok_or_else(|| {
                 invalid(
@@ -387,11 +524,44 @@ impl FeSection {
                         self.materials
                             .iter()
                             .map(|m| m.name.as_str())
+                            .chain(self.orthotropic_materials.iter().map(|m| m.name.as_str()))
                             .collect::<Vec<_>>()
                             .join(", ")
                     ),
                 )
             })
+        };
+        // (isotropic material index, layup, the laminate's own thickness when it has one)
+        let section_of = |r: &SectionRef, key: &str| -> Result<(usize, Option<ShellLayup>, Option<f64>), FeError> {
+            let layup = |laminate: usize| ShellLayup {
+                laminate,
+                axis_direction: r.material_axis,
+                angle_deg: r.material_angle_deg,
+            };
+            match (r.material, r.laminate) {
+                (Some(m), None) => match ortho.get(m.as_str()) {
+                    Some(&k) => Ok((0, Some(layup(k)), None)),
+                    None => Ok((material(m, &format!("{key}.material"))?, None, None)),
+                },
+                (None, Some(l)) => match laminate_names.get(l.as_str()) {
+                    Some(&k) => Ok((0, Some(layup(k)), Some(laminates[k].thickness_m()))),
+                    None => Err(invalid(
+                        format!("{key}.laminate"),
+                        format!("\"{l}\""),
+                        "no such laminate in [[fe.laminates]]",
+                    )),
+                },
+                (Some(m), Some(_)) => Err(invalid(
+                    format!("{key}.laminate"),
+                    format!("material \"{m}\" too"),
+                    "give material or laminate, not both",
+                )),
+                (None, None) => Err(invalid(
+                    format!("{key}.material"),
+                    "(none)",
+                    "give the material (isotropic or orthotropic) or a laminate",
+                )),
+            }
         };
         let mut sections: HashMap<&str, BeamSection> = HashMap::new();
         for (k, s) in self.beam_sections.iter().enumerate() {
@@ -422,6 +592,7 @@ impl FeSection {
         let mut model = FeModel {
             name: name.to_string(),
             materials: self.materials.clone(),
+            laminates: laminates.clone(),
             ..Default::default()
         };
         // Where each node id came from, to name both sides of a clash.
@@ -464,6 +635,9 @@ impl FeSection {
                 (None, Some(off)) => off,
                 (None, None) => 0.0,
             };
+            let (mat, layup, lam_t) = section_of(&section_ref!(p), &key)?;
+            // a laminate's own thickness, unless a thickness key is given
+            let own_t = lam_t.filter(|_| p.thickness_table.is_none() && p.thickness_csv.is_none());
             let mesh = TrapezoidMesh {
                 origin_m: p.origin_m,
                 root_chord_m: p.root_chord_m,
@@ -472,8 +646,15 @@ impl FeSection {
                 tip_le_offset_m: offset,
                 elements_chordwise: p.elements_chordwise,
                 elements_spanwise: p.elements_spanwise,
-                thickness: thickness_field(&key, p.thickness_m, &p.thickness_table, &p.thickness_csv, base_dir)?,
-                material: material(&p.material, &format!("{key}.material"))?,
+                thickness: thickness_field(
+                    &key,
+                    p.thickness_m.or(own_t),
+                    &p.thickness_table,
+                    &p.thickness_csv,
+                    base_dir,
+                )?,
+                material: mat,
+                layup,
                 triangles: p.triangles,
                 first_node_id: p.first_node_id,
                 first_element_id: p.first_element_id,
@@ -486,6 +667,8 @@ impl FeSection {
             let key = format!("fe.rectangular_plates[{}]", k + 1);
             finite_positive(&format!("{key}.length_x_m"), p.length_x_m)?;
             finite_positive(&format!("{key}.width_y_m"), p.width_y_m)?;
+            let (mat, layup, lam_t) = section_of(&section_ref!(p), &key)?;
+            let own_t = lam_t.filter(|_| p.thickness_table.is_none() && p.thickness_csv.is_none());
             let mesh = TrapezoidMesh {
                 origin_m: p.origin_m,
                 root_chord_m: p.length_x_m,
@@ -494,8 +677,15 @@ impl FeSection {
                 tip_le_offset_m: 0.0,
                 elements_chordwise: p.elements_x,
                 elements_spanwise: p.elements_y,
-                thickness: thickness_field(&key, p.thickness_m, &p.thickness_table, &p.thickness_csv, base_dir)?,
-                material: material(&p.material, &format!("{key}.material"))?,
+                thickness: thickness_field(
+                    &key,
+                    p.thickness_m.or(own_t),
+                    &p.thickness_table,
+                    &p.thickness_csv,
+                    base_dir,
+                )?,
+                material: mat,
+                layup,
                 triangles: p.triangles,
                 first_node_id: p.first_node_id,
                 first_element_id: p.first_element_id,
@@ -546,13 +736,18 @@ impl FeSection {
         };
         for (k, s) in self.shells.iter().enumerate() {
             let key = format!("fe.shells[{}]", k + 1);
-            finite_positive(&format!("{key}.thickness_m"), s.thickness_m)?;
+            let (mat, layup, lam_t) = section_of(&section_ref!(s), &key)?;
+            let thickness_m = s.thickness_m.or(lam_t).ok_or_else(|| {
+                invalid(format!("{key}.thickness_m"), "(none)", "give the shell's thickness")
+            })?;
+            finite_positive(&format!("{key}.thickness_m"), thickness_m)?;
             let id = s.id.unwrap_or_else(|| next_element_id(&model));
             model.shells.push(Shell {
                 id,
                 nodes: s.nodes.clone(),
-                thickness_m: s.thickness_m,
-                material: material(&s.material, &format!("{key}.material"))?,
+                thickness_m,
+                material: mat,
+                layup,
                 key,
             });
         }

@@ -9,7 +9,7 @@
 //! alternating diagonals.
 
 use super::error::{invalid, FeError};
-use super::mesh::{Beam, BeamSection, FeNode, Shell};
+use super::mesh::{Beam, BeamSection, FeNode, Shell, ShellLayup};
 use super::thickness::ThicknessField;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -23,6 +23,8 @@ pub struct TrapezoidMesh {
     pub elements_spanwise: usize,
     pub thickness: ThicknessField,
     pub material: usize,
+    /// Orthotropic or laminated section instead of `material`.
+    pub layup: Option<ShellLayup>,
     pub triangles: bool,
     pub first_node_id: u32,
     pub first_element_id: u32,
@@ -141,6 +143,7 @@ impl TrapezoidMesh {
                         nodes: part.iter().map(|&c| q[c]).collect(),
                         thickness_m,
                         material: self.material,
+                        layup: self.layup.clone(),
                         key: format!("{key} element {eid}"),
                     });
                     eid = eid.wrapping_add(1);

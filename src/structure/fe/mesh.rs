@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
 use super::error::{invalid, FeError};
+use super::laminate::Laminate;
 use super::material::Material;
 use crate::structure::modal_model::Component;
 
@@ -24,10 +25,24 @@ pub struct Shell {
     pub id: u32,
     pub nodes: Vec<u32>,
     pub thickness_m: f64,
-    /// Index into `FeModel::materials`.
+    /// Index into `FeModel::materials` (unused when `layup` is given).
     pub material: usize,
+    /// An orthotropic or laminated section instead of the isotropic material.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layup: Option<ShellLayup>,
     #[serde(default)]
     pub key: String,
+}
+
+/// A shell's laminate and material axis (NASTRAN MAT8 / PCOMP semantics): the reference axis is
+/// `axis_direction` (global) projected on the element, turned by `angle_deg` about its normal;
+/// ply angles are measured from it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShellLayup {
+    /// Index into `FeModel::laminates`.
+    pub laminate: usize,
+    pub axis_direction: [f64; 3],
+    pub angle_deg: f64,
 }
 
 /// Section properties of a 3-D Euler-Bernoulli beam. Local axes: x from end a to end b, y in
@@ -122,6 +137,9 @@ pub struct FeModel {
     pub name: String,
     pub nodes: Vec<FeNode>,
     pub materials: Vec<Material>,
+    /// Laminates (an orthotropic material is a one-ply laminate) that shells' `layup` names.
+    #[serde(default)]
+    pub laminates: Vec<Laminate>,
     pub shells: Vec<Shell>,
     pub beams: Vec<Beam>,
     pub masses: Vec<PointMass>,
@@ -218,6 +236,9 @@ impl FeModel {
         for (k, m) in self.materials.iter().enumerate() {
             m.validate(&format!("fe.materials[{}]", k + 1))?;
         }
+        for (k, l) in self.laminates.iter().enumerate() {
+            l.validate(&format!("fe.laminates[{}]", k + 1))?;
+        }
         if self.shells.is_empty() && self.beams.is_empty() && self.springs.is_empty() {
             return Err(invalid("fe", "no elements", "add shells, beams or springs"));
         }
@@ -247,8 +268,24 @@ impl FeModel {
                     "must be finite and > 0",
                 ));
             }
-            if s.material >= self.materials.len() {
-                return Err(invalid(format!("{key}.material"), s.material, "no such material"));
+            match &s.layup {
+                None if s.material >= self.materials.len() => {
+                    return Err(invalid(format!("{key}.material"), s.material, "no such material"));
+                }
+                None => {}
+                Some(l) => {
+                    if l.laminate >= self.laminates.len() {
+                        return Err(invalid(format!("{key}.laminate"), l.laminate, "no such laminate"));
+                    }
+                    let d = l.axis_direction;
+                    if d.iter().any(|v| !v.is_finite()) || d.iter().all(|v| *v == 0.0) || !l.angle_deg.is_finite() {
+                        return Err(invalid(
+                            format!("{key}.material_axis"),
+                            format!("{d:?}, {} deg", l.angle_deg),
+                            "the material axis needs a finite, nonzero direction and a finite angle",
+                        ));
+                    }
+                }
             }
         }
         for b in &self.beams {
@@ -348,8 +385,15 @@ impl FeModel {
             } else {
                 0.5 * (v[1] - v[0]).cross(&(v[2] - v[0])).norm()
             };
-            let rho = self.materials.get(s.material).map(|m| m.density_kg_m3).unwrap_or(0.0);
-            total += rho * s.thickness_m * area;
+            let areal = match &s.layup {
+                None => self.materials.get(s.material).map(|m| m.density_kg_m3).unwrap_or(0.0) * s.thickness_m,
+                Some(l) => self
+                    .laminates
+                    .get(l.laminate)
+                    .map(|lam| lam.abd(s.thickness_m, 1.0).mass_moments[0])
+                    .unwrap_or(0.0),
+            };
+            total += areal * area;
         }
         for b in &self.beams {
             let a = p(b.nodes[0]) + nalgebra::Vector3::from(b.offsets_m[0]);

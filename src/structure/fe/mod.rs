@@ -23,6 +23,7 @@ pub mod eigen;
 pub mod elements;
 pub mod error;
 pub mod generators;
+pub mod laminate;
 pub mod material;
 pub mod matrix_market;
 pub mod mesh;

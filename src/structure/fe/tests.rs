@@ -33,6 +33,7 @@ fn cantilever(width: f64, length: f64, h: f64, nx: usize, ny: usize, triangles: 
         elements_spanwise: ny,
         thickness: super::thickness::ThicknessField::Uniform(h),
         material: 0,
+        layup: None,
         triangles,
         first_node_id: 1,
         first_element_id: 1,
@@ -446,6 +447,7 @@ fn bad_input_gets_errors_naming_field_and_value() {
         elements_spanwise: 4,
         thickness: super::thickness::ThicknessField::Uniform(-0.01),
         material: 0,
+        layup: None,
         triangles: false,
         first_node_id: 1,
         first_element_id: 1,
@@ -468,6 +470,7 @@ fn bad_input_gets_errors_naming_field_and_value() {
     });
     let mut bad = model.clone();
     bad.shells.push(Shell {
+        layup: None,
         id: 99,
         nodes: vec![1, 100, 101],
         thickness_m: 0.01,
@@ -478,6 +481,7 @@ fn bad_input_gets_errors_naming_field_and_value() {
     assert!(e.contains("fe.shells[1].nodes") && e.contains("zero area"), "{e}");
     let mut bad = model.clone();
     bad.shells.push(Shell {
+        layup: None,
         id: 99,
         nodes: vec![1, 2, 2, 4],
         thickness_m: 0.01,

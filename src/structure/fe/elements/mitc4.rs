@@ -11,12 +11,14 @@
 //! [γ_xz, γ_yz]ᵀ = J⁻¹ [γ_r, γ_s]ᵀ,   J = [x_r y_r; x_s y_s].
 //! ```
 //! Stiffness K = ∫ (B_mᵀ D_m B_m + B_bᵀ D_b B_b + B_sᵀ kGh B_s) dA and consistent mass
-//! M = ∫ ρh Nᵀ N (u, v, w) + ρh³/12 Nᵀ N (θx, θy) dA, both by 2 × 2 Gauss (exact for the mass).
+//! M = ∫ ρh Nᵀ N (u, v, w) + ρh³/12 Nᵀ N (θx, θy) dA, both by 2 × 2 Gauss (exact for the mass);
+//! a laminate adds the B coupling (one 6 × 6 [A B; B D] over membrane strains and curvatures) and
+//! the mass moment ∫ρz dz.
 //! The drilling rotation θz has no mass and only the small Hughes-Brezzi penalty of `shell.rs`.
 
 use nalgebra::{DMatrix, Vector3};
 
-use super::shell::{self, add_btdb, add_drilling, frame, jacobian, to_global, ShellSection, TX, TY, U, V, W};
+use super::shell::{self, add_btdb, add_drilling, add_mass, frame, jacobian, to_global, ShellSection, TX, TY, U, V};
 use super::ElementMatrices;
 use crate::structure::fe::error::{invalid, FeError};
 
@@ -47,6 +49,8 @@ fn covariant_shear_row(xy: &[[f64; 2]], r: f64, s: f64, d: usize) -> [f64; 24] {
 /// Element matrices in global axes; `key` names the element in errors.
 pub fn matrices(points: &[Vector3<f64>; 4], section: &ShellSection, key: &str) -> Result<ElementMatrices, FeError> {
     let fr = frame(points, key)?;
+    let section = &section.in_frame(&fr.rotation, key)?;
+    let (abd, shear_d) = (section.abd6(), section.shear2());
     let xy = &fr.local_xy;
     // Convex and not degenerate: every corner turns the same way.
     let size2 = (0..4)
@@ -80,7 +84,6 @@ pub fn matrices(points: &[Vector3<f64>; 4], section: &ShellSection, key: &str) -
     let mut k = DMatrix::zeros(24, 24);
     let mut m = DMatrix::zeros(24, 24);
     let g = 1.0 / 3.0_f64.sqrt();
-    let shear_d = nalgebra::Matrix3::new(section.shear, 0.0, 0.0, 0.0, section.shear, 0.0, 0.0, 0.0, 0.0);
     for (r, s) in [(-g, -g), (g, -g), (g, g), (-g, g)] {
         let (n, nr, ns) = shape(r, s);
         let j = jacobian(xy, &nr, &ns);
@@ -98,42 +101,31 @@ pub fn matrices(points: &[Vector3<f64>; 4], section: &ShellSection, key: &str) -
         // [N_x; N_y] = J⁻¹ [N_r; N_s]
         let nx: Vec<f64> = (0..4).map(|a| jinv[(0, 0)] * nr[a] + jinv[(0, 1)] * ns[a]).collect();
         let ny: Vec<f64> = (0..4).map(|a| jinv[(1, 0)] * nr[a] + jinv[(1, 1)] * ns[a]).collect();
-        let mut bm = DMatrix::zeros(3, 24);
-        let mut bb = DMatrix::zeros(3, 24);
+        // rows 0-2 membrane strains, 3-5 curvatures
+        let mut bmb = DMatrix::zeros(6, 24);
         for a in 0..4 {
-            bm[(0, 6 * a + U)] = nx[a];
-            bm[(1, 6 * a + V)] = ny[a];
-            bm[(2, 6 * a + U)] = ny[a];
-            bm[(2, 6 * a + V)] = nx[a];
+            bmb[(0, 6 * a + U)] = nx[a];
+            bmb[(1, 6 * a + V)] = ny[a];
+            bmb[(2, 6 * a + U)] = ny[a];
+            bmb[(2, 6 * a + V)] = nx[a];
             // κxx = ∂θy/∂x, κyy = −∂θx/∂y, κxy = ∂θy/∂y − ∂θx/∂x
-            bb[(0, 6 * a + TY)] = nx[a];
-            bb[(1, 6 * a + TX)] = -ny[a];
-            bb[(2, 6 * a + TY)] = ny[a];
-            bb[(2, 6 * a + TX)] = -nx[a];
+            bmb[(3, 6 * a + TY)] = nx[a];
+            bmb[(4, 6 * a + TX)] = -ny[a];
+            bmb[(5, 6 * a + TY)] = ny[a];
+            bmb[(5, 6 * a + TX)] = -nx[a];
         }
         // Assumed covariant shear at (r, s), then Cartesian.
-        let mut bs = DMatrix::zeros(3, 24);
+        let mut bs = DMatrix::zeros(2, 24);
         for c in 0..24 {
             let gr = 0.5 * (1.0 - s) * g_ra[c] + 0.5 * (1.0 + s) * g_rc[c];
             let gs = 0.5 * (1.0 - r) * g_sd[c] + 0.5 * (1.0 + r) * g_sb[c];
             bs[(0, c)] = jinv[(0, 0)] * gr + jinv[(0, 1)] * gs;
             bs[(1, c)] = jinv[(1, 0)] * gr + jinv[(1, 1)] * gs;
         }
-        add_btdb(&mut k, &bm, &section.membrane, det);
-        add_btdb(&mut k, &bb, &section.bending, det);
+        add_btdb(&mut k, &bmb, &abd, det);
         add_btdb(&mut k, &bs, &shear_d, det);
         add_drilling(&mut k, &n, &nx, &ny, section.drilling, det);
-        for a in 0..4 {
-            for b in 0..4 {
-                let nn = n[a] * n[b] * det;
-                for d in [U, V, W] {
-                    m[(6 * a + d, 6 * b + d)] += section.areal_mass * nn;
-                }
-                for d in [TX, TY] {
-                    m[(6 * a + d, 6 * b + d)] += section.rotary_inertia * nn;
-                }
-            }
-        }
+        add_mass(&mut m, &n, section, det);
     }
     Ok(ElementMatrices {
         k: to_global(&k, &fr.rotation),

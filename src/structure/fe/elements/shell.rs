@@ -6,11 +6,13 @@
 //! u_y + v_x), curvatures κ = (β_x,x, β_y,y, β_x,y + β_y,x), transverse shear γ = (w_x + β_x,
 //! w_y + β_y). N = D_m ε with D_m = E h/(1 − ν²) [1 ν 0; ν 1 0; 0 0 (1 − ν)/2], M = D_b κ with
 //! D_b = D [same] and D = E h³ / (12 (1 − ν²)), Q = k G h γ with k = 5/6. In the thin limit the
-//! shear strains vanish and β = −∇w: the Kirchhoff plate.
+//! shear strains vanish and β = −∇w: the Kirchhoff plate. A laminate (`laminate.rs`) gives the
+//! general N = A ε + B κ, M = B ε + D κ, Q = A_s γ, in material axes turned into each element's.
 
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::{DMatrix, Matrix2, Matrix3, Vector3};
 
 use crate::structure::fe::error::{invalid, FeError};
+use crate::structure::fe::laminate::{rotate_stiffness, shear_rotation, Laminate};
 use crate::structure::fe::material::Material;
 
 /// Shear correction factor.
@@ -82,34 +84,126 @@ pub fn plane_stress(factor: f64, nu: f64) -> Matrix3<f64> {
     Matrix3::new(1.0, nu, 0.0, nu, 1.0, 0.0, 0.0, 0.0, 0.5 * (1.0 - nu)) * factor
 }
 
-/// Section constants of a shell of thickness h.
+/// Section constants of a shell: N = A ε + B κ, M = B ε + D κ, Q = A_s γ (per unit width).
 #[derive(Debug, Clone, Copy)]
 pub struct ShellSection {
-    /// D_m = E h / (1 − ν²) · [...]
+    /// A; isotropic E h / (1 − ν²) · [...]
     pub membrane: Matrix3<f64>,
-    /// D_b = E h³ / (12 (1 − ν²)) · [...]
+    /// B (zero for an isotropic or symmetric section)
+    pub coupling: Matrix3<f64>,
+    /// D; isotropic E h³ / (12 (1 − ν²)) · [...]
     pub bending: Matrix3<f64>,
-    /// k G h
-    pub shear: f64,
-    /// γ h with γ = DRILLING_FACTOR · G
+    /// A_s over (γ_xz, γ_yz); isotropic k G h · I
+    pub shear: Matrix2<f64>,
+    /// γ h with γ = DRILLING_FACTOR · G (G = A66 / h for a laminate)
     pub drilling: f64,
-    /// ρ h
+    /// ∫ρ dz
     pub areal_mass: f64,
-    /// ρ h³ / 12
+    /// ∫ρ z dz (couples u with β_x and v with β_y in an unsymmetric laminate)
+    pub mass_moment: f64,
+    /// ∫ρ z² dz (ρ h³ / 12 isotropic)
     pub rotary_inertia: f64,
+    /// The matrices are in material reference axes: the direction (global) projected on the
+    /// element, turned by the angle (rad) about the normal. None: isotropic, any axes.
+    pub axis: Option<([f64; 3], f64)>,
 }
 
 impl ShellSection {
     pub fn new(mat: &Material, h: f64) -> Self {
         let e = mat.youngs_modulus_pa;
         let nu = mat.poisson_ratio;
+        let ks = SHEAR_FACTOR * mat.shear_modulus_pa() * h;
         ShellSection {
             membrane: plane_stress(e * h / (1.0 - nu * nu), nu),
+            coupling: Matrix3::zeros(),
             bending: plane_stress(e * h.powi(3) / (12.0 * (1.0 - nu * nu)), nu),
-            shear: SHEAR_FACTOR * mat.shear_modulus_pa() * h,
+            shear: Matrix2::new(ks, 0.0, 0.0, ks),
             drilling: DRILLING_FACTOR * mat.shear_modulus_pa() * h,
             areal_mass: mat.density_kg_m3 * h,
+            mass_moment: 0.0,
             rotary_inertia: mat.density_kg_m3 * h.powi(3) / 12.0,
+            axis: None,
+        }
+    }
+
+    /// A laminate (or one orthotropic ply) of total thickness `h`, material axis `axis`
+    /// (global direction) turned by `angle_deg` about the element normal (NASTRAN MAT8 with
+    /// MCID-like projection and THETA).
+    pub fn laminate(lam: &Laminate, h: f64, axis: [f64; 3], angle_deg: f64) -> Self {
+        let abd = lam.abd(h, SHEAR_FACTOR);
+        ShellSection {
+            membrane: abd.a,
+            coupling: abd.b,
+            bending: abd.d,
+            shear: abd.shear,
+            drilling: DRILLING_FACTOR * abd.a[(2, 2)],
+            areal_mass: abd.mass_moments[0],
+            mass_moment: abd.mass_moments[1],
+            rotary_inertia: abd.mass_moments[2],
+            axis: Some((axis, angle_deg.to_radians())),
+        }
+    }
+
+    /// The section in an element's local axes (rows of `rotation`: e1, e2, e3).
+    pub fn in_frame(&self, rotation: &Matrix3<f64>, key: &str) -> Result<ShellSection, FeError> {
+        let Some((dir, angle)) = self.axis else {
+            return Ok(*self);
+        };
+        let d = Vector3::from(dir);
+        let local = rotation * d;
+        if !(local.x.hypot(local.y) > 1e-6 * d.norm()) {
+            return Err(invalid(
+                format!("{key}.material_axis"),
+                format!("{dir:?}"),
+                "the material axis is normal to the element (it must have a component in the plate)",
+            ));
+        }
+        let phi = local.y.atan2(local.x) + angle;
+        let r = shear_rotation(phi);
+        Ok(ShellSection {
+            membrane: rotate_stiffness(&self.membrane, phi),
+            coupling: rotate_stiffness(&self.coupling, phi),
+            bending: rotate_stiffness(&self.bending, phi),
+            shear: r.transpose() * self.shear * r,
+            axis: None,
+            ..*self
+        })
+    }
+
+    /// [[A, B], [B, D]] over (ε, κ).
+    pub fn abd6(&self) -> DMatrix<f64> {
+        let mut m = DMatrix::zeros(6, 6);
+        m.view_mut((0, 0), (3, 3)).copy_from(&self.membrane);
+        m.view_mut((0, 3), (3, 3)).copy_from(&self.coupling);
+        m.view_mut((3, 0), (3, 3)).copy_from(&self.coupling.transpose());
+        m.view_mut((3, 3), (3, 3)).copy_from(&self.bending);
+        m
+    }
+
+    pub fn shear2(&self) -> DMatrix<f64> {
+        DMatrix::from_fn(2, 2, |i, j| self.shear[(i, j)])
+    }
+}
+
+/// Adds the consistent mass of one integration point: shape values `n`, weight `w` (area).
+/// u(z) = u₀ + z θy, v(z) = v₀ − z θx: I0 on u, v, w; I2 on θx, θy; I1 couples u-θy (+), v-θx (−).
+pub fn add_mass(m: &mut DMatrix<f64>, n: &[f64], section: &ShellSection, w: f64) {
+    for a in 0..n.len() {
+        for b in 0..n.len() {
+            let nn = n[a] * n[b] * w;
+            for d in [U, V, W] {
+                m[(6 * a + d, 6 * b + d)] += section.areal_mass * nn;
+            }
+            for d in [TX, TY] {
+                m[(6 * a + d, 6 * b + d)] += section.rotary_inertia * nn;
+            }
+            if section.mass_moment != 0.0 {
+                let i1 = section.mass_moment * nn;
+                m[(6 * a + U, 6 * b + TY)] += i1;
+                m[(6 * a + TY, 6 * b + U)] += i1;
+                m[(6 * a + V, 6 * b + TX)] -= i1;
+                m[(6 * a + TX, 6 * b + V)] -= i1;
+            }
         }
     }
 }
@@ -132,9 +226,9 @@ pub fn to_global(local: &DMatrix<f64>, r: &Matrix3<f64>) -> DMatrix<f64> {
     t.transpose() * local * t
 }
 
-/// Adds Bᵀ D B · w to `k` where B is 3×n and D 3×3.
-pub fn add_btdb(k: &mut DMatrix<f64>, b: &DMatrix<f64>, d: &Matrix3<f64>, w: f64) {
-    let db = DMatrix::from_fn(3, 3, |i, j| d[(i, j)]) * b;
+/// Adds Bᵀ D B · w to `k` where B is r×n and D r×r.
+pub fn add_btdb(k: &mut DMatrix<f64>, b: &DMatrix<f64>, d: &DMatrix<f64>, w: f64) {
+    let db = d * b;
     k.gemm_tr(w, b, &db, 1.0);
 }
 
