@@ -41,7 +41,9 @@ fn element(c: &mut Criterion) {
     };
     let lam_sec = ShellSection::laminate(&lam, 0.9e-3, [1.0, 0.0, 0.0], 30.0);
     let mut g = c.benchmark_group("mitc4_element");
-    g.bench_function("isotropic", |b| b.iter(|| black_box(mitc4::matrices(&p, &iso, "e").unwrap())));
+    g.bench_function("isotropic", |b| {
+        b.iter(|| black_box(mitc4::matrices(&p, &iso, "e").unwrap()))
+    });
     g.bench_function("laminate_unsymmetric_30deg", |b| {
         b.iter(|| black_box(mitc4::matrices(&p, &lam_sec, "e").unwrap()))
     });

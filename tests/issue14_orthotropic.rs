@@ -81,13 +81,26 @@ fn abd_of_cross_ply_angle_ply_and_symmetric_layups_is_hand_derived_clt() {
     let t = 0.125e-3;
     // [0/90], 0° at the bottom (z from −t to 0), 90° on top (0 to t)
     let abd = laminate(&[0.0, 90.0], t).abd(2.0 * t, 5.0 / 6.0);
-    let a = [[(q11 + q22) * t, 2.0 * q12 * t, 0.0], [2.0 * q12 * t, (q11 + q22) * t, 0.0], [0.0, 0.0, 2.0 * q66 * t]];
+    let a = [
+        [(q11 + q22) * t, 2.0 * q12 * t, 0.0],
+        [2.0 * q12 * t, (q11 + q22) * t, 0.0],
+        [0.0, 0.0, 2.0 * q66 * t],
+    ];
     close(&abd.a, a, q11 * t, "A [0/90]");
     // B11 = ½ [Q11 (0 − t²) + Q22 (t² − 0)] = ½ (Q22 − Q11) t², B22 = −B11
     let b11 = 0.5 * (q22 - q11) * t * t;
-    close(&abd.b, [[b11, 0.0, 0.0], [0.0, -b11, 0.0], [0.0, 0.0, 0.0]], q11 * t * t, "B [0/90]");
+    close(
+        &abd.b,
+        [[b11, 0.0, 0.0], [0.0, -b11, 0.0], [0.0, 0.0, 0.0]],
+        q11 * t * t,
+        "B [0/90]",
+    );
     // D = ⅓ Σ Q (z_k³ − z_{k−1}³): each ply t³/3
-    let d = [[(q11 + q22) * t.powi(3) / 3.0, 2.0 * q12 * t.powi(3) / 3.0, 0.0], [2.0 * q12 * t.powi(3) / 3.0, (q11 + q22) * t.powi(3) / 3.0, 0.0], [0.0, 0.0, 2.0 * q66 * t.powi(3) / 3.0]];
+    let d = [
+        [(q11 + q22) * t.powi(3) / 3.0, 2.0 * q12 * t.powi(3) / 3.0, 0.0],
+        [2.0 * q12 * t.powi(3) / 3.0, (q11 + q22) * t.powi(3) / 3.0, 0.0],
+        [0.0, 0.0, 2.0 * q66 * t.powi(3) / 3.0],
+    ];
     close(&abd.d, d, q11 * t.powi(3), "D [0/90]");
 
     // [+45/−45]: Q̄(±45) has Q̄11 = Q̄22 = (Q11 + Q22 + 2 Q12 + 4 Q66)/4, Q̄12 = (Q11 + Q22 + 2 Q12 − 4 Q66)/4,
@@ -99,17 +112,30 @@ fn abd_of_cross_ply_angle_ply_and_symmetric_layups_is_hand_derived_clt() {
         (q11 + q22 - 2.0 * q12) / 4.0,
         (q11 - q22) / 4.0,
     );
-    let a = [[2.0 * s11 * t, 2.0 * s12 * t, 0.0], [2.0 * s12 * t, 2.0 * s11 * t, 0.0], [0.0, 0.0, 2.0 * s66 * t]];
+    let a = [
+        [2.0 * s11 * t, 2.0 * s12 * t, 0.0],
+        [2.0 * s12 * t, 2.0 * s11 * t, 0.0],
+        [0.0, 0.0, 2.0 * s66 * t],
+    ];
     close(&abd.a, a, q11 * t, "A [45/-45]");
     // B16 = ½ [Q̄16(+45)(0 − t²) + Q̄16(−45)(t² − 0)] = −s16 t², likewise B26; the rest zero
     let b16 = -s16 * t * t;
-    close(&abd.b, [[0.0, 0.0, b16], [0.0, 0.0, b16], [b16, b16, 0.0]], q11 * t * t, "B [45/-45]");
+    close(
+        &abd.b,
+        [[0.0, 0.0, b16], [0.0, 0.0, b16], [b16, b16, 0.0]],
+        q11 * t * t,
+        "B [45/-45]",
+    );
 
     // [0/90]s = [0/90/90/0], z = −2t, −t, 0, t, 2t: D11 = (14 Q11 + 2 Q22) t³/3, D22 = (2 Q11 + 14 Q22) t³/3,
     // D12 = 16 Q12 t³/3, D66 = 16 Q66 t³/3, B = 0
     let abd = laminate(&[0.0, 90.0, 90.0, 0.0], t).abd(4.0 * t, 5.0 / 6.0);
     let t3 = t.powi(3) / 3.0;
-    let d = [[(14.0 * q11 + 2.0 * q22) * t3, 16.0 * q12 * t3, 0.0], [16.0 * q12 * t3, (2.0 * q11 + 14.0 * q22) * t3, 0.0], [0.0, 0.0, 16.0 * q66 * t3]];
+    let d = [
+        [(14.0 * q11 + 2.0 * q22) * t3, 16.0 * q12 * t3, 0.0],
+        [16.0 * q12 * t3, (2.0 * q11 + 14.0 * q22) * t3, 0.0],
+        [0.0, 0.0, 16.0 * q66 * t3],
+    ];
     close(&abd.d, d, q11 * t.powi(3), "D [0/90]s");
     close(&abd.b, [[0.0; 3]; 3], q11 * t * t, "B [0/90]s");
     // transverse shear: k Σ Q̄s Δz, half the thickness each way
@@ -170,12 +196,14 @@ components = "126"
     ))
 }
 
-fn navier(d11: f64, d12: f64, d22: f64, d66: f64, rho_h: f64, a: f64, b: f64, n: usize) -> Vec<f64> {
+/// The lowest `n` Navier frequencies (rad/s) of an a × b plate with D = [D11, D12, D22, D66].
+fn navier([d11, d12, d22, d66]: [f64; 4], rho_h: f64, a: f64, b: f64, n: usize) -> Vec<f64> {
     let mut w: Vec<f64> = (1..=6)
         .flat_map(|m| (1..=6).map(move |k| (m as f64, k as f64)))
         .map(|(m, k)| {
             let (x, y) = (m / a, k / b);
-            PI * PI / rho_h.sqrt() * (d11 * x.powi(4) + 2.0 * (d12 + 2.0 * d66) * x * x * y * y + d22 * y.powi(4)).sqrt()
+            PI * PI / rho_h.sqrt()
+                * (d11 * x.powi(4) + 2.0 * (d12 + 2.0 * d66) * x * x * y * y + d22 * y.powi(4)).sqrt()
         })
         .collect();
     w.sort_by(|p, q| p.total_cmp(q));
@@ -208,8 +236,16 @@ fn check(label: &str, coarse: &[f64], fine: &[f64], reference: &[f64]) {
             100.0 * (wf / r - 1.0),
             100.0 * (w_inf / r - 1.0)
         );
-        assert!((wf / r - 1.0).abs() < 5e-3, "{label} mode {}: FE {wf} vs Navier {r}", i + 1);
-        assert!((w_inf / r - 1.0).abs() < 1e-3, "{label} mode {}: extrapolated {w_inf} vs Navier {r}", i + 1);
+        assert!(
+            (wf / r - 1.0).abs() < 5e-3,
+            "{label} mode {}: FE {wf} vs Navier {r}",
+            i + 1
+        );
+        assert!(
+            (w_inf / r - 1.0).abs() < 1e-3,
+            "{label} mode {}: extrapolated {w_inf} vs Navier {r}",
+            i + 1
+        );
     }
 }
 
@@ -220,7 +256,7 @@ fn simply_supported_specially_orthotropic_plate_is_navier() {
     let (coarse, fine) = (ss_plate(&sec, a, b, 30, 24), ss_plate(&sec, a, b, 60, 48));
     let (q11, q12, q22, q66) = q();
     let c = h.powi(3) / 12.0;
-    let reference = navier(q11 * c, q12 * c, q22 * c, q66 * c, RHO * h, a, b, 5);
+    let reference = navier([q11 * c, q12 * c, q22 * c, q66 * c], RHO * h, a, b, 5);
     check("0°", &omegas(&coarse, 5), &omegas(&fine, 5), &reference);
 }
 
@@ -234,10 +270,12 @@ fn simply_supported_cross_ply_symmetric_plate_is_navier() {
     let (q11, q12, q22, q66) = q();
     let t3 = t.powi(3) / 3.0;
     let reference = navier(
-        (14.0 * q11 + 2.0 * q22) * t3,
-        16.0 * q12 * t3,
-        (2.0 * q11 + 14.0 * q22) * t3,
-        16.0 * q66 * t3,
+        [
+            (14.0 * q11 + 2.0 * q22) * t3,
+            16.0 * q12 * t3,
+            (2.0 * q11 + 14.0 * q22) * t3,
+            16.0 * q66 * t3,
+        ],
         RHO * 4.0 * t,
         a,
         b,
@@ -287,16 +325,32 @@ fn material_axis_at_30_degrees_is_the_mesh_rotated_by_30() {
     let in_plane = Rotation3::from_axis_angle(&Vector3::z_axis(), -30f64.to_radians());
     let got = omegas(&turned(swept_cantilever(0.0), &in_plane, [1.0, 0.0, 0.0]), 6);
     // tilted in 3-D: the axis is the turned 30° direction, projected on each (turned) element
-    let tilt = Rotation3::from_axis_angle(&Vector3::x_axis(), 0.7) * Rotation3::from_axis_angle(&Vector3::y_axis(), -0.4);
+    let tilt =
+        Rotation3::from_axis_angle(&Vector3::x_axis(), 0.7) * Rotation3::from_axis_angle(&Vector3::y_axis(), -0.4);
     let d30 = tilt * Vector3::new(30f64.to_radians().cos(), 30f64.to_radians().sin(), 0.0);
     let tilted = omegas(&turned(swept_cantilever(0.0), &tilt, d30.into()), 6);
     for i in 0..6 {
-        assert!((got[i] / reference[i] - 1.0).abs() < 1e-8, "in plane, mode {}: {} vs {}", i + 1, got[i], reference[i]);
-        assert!((tilted[i] / reference[i] - 1.0).abs() < 1e-8, "tilted, mode {}: {} vs {}", i + 1, tilted[i], reference[i]);
+        assert!(
+            (got[i] / reference[i] - 1.0).abs() < 1e-8,
+            "in plane, mode {}: {} vs {}",
+            i + 1,
+            got[i],
+            reference[i]
+        );
+        assert!(
+            (tilted[i] / reference[i] - 1.0).abs() < 1e-8,
+            "tilted, mode {}: {} vs {}",
+            i + 1,
+            tilted[i],
+            reference[i]
+        );
     }
     // the swept plate is not its own mirror image: −30° is another plate
     let minus = omegas(&swept_cantilever(-30.0), 6);
-    assert!((0..6).any(|i| (minus[i] / reference[i] - 1.0).abs() > 1e-2), "{minus:?} vs {reference:?}");
+    assert!(
+        (0..6).any(|i| (minus[i] / reference[i] - 1.0).abs() > 1e-2),
+        "{minus:?} vs {reference:?}"
+    );
 }
 
 #[test]

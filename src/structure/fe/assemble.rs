@@ -47,7 +47,12 @@ pub fn assemble(model: &FeModel, auto_constrain: bool) -> Result<Assembled, FeEr
         let nodes: Vec<usize> = s.nodes.iter().map(|&n| pos(n)).collect();
         let sec = match &s.layup {
             None => ShellSection::new(&model.materials[s.material], s.thickness_m),
-            Some(l) => ShellSection::laminate(&model.laminates[l.laminate], s.thickness_m, l.axis_direction, l.angle_deg),
+            Some(l) => ShellSection::laminate(
+                &model.laminates[l.laminate],
+                s.thickness_m,
+                l.axis_direction,
+                l.angle_deg,
+            ),
         };
         let em = if nodes.len() == 4 {
             mitc4::matrices(

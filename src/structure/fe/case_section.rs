@@ -33,7 +33,9 @@ use super::error::{invalid, FeError};
 use super::generators::{BeamLine, TrapezoidMesh};
 use super::laminate::{Laminate, OrthotropicMaterial, Ply};
 use super::material::Material;
-use super::mesh::{Beam, BeamSection, Constraint, FeModel, FeNode, PointMass, Shell, ShellLayup, Spring, ALL_COMPONENTS};
+use super::mesh::{
+    Beam, BeamSection, Constraint, FeModel, FeNode, PointMass, Shell, ShellLayup, Spring, ALL_COMPONENTS,
+};
 use super::modal::{ModalOutput, ModalSettings};
 use super::thickness::{read_csv, ThicknessField, ThicknessTable};
 use crate::structure::modal_model::Component;
@@ -737,9 +739,10 @@ impl FeSection {
         for (k, s) in self.shells.iter().enumerate() {
             let key = format!("fe.shells[{}]", k + 1);
             let (mat, layup, lam_t) = section_of(&section_ref!(s), &key)?;
-            let thickness_m = s.thickness_m.or(lam_t).ok_or_else(|| {
-                invalid(format!("{key}.thickness_m"), "(none)", "give the shell's thickness")
-            })?;
+            let thickness_m = s
+                .thickness_m
+                .or(lam_t)
+                .ok_or_else(|| invalid(format!("{key}.thickness_m"), "(none)", "give the shell's thickness"))?;
             finite_positive(&format!("{key}.thickness_m"), thickness_m)?;
             let id = s.id.unwrap_or_else(|| next_element_id(&model));
             model.shells.push(Shell {

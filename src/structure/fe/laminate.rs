@@ -156,7 +156,11 @@ impl Laminate {
         for (i, p) in self.plies.iter().enumerate() {
             let k = format!("{key}.plies[{}]", i + 1);
             if !(p.thickness_m.is_finite() && p.thickness_m > 0.0) {
-                return Err(invalid(format!("{k}.thickness_m"), p.thickness_m, "must be finite and > 0"));
+                return Err(invalid(
+                    format!("{k}.thickness_m"),
+                    p.thickness_m,
+                    "must be finite and > 0",
+                ));
             }
             if !p.angle_deg.is_finite() {
                 return Err(invalid(format!("{k}.angle_deg"), p.angle_deg, "must be finite"));
@@ -224,15 +228,45 @@ mod tests {
         let (s, c) = th.sin_cos();
         let qb = rotate_stiffness(&q, th);
         let r = [
-            (0, 0, q11 * c.powi(4) + 2.0 * (q12 + 2.0 * q66) * s * s * c * c + q22 * s.powi(4)),
-            (0, 1, (q11 + q22 - 4.0 * q66) * s * s * c * c + q12 * (s.powi(4) + c.powi(4))),
-            (1, 1, q11 * s.powi(4) + 2.0 * (q12 + 2.0 * q66) * s * s * c * c + q22 * c.powi(4)),
-            (0, 2, (q11 - q12 - 2.0 * q66) * s * c.powi(3) + (q12 - q22 + 2.0 * q66) * s.powi(3) * c),
-            (1, 2, (q11 - q12 - 2.0 * q66) * s.powi(3) * c + (q12 - q22 + 2.0 * q66) * s * c.powi(3)),
-            (2, 2, (q11 + q22 - 2.0 * q12 - 2.0 * q66) * s * s * c * c + q66 * (s.powi(4) + c.powi(4))),
+            (
+                0,
+                0,
+                q11 * c.powi(4) + 2.0 * (q12 + 2.0 * q66) * s * s * c * c + q22 * s.powi(4),
+            ),
+            (
+                0,
+                1,
+                (q11 + q22 - 4.0 * q66) * s * s * c * c + q12 * (s.powi(4) + c.powi(4)),
+            ),
+            (
+                1,
+                1,
+                q11 * s.powi(4) + 2.0 * (q12 + 2.0 * q66) * s * s * c * c + q22 * c.powi(4),
+            ),
+            (
+                0,
+                2,
+                (q11 - q12 - 2.0 * q66) * s * c.powi(3) + (q12 - q22 + 2.0 * q66) * s.powi(3) * c,
+            ),
+            (
+                1,
+                2,
+                (q11 - q12 - 2.0 * q66) * s.powi(3) * c + (q12 - q22 + 2.0 * q66) * s * c.powi(3),
+            ),
+            (
+                2,
+                2,
+                (q11 + q22 - 2.0 * q12 - 2.0 * q66) * s * s * c * c + q66 * (s.powi(4) + c.powi(4)),
+            ),
         ];
         for (i, j, v) in r {
-            assert!((qb[(i, j)] - v).abs() < 1e-12 * q11, "Q̄{}{}: {} vs {v}", i + 1, j + 1, qb[(i, j)]);
+            assert!(
+                (qb[(i, j)] - v).abs() < 1e-12 * q11,
+                "Q̄{}{}: {} vs {v}",
+                i + 1,
+                j + 1,
+                qb[(i, j)]
+            );
             assert!((qb[(j, i)] - v).abs() < 1e-12 * q11);
         }
     }
