@@ -179,6 +179,9 @@ impl ThicknessField {
     /// Area-weighted mean thickness over the rectangle [ξ0, ξ1] × [η0, η1] of parameter space
     /// (a generator's quad: its straight edges are the images of the rectangle's), dA ∝ c(η).
     pub fn mean_quad(&self, xi: [f64; 2], eta: [f64; 2], chord: &dyn Fn(f64) -> f64) -> f64 {
+        if let ThicknessField::Uniform(t) = self {
+            return *t; // exactly, not to round-off
+        }
         let (mut num, mut den) = (0.0, 0.0);
         for (u, wu) in GAUSS {
             for (v, wv) in GAUSS {
@@ -195,6 +198,9 @@ impl ThicknessField {
     /// bends a parameter-space diagonal, so the triangle is integrated where it is, each point
     /// taken back to (ξ, η, c) by `to_param`. Collapsed (Duffy) Gauss, 5 × 5 points.
     pub fn mean_triangle(&self, p: [[f64; 2]; 3], to_param: &dyn Fn(f64, f64) -> (f64, f64, f64)) -> f64 {
+        if let ThicknessField::Uniform(t) = self {
+            return *t;
+        }
         let (mut num, mut den) = (0.0, 0.0);
         for (u, wu) in GAUSS5 {
             for (v, wv) in GAUSS5 {

@@ -32,7 +32,7 @@ fn covariant_shear_row(j: &Matrix2<f64>, r: f64, s: f64, d: usize) -> [f64; 18] 
 pub fn matrices(points: &[Vector3<f64>; 3], section: &ShellSection, key: &str) -> Result<ElementMatrices, FeError> {
     let fr = frame(points, key)?;
     let section = &section.in_frame(&fr.rotation, key)?;
-    let (abd, shear_d) = (section.abd6(), section.shear2());
+    let blocks = section.stiffness_blocks();
     let xy = &fr.local_xy;
     let j = jacobian(xy, &NR, &NS);
     let det = j.determinant();
@@ -57,18 +57,19 @@ pub fn matrices(points: &[Vector3<f64>; 3], section: &ShellSection, key: &str) -
     let ny: Vec<f64> = (0..3).map(|a| jinv[(1, 0)] * NR[a] + jinv[(1, 1)] * NS[a]).collect();
     let mut k = DMatrix::zeros(18, 18);
     let mut m = DMatrix::zeros(18, 18);
-    let mut bmb = DMatrix::zeros(6, 18);
+    let mut bm = DMatrix::zeros(3, 18);
+    let mut bb = DMatrix::zeros(3, 18);
     for a in 0..3 {
-        bmb[(0, 6 * a + U)] = nx[a];
-        bmb[(1, 6 * a + V)] = ny[a];
-        bmb[(2, 6 * a + U)] = ny[a];
-        bmb[(2, 6 * a + V)] = nx[a];
-        bmb[(3, 6 * a + TY)] = nx[a];
-        bmb[(4, 6 * a + TX)] = -ny[a];
-        bmb[(5, 6 * a + TY)] = ny[a];
-        bmb[(5, 6 * a + TX)] = -nx[a];
+        bm[(0, 6 * a + U)] = nx[a];
+        bm[(1, 6 * a + V)] = ny[a];
+        bm[(2, 6 * a + U)] = ny[a];
+        bm[(2, 6 * a + V)] = nx[a];
+        bb[(0, 6 * a + TY)] = nx[a];
+        bb[(1, 6 * a + TX)] = -ny[a];
+        bb[(2, 6 * a + TY)] = ny[a];
+        bb[(2, 6 * a + TX)] = -nx[a];
     }
-    add_btdb(&mut k, &bmb, &abd, area);
+    blocks.add_membrane_bending(&mut k, &bm, &bb, area);
 
     let g1 = covariant_shear_row(&j, 0.5, 0.0, 0);
     let g2 = covariant_shear_row(&j, 0.0, 0.5, 1);
@@ -76,7 +77,7 @@ pub fn matrices(points: &[Vector3<f64>; 3], section: &ShellSection, key: &str) -
     let g3s = covariant_shear_row(&j, 0.5, 0.5, 1);
     for (r, s) in [(1.0 / 6.0, 1.0 / 6.0), (2.0 / 3.0, 1.0 / 6.0), (1.0 / 6.0, 2.0 / 3.0)] {
         let w = area / 3.0;
-        let mut bs = DMatrix::zeros(2, 18);
+        let mut bs = DMatrix::zeros(3, 18);
         for col in 0..18 {
             let c = (g2[col] - g1[col]) - (g3s[col] - g3r[col]);
             let gr = g1[col] + c * s;
@@ -84,7 +85,7 @@ pub fn matrices(points: &[Vector3<f64>; 3], section: &ShellSection, key: &str) -
             bs[(0, col)] = jinv[(0, 0)] * gr + jinv[(0, 1)] * gs;
             bs[(1, col)] = jinv[(1, 0)] * gr + jinv[(1, 1)] * gs;
         }
-        add_btdb(&mut k, &bs, &shear_d, w);
+        add_btdb(&mut k, &bs, &blocks.shear, w);
         let n = shape(r, s);
         add_drilling(&mut k, &n, &nx, &ny, section.drilling, w);
         add_mass(&mut m, &n, section, w);

@@ -18,7 +18,7 @@
 
 use nalgebra::{DMatrix, Vector3};
 
-use super::shell::{self, add_btdb, add_drilling, add_mass, frame, jacobian, to_global, ShellSection, TX, TY, U, V};
+use super::shell::{self, add_drilling, add_mass, frame, jacobian, to_global, ShellSection, TX, TY, U, V};
 use super::ElementMatrices;
 use crate::structure::fe::error::{invalid, FeError};
 
@@ -50,7 +50,7 @@ fn covariant_shear_row(xy: &[[f64; 2]], r: f64, s: f64, d: usize) -> [f64; 24] {
 pub fn matrices(points: &[Vector3<f64>; 4], section: &ShellSection, key: &str) -> Result<ElementMatrices, FeError> {
     let fr = frame(points, key)?;
     let section = &section.in_frame(&fr.rotation, key)?;
-    let (abd, shear_d) = (section.abd6(), section.shear2());
+    let blocks = section.stiffness_blocks();
     let xy = &fr.local_xy;
     // Convex and not degenerate: every corner turns the same way.
     let size2 = (0..4)
@@ -101,29 +101,28 @@ pub fn matrices(points: &[Vector3<f64>; 4], section: &ShellSection, key: &str) -
         // [N_x; N_y] = J⁻¹ [N_r; N_s]
         let nx: Vec<f64> = (0..4).map(|a| jinv[(0, 0)] * nr[a] + jinv[(0, 1)] * ns[a]).collect();
         let ny: Vec<f64> = (0..4).map(|a| jinv[(1, 0)] * nr[a] + jinv[(1, 1)] * ns[a]).collect();
-        // rows 0-2 membrane strains, 3-5 curvatures
-        let mut bmb = DMatrix::zeros(6, 24);
+        let mut bm = DMatrix::zeros(3, 24);
+        let mut bb = DMatrix::zeros(3, 24);
         for a in 0..4 {
-            bmb[(0, 6 * a + U)] = nx[a];
-            bmb[(1, 6 * a + V)] = ny[a];
-            bmb[(2, 6 * a + U)] = ny[a];
-            bmb[(2, 6 * a + V)] = nx[a];
+            bm[(0, 6 * a + U)] = nx[a];
+            bm[(1, 6 * a + V)] = ny[a];
+            bm[(2, 6 * a + U)] = ny[a];
+            bm[(2, 6 * a + V)] = nx[a];
             // κxx = ∂θy/∂x, κyy = −∂θx/∂y, κxy = ∂θy/∂y − ∂θx/∂x
-            bmb[(3, 6 * a + TY)] = nx[a];
-            bmb[(4, 6 * a + TX)] = -ny[a];
-            bmb[(5, 6 * a + TY)] = ny[a];
-            bmb[(5, 6 * a + TX)] = -nx[a];
+            bb[(0, 6 * a + TY)] = nx[a];
+            bb[(1, 6 * a + TX)] = -ny[a];
+            bb[(2, 6 * a + TY)] = ny[a];
+            bb[(2, 6 * a + TX)] = -nx[a];
         }
         // Assumed covariant shear at (r, s), then Cartesian.
-        let mut bs = DMatrix::zeros(2, 24);
+        let mut bs = DMatrix::zeros(3, 24);
         for c in 0..24 {
             let gr = 0.5 * (1.0 - s) * g_ra[c] + 0.5 * (1.0 + s) * g_rc[c];
             let gs = 0.5 * (1.0 - r) * g_sd[c] + 0.5 * (1.0 + r) * g_sb[c];
             bs[(0, c)] = jinv[(0, 0)] * gr + jinv[(0, 1)] * gs;
             bs[(1, c)] = jinv[(1, 0)] * gr + jinv[(1, 1)] * gs;
         }
-        add_btdb(&mut k, &bmb, &abd, det);
-        add_btdb(&mut k, &bs, &shear_d, det);
+        blocks.add(&mut k, &bm, &bb, &bs, det);
         add_drilling(&mut k, &n, &nx, &ny, section.drilling, det);
         add_mass(&mut m, &n, section, det);
     }

@@ -170,18 +170,52 @@ impl ShellSection {
         })
     }
 
-    /// [[A, B], [B, D]] over (ε, κ).
-    pub fn abd6(&self) -> DMatrix<f64> {
-        let mut m = DMatrix::zeros(6, 6);
-        m.view_mut((0, 0), (3, 3)).copy_from(&self.membrane);
-        m.view_mut((0, 3), (3, 3)).copy_from(&self.coupling);
-        m.view_mut((3, 0), (3, 3)).copy_from(&self.coupling.transpose());
-        m.view_mut((3, 3), (3, 3)).copy_from(&self.bending);
-        m
+    /// A, D, B (None when zero) and A_s padded to 3 × 3, as the element integrals take them.
+    pub fn stiffness_blocks(&self) -> SectionBlocks {
+        let dm = |m: &Matrix3<f64>| DMatrix::from_fn(3, 3, |i, j| m[(i, j)]);
+        let s = &self.shear;
+        SectionBlocks {
+            membrane: dm(&self.membrane),
+            bending: dm(&self.bending),
+            coupling: (self.coupling != Matrix3::zeros()).then(|| dm(&self.coupling)),
+            shear: dm(&Matrix3::new(
+                s[(0, 0)],
+                s[(0, 1)],
+                0.0,
+                s[(1, 0)],
+                s[(1, 1)],
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            )),
+        }
+    }
+}
+
+/// A section's stiffness matrices in the form the elements integrate.
+pub struct SectionBlocks {
+    pub membrane: DMatrix<f64>,
+    pub bending: DMatrix<f64>,
+    pub coupling: Option<DMatrix<f64>>,
+    pub shear: DMatrix<f64>,
+}
+
+impl SectionBlocks {
+    /// Adds (B_mᵀ A B_m + B_bᵀ D B_b + B_mᵀ B B_b + B_bᵀ B B_m + B_sᵀ A_s B_s) · w. The isotropic
+    /// sum runs in the order it always has (bit-identical modes); the coupling comes after.
+    pub fn add(&self, k: &mut DMatrix<f64>, bm: &DMatrix<f64>, bb: &DMatrix<f64>, bs: &DMatrix<f64>, w: f64) {
+        self.add_membrane_bending(k, bm, bb, w);
+        add_btdb(k, bs, &self.shear, w);
     }
 
-    pub fn shear2(&self) -> DMatrix<f64> {
-        DMatrix::from_fn(2, 2, |i, j| self.shear[(i, j)])
+    pub fn add_membrane_bending(&self, k: &mut DMatrix<f64>, bm: &DMatrix<f64>, bb: &DMatrix<f64>, w: f64) {
+        add_btdb(k, bm, &self.membrane, w);
+        add_btdb(k, bb, &self.bending, w);
+        if let Some(b) = &self.coupling {
+            k.gemm_tr(w, bm, &(b * bb), 1.0);
+            k.gemm_tr(w, bb, &(b.transpose() * bm), 1.0);
+        }
     }
 }
 
