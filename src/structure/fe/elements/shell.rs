@@ -177,7 +177,14 @@ impl ShellSection {
         SectionBlocks {
             membrane: dm(&self.membrane),
             bending: dm(&self.bending),
-            coupling: (self.coupling != Matrix3::zeros()).then(|| dm(&self.coupling)),
+            coupling: (self.coupling != Matrix3::zeros()).then(|| {
+                let mut m = DMatrix::zeros(6, 6);
+                m.view_mut((0, 0), (3, 3)).copy_from(&self.membrane);
+                m.view_mut((0, 3), (3, 3)).copy_from(&self.coupling);
+                m.view_mut((3, 0), (3, 3)).copy_from(&self.coupling.transpose());
+                m.view_mut((3, 3), (3, 3)).copy_from(&self.bending);
+                m
+            }),
             shear: dm(&Matrix3::new(
                 s[(0, 0)],
                 s[(0, 1)],
@@ -197,24 +204,31 @@ impl ShellSection {
 pub struct SectionBlocks {
     pub membrane: DMatrix<f64>,
     pub bending: DMatrix<f64>,
+    /// [A B; B D] (6 × 6) when B ≠ 0: then membrane and bending go as one product.
     pub coupling: Option<DMatrix<f64>>,
     pub shear: DMatrix<f64>,
 }
 
 impl SectionBlocks {
-    /// Adds (B_mᵀ A B_m + B_bᵀ D B_b + B_mᵀ B B_b + B_bᵀ B B_m + B_sᵀ A_s B_s) · w. The isotropic
-    /// sum runs in the order it always has (bit-identical modes); the coupling comes after.
+    /// Adds (B_mᵀ A B_m + B_bᵀ D B_b + B_mᵀ B B_b + B_bᵀ B B_m + B_sᵀ A_s B_s) · w. Without B the
+    /// sum runs in the order it always has (bit-identical modes of isotropic models).
     pub fn add(&self, k: &mut DMatrix<f64>, bm: &DMatrix<f64>, bb: &DMatrix<f64>, bs: &DMatrix<f64>, w: f64) {
         self.add_membrane_bending(k, bm, bb, w);
         add_btdb(k, bs, &self.shear, w);
     }
 
     pub fn add_membrane_bending(&self, k: &mut DMatrix<f64>, bm: &DMatrix<f64>, bb: &DMatrix<f64>, w: f64) {
-        add_btdb(k, bm, &self.membrane, w);
-        add_btdb(k, bb, &self.bending, w);
-        if let Some(b) = &self.coupling {
-            k.gemm_tr(w, bm, &(b * bb), 1.0);
-            k.gemm_tr(w, bb, &(b.transpose() * bm), 1.0);
+        match &self.coupling {
+            None => {
+                add_btdb(k, bm, &self.membrane, w);
+                add_btdb(k, bb, &self.bending, w);
+            }
+            Some(abd) => {
+                let mut b = DMatrix::zeros(6, bm.ncols());
+                b.rows_mut(0, 3).copy_from(bm);
+                b.rows_mut(3, 3).copy_from(bb);
+                add_btdb(k, &b, abd, w);
+            }
         }
     }
 }
