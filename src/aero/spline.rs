@@ -240,3 +240,237 @@ mod tests {
         assert!(plate_spline(&p, &ids, &[[0.5, 0.5]], "t").is_err());
     }
 }
+
+/// Beam spline (NASTRAN SPLINE2-like); see the module text.
+pub mod beam {
+    //! Beam spline (as NASTRAN's SPLINE2): a line of structural nodes along an elastic axis carries
+    //! bending and torsion (translations and rotations) onto the boxes, so a stick model needs no
+    //! rigid arms.
+    //!
+    //! Axis through the first node along ê (the given direction, in the surface plane), surface normal
+    //! n̂, t̂ = n̂ × ê (in the plane, across the axis). A point P sits at s = (P − P₀)·ê along the axis
+    //! and d = (P − P₀)·t̂ off it. With w_i = u_i·n̂, θe_i = θ_i·ê and θt_i = θ_i·t̂ at the nodes:
+    //!   w(P) = w_a(s) + θe(s) d,   w_a Hermite-cubic between nodes with w_a' = −θt (the beam element's
+    //!   own shape), θe linear between nodes; beyond the end nodes the end section moves rigidly.
+    //! A rigid motion u = a + θ × (P − C) is reproduced exactly (w_a linear, θe constant), and so is
+    //! Euler-Bernoulli bending that is cubic between nodes (the FE beam under nodal loads) and
+    //! torsion linear between nodes.
+
+    use super::super::error::{invalid, AeroError};
+    use nalgebra::{DMatrix, Vector3};
+
+    /// Normal displacement and its ∂/∂x (streamwise) at each target, over 6 DOFs per node
+    /// (tx, ty, tz, rx, ry, rz): two n_target × 6 n_node matrices.
+    pub fn beam_spline(
+        nodes: &[[f64; 3]],
+        ids: &[u32],
+        direction: [f64; 3],
+        normal: [f64; 3],
+        targets: &[[f64; 3]],
+        field: &str,
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), AeroError> {
+        let n = nodes.len();
+        if n < 2 {
+            return Err(invalid(
+                field,
+                format!("{n} nodes"),
+                "the beam spline needs at least 2 nodes",
+            ));
+        }
+        let nv = Vector3::from(normal);
+        let dv = Vector3::from(direction);
+        if !(nv.norm() > 0.0 && dv.norm() > 0.0) || nv.iter().chain(dv.iter()).any(|v| !v.is_finite()) {
+            return Err(invalid(
+                format!("{field}.axis_direction"),
+                format!("{direction:?}"),
+                "the axis direction and the surface normal must be finite and nonzero",
+            ));
+        }
+        let nh = nv.normalize();
+        let in_plane = dv - nh * dv.dot(&nh);
+        if in_plane.norm() <= 1e-6 * dv.norm() {
+            return Err(invalid(
+                format!("{field}.axis_direction"),
+                format!("{direction:?}"),
+                "the elastic axis is normal to the surface: give a direction in its plane",
+            ));
+        }
+        let e = in_plane.normalize();
+        let t = nh.cross(&e);
+        let p0 = Vector3::from(nodes[0]);
+        let s: Vec<f64> = nodes.iter().map(|p| (Vector3::from(*p) - p0).dot(&e)).collect();
+        let length = s[n - 1] - s[0];
+        for i in 1..n {
+            if !(s[i] - s[i - 1] > 1e-9 * length.abs().max(1e-300)) {
+                return Err(invalid(
+                    field,
+                    format!("nodes {} and {}", ids[i - 1], ids[i]),
+                    "beam-spline nodes must advance along the axis direction, in order",
+                ));
+            }
+        }
+        let x = Vector3::x();
+        let (ex, tx) = (e.dot(&x), t.dot(&x));
+        let mut g = DMatrix::zeros(targets.len(), 6 * n);
+        let mut gx = DMatrix::zeros(targets.len(), 6 * n);
+        // per node: w = u·n̂ over (tx, ty, tz), θe = θ·ê and θt = θ·t̂ over (rx, ry, rz)
+        let add = |m: &mut DMatrix<f64>, row: usize, node: usize, cw: f64, ce: f64, ct: f64| {
+            for c in 0..3 {
+                m[(row, 6 * node + c)] += cw * nh[c];
+                m[(row, 6 * node + 3 + c)] += ce * e[c] + ct * t[c];
+            }
+        };
+        for (r, p) in targets.iter().enumerate() {
+            let q = Vector3::from(*p) - p0;
+            let (sp, d) = (q.dot(&e), q.dot(&t));
+            if sp <= s[0] || sp >= s[n - 1] {
+                // beyond an end: that end's section moves rigidly
+                let k = if sp <= s[0] { 0 } else { n - 1 };
+                let ds = sp - s[k];
+                // w = w_k − θt_k ds + θe_k d;  ∂w/∂x = −θt_k ê·x + θe_k t̂·x
+                add(&mut g, r, k, 1.0, d, -ds);
+                add(&mut gx, r, k, 0.0, tx, -ex);
+                continue;
+            }
+            let i = s.partition_point(|v| *v <= sp).clamp(1, n - 1) - 1;
+            let h = s[i + 1] - s[i];
+            let u = (sp - s[i]) / h;
+            // Hermite basis on [0, 1] and d/ds
+            let (h00, h10, h01, h11) = (
+                2.0 * u.powi(3) - 3.0 * u * u + 1.0,
+                u.powi(3) - 2.0 * u * u + u,
+                -2.0 * u.powi(3) + 3.0 * u * u,
+                u.powi(3) - u * u,
+            );
+            let (d00, d10, d01, d11) = (
+                (6.0 * u * u - 6.0 * u) / h,
+                3.0 * u * u - 4.0 * u + 1.0,
+                (-6.0 * u * u + 6.0 * u) / h,
+                3.0 * u * u - 2.0 * u,
+            );
+            // w_a = h00 w_i + h10 h w'_i + h01 w_j + h11 h w'_j with w' = −θt; θe = (1−u) θe_i + u θe_j
+            add(&mut g, r, i, h00, (1.0 - u) * d, -h10 * h);
+            add(&mut g, r, i + 1, h01, u * d, -h11 * h);
+            // ∂w/∂x = (w_a' + θe' d) ê·x + θe t̂·x
+            add(&mut gx, r, i, d00 * ex, -d / h * ex + (1.0 - u) * tx, -d10 * ex);
+            add(&mut gx, r, i + 1, d01 * ex, d / h * ex + u * tx, -d11 * ex);
+        }
+        Ok((g, gx))
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+        use nalgebra::DVector;
+
+        /// A swept elastic axis in the z = 0 plane, nodes unevenly spaced, and boxes on both sides.
+        fn setup() -> (Vec<[f64; 3]>, Vec<u32>, [f64; 3], Vec<[f64; 3]>) {
+            let e = Vector3::new(0.3, 1.0, 0.0).normalize();
+            let s = [0.0, 0.7, 1.1, 2.0, 3.2];
+            let nodes: Vec<[f64; 3]> = s
+                .iter()
+                .map(|&v| (Vector3::new(0.5, 0.0, 0.0) + e * v).into())
+                .collect();
+            let ids = (1..=5).collect();
+            let mut targets = Vec::new();
+            for i in 0..12 {
+                for j in 0..4 {
+                    // inside and beyond both ends (y from −0.2 to 3.4), ahead of and behind the axis
+                    targets.push([0.1 + 0.35 * j as f64 + 0.1 * i as f64, -0.2 + 0.3 * i as f64, 0.0]);
+                }
+            }
+            (nodes, ids, e.into(), targets)
+        }
+
+        /// The 6 n nodal DOFs of a field u(P), θ(P).
+        fn dofs(nodes: &[[f64; 3]], f: &dyn Fn(Vector3<f64>) -> (Vector3<f64>, Vector3<f64>)) -> DVector<f64> {
+            let mut v = DVector::zeros(6 * nodes.len());
+            for (k, p) in nodes.iter().enumerate() {
+                let (u, th) = f(Vector3::from(*p));
+                for c in 0..3 {
+                    v[6 * k + c] = u[c];
+                    v[6 * k + 3 + c] = th[c];
+                }
+            }
+            v
+        }
+
+        #[test]
+        fn rigid_plunge_and_pitch_about_any_axis_are_exact() {
+            let (nodes, ids, e, targets) = setup();
+            let (g, gx) = beam_spline(&nodes, &ids, e, [0.0, 0.0, 1.0], &targets, "t").unwrap();
+            // plunge with some in-plane drift (which a normal displacement does not see)
+            let a = Vector3::new(0.4, -0.2, 0.03);
+            let w = &g * dofs(&nodes, &|_| (a, Vector3::zeros()));
+            assert!(w.iter().all(|v| (v - 0.03).abs() < 1e-14), "{w}");
+            // rotation θ about an arbitrary point C: u = θ × (P − C)
+            let th = Vector3::new(0.013, -0.021, 0.007);
+            let c = Vector3::new(-0.3, 0.8, 0.2);
+            let q = dofs(&nodes, &|p| (th.cross(&(p - c)), th));
+            let (w, wx) = (&g * &q, &gx * &q);
+            for (r, p) in targets.iter().enumerate() {
+                let exact = th.cross(&(Vector3::from(*p) - c)).z;
+                // ∂/∂x of (θ × (P − C))·ẑ = (θ × x̂)·ẑ = −θ_y
+                let exact_x = -th.y;
+                assert!((w[r] - exact).abs() < 1e-14, "target {r}: {} vs {exact}", w[r]);
+                assert!((wx[r] - exact_x).abs() < 1e-13, "target {r}: {} vs {exact_x}", wx[r]);
+            }
+        }
+
+        #[test]
+        fn cubic_bending_and_linear_torsion_are_exact_at_the_boxes() {
+            let (nodes, ids, e, targets) = setup();
+            let (g, gx) = beam_spline(&nodes, &ids, e, [0.0, 0.0, 1.0], &targets, "t").unwrap();
+            let ev = Vector3::from(e);
+            let tv = Vector3::z().cross(&ev);
+            let p0 = Vector3::from(nodes[0]);
+            let len = (Vector3::from(nodes[4]) - p0).dot(&ev);
+            // cantilever under a tip load: w = s² (3L − s)/6 (times P/EI), slope w' = s (2L − s)/2;
+            // a tip torque: θe = 0.01 s (uniform GJ)
+            let w_a = |s: f64| s * s * (3.0 * len - s) / 6.0 * 1e-3;
+            let dw = |s: f64| s * (2.0 * len - s) / 2.0 * 1e-3;
+            let q = dofs(&nodes, &|p| {
+                let s = (p - p0).dot(&ev);
+                // rotation vector: about ê the twist, about t̂ minus the slope (w' = −θt)
+                (Vector3::z() * w_a(s), ev * (0.01 * s) - tv * dw(s))
+            });
+            let (w, wx) = (&g * &q, &gx * &q);
+            for (r, p) in targets.iter().enumerate() {
+                let rel = Vector3::from(*p) - p0;
+                let (s, d) = (rel.dot(&ev), rel.dot(&tv));
+                if s < 0.0 || s > len {
+                    continue; // beyond the ends the section moves rigidly (checked above)
+                }
+                let exact = w_a(s) + 0.01 * s * d;
+                // ∂/∂x = (w_a' + θe' d) ê·x + θe t̂·x
+                let exact_x = (dw(s) + 0.01 * d) * ev.x + 0.01 * s * tv.x;
+                assert!((w[r] - exact).abs() < 1e-15, "target {r}: {} vs {exact}", w[r]);
+                assert!((wx[r] - exact_x).abs() < 1e-14, "target {r}: {} vs {exact_x}", wx[r]);
+            }
+        }
+
+        #[test]
+        fn bad_axes_are_named() {
+            let (nodes, ids, e, targets) = setup();
+            let err = |n: &[[f64; 3]], d: [f64; 3]| {
+                beam_spline(n, &ids, d, [0.0, 0.0, 1.0], &targets, "aero.surfaces[1].beam_spline")
+                    .unwrap_err()
+                    .to_string()
+            };
+            let m = err(&nodes, [0.0, 0.0, 2.0]);
+            assert!(
+                m.starts_with("aero.surfaces[1].beam_spline.axis_direction = [0.0, 0.0, 2.0]"),
+                "{m}"
+            );
+            let mut back = nodes.clone();
+            back.swap(1, 2);
+            let m = err(&back, e);
+            assert!(
+                m.contains("nodes 2 and 3") && m.contains("advance along the axis"),
+                "{m}"
+            );
+            let m = err(&nodes[..1], e);
+            assert!(m.contains("at least 2 nodes"), "{m}");
+        }
+    }
+}
