@@ -241,7 +241,6 @@ mod tests {
     }
 }
 
-/// Beam spline (NASTRAN SPLINE2-like); see the module text.
 pub mod beam {
     //! Beam spline (as NASTRAN's SPLINE2): a line of structural nodes along an elastic axis carries
     //! bending and torsion (translations and rotations) onto the boxes, so a stick model needs no
@@ -301,7 +300,8 @@ pub mod beam {
         let s: Vec<f64> = nodes.iter().map(|p| (Vector3::from(*p) - p0).dot(&e)).collect();
         let length = s[n - 1] - s[0];
         for i in 1..n {
-            if !(s[i] - s[i - 1] > 1e-9 * length.abs().max(1e-300)) {
+            // NaN positions fail too
+            if s[i] - s[i - 1] <= 1e-9 * length.abs().max(1e-300) || s[i].is_nan() {
                 return Err(invalid(
                     field,
                     format!("nodes {} and {}", ids[i - 1], ids[i]),
@@ -364,7 +364,9 @@ pub mod beam {
         use nalgebra::DVector;
 
         /// A swept elastic axis in the z = 0 plane, nodes unevenly spaced, and boxes on both sides.
-        fn setup() -> (Vec<[f64; 3]>, Vec<u32>, [f64; 3], Vec<[f64; 3]>) {
+        type Setup = (Vec<[f64; 3]>, Vec<u32>, [f64; 3], Vec<[f64; 3]>);
+
+        fn setup() -> Setup {
             let e = Vector3::new(0.3, 1.0, 0.0).normalize();
             let s = [0.0, 0.7, 1.1, 2.0, 3.2];
             let nodes: Vec<[f64; 3]> = s
