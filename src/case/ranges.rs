@@ -127,18 +127,18 @@ fn fe_warnings(c: &super::Case, warn: &mut impl FnMut(String, f64, (f64, f64), &
         .trapezoid_plates
         .iter()
         .enumerate()
-        .map(|(i, p)| (format!("fe.trapezoid_plates[{}]", i + 1), p.thickness_m))
+        .filter_map(|(i, p)| Some((format!("fe.trapezoid_plates[{}]", i + 1), p.thickness_m?)))
         .chain(
             fe.rectangular_plates
                 .iter()
                 .enumerate()
-                .map(|(i, p)| (format!("fe.rectangular_plates[{}]", i + 1), p.thickness_m)),
+                .filter_map(|(i, p)| Some((format!("fe.rectangular_plates[{}]", i + 1), p.thickness_m?))),
         )
         .chain(
             fe.shells
                 .iter()
                 .enumerate()
-                .map(|(i, s)| (format!("fe.shells[{}]", i + 1), s.thickness_m)),
+                .filter_map(|(i, s)| Some((format!("fe.shells[{}]", i + 1), s.thickness_m?))),
         );
     for (key, t) in plates {
         warn(format!("{key}.thickness_m"), t, THICKNESS_M, "m", "a plate's thickness");

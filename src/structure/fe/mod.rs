@@ -23,11 +23,13 @@ pub mod eigen;
 pub mod elements;
 pub mod error;
 pub mod generators;
+pub mod laminate;
 pub mod material;
 pub mod matrix_market;
 pub mod mesh;
 pub mod modal;
 pub mod sparse;
+pub mod thickness;
 
 pub use error::FeError;
 pub use mesh::FeModel;

@@ -31,8 +31,9 @@ fn cantilever(width: f64, length: f64, h: f64, nx: usize, ny: usize, triangles: 
         tip_le_offset_m: 0.0,
         elements_chordwise: nx,
         elements_spanwise: ny,
-        thickness_m: h,
+        thickness: super::thickness::ThicknessField::Uniform(h),
         material: 0,
+        layup: None,
         triangles,
         first_node_id: 1,
         first_element_id: 1,
@@ -444,8 +445,9 @@ fn bad_input_gets_errors_naming_field_and_value() {
         tip_le_offset_m: 0.2,
         elements_chordwise: 4,
         elements_spanwise: 4,
-        thickness_m: -0.01,
+        thickness: super::thickness::ThicknessField::Uniform(-0.01),
         material: 0,
+        layup: None,
         triangles: false,
         first_node_id: 1,
         first_element_id: 1,
@@ -468,6 +470,7 @@ fn bad_input_gets_errors_naming_field_and_value() {
     });
     let mut bad = model.clone();
     bad.shells.push(Shell {
+        layup: None,
         id: 99,
         nodes: vec![1, 100, 101],
         thickness_m: 0.01,
@@ -478,6 +481,7 @@ fn bad_input_gets_errors_naming_field_and_value() {
     assert!(e.contains("fe.shells[1].nodes") && e.contains("zero area"), "{e}");
     let mut bad = model.clone();
     bad.shells.push(Shell {
+        layup: None,
         id: 99,
         nodes: vec![1, 2, 2, 4],
         thickness_m: 0.01,
