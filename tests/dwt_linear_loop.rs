@@ -238,3 +238,43 @@ fn the_experimental_plate_flutters_inside_the_papers_bracket() {
         |tl: &mut TimeLoop, v: f64| growth_rate(&tl.run(Velocity::Constant(v), 60_000, &TimeSettings::default()), &ds);
     assert!(g(&mut tl, 207.0) < 0.0 && g(&mut tl, 213.0) > 0.0);
 }
+
+/// The RFA's time-domain aero model as an LTI block reproduces its own frequency response q∞ Q̃(iωb/V)
+/// when driven by [q; iωq; −ω²q], and the loop's aero block is that model through eqs 27-28.
+#[test]
+fn the_aero_models_lti_forms_agree_with_their_responses() {
+    use nalgebra::{Complex, DMatrix};
+    let s = paper();
+    let aero = s.loop_aero(4).unwrap();
+    let (v, rho) = (200.0, s.truth.reference.density_kg_m3);
+    let ss = aero.fit.state_space(v, rho, aero.b_ref_m);
+    let lti = ss.lti();
+    for w in [5.0, 50.0, 300.0] {
+        let i = DMatrix::<Complex<f64>>::identity(4, 4);
+        let drive = DMatrix::from_fn(12, 4, |r, c| {
+            let z = i[(r % 4, c)];
+            match r / 4 {
+                0 => z,
+                1 => z * Complex::new(0.0, w),
+                _ => z * (-w * w),
+            }
+        });
+        let h = lti.eval(Complex::new(0.0, w)).unwrap() * drive;
+        let want = ss.response(w);
+        assert!((h - &want).norm() < 1e-9 * want.norm(), "ω = {w}");
+    }
+    // the loop's block is F (that model) E on the point motions
+    let eq = loops::equivalence(&s.truth, &s.candidates, &spec(4)).unwrap();
+    let block = aero.block(&eq, v, rho);
+    let w = 40.0;
+    let to_modal = DMatrix::from_fn(12, 12, |r, c| {
+        if r / 4 == c / 4 {
+            Complex::new(eq.estimator[(r % 4, c % 4)], 0.0)
+        } else {
+            Complex::new(0.0, 0.0)
+        }
+    });
+    let want = eq.force_map.map(|x| Complex::new(x, 0.0)) * lti.eval(Complex::new(0.0, w)).unwrap() * to_modal;
+    let got = block.eval(Complex::new(0.0, w)).unwrap();
+    assert!((got - &want).norm() < 1e-9 * want.norm());
+}

@@ -79,6 +79,21 @@ impl<'a> StateSpaceProblem<'a> {
     }
 }
 
+impl StateSpaceProblem<'_> {
+    /// The aeroelastic system at (V, ρ) as an autonomous LTI system (no inputs; the states are the outputs),
+    /// so the flutter stage's model and the DWT loop's blocks share one type.
+    pub fn lti(&self, v: f64, rho: f64) -> Result<crate::lti::StateSpace, FlutterError> {
+        let a = self.state_matrix(v, rho)?;
+        let n = a.nrows();
+        Ok(crate::lti::StateSpace {
+            b: DMatrix::zeros(n, 0),
+            c: DMatrix::identity(n, n),
+            d: DMatrix::zeros(n, 0),
+            a,
+        })
+    }
+}
+
 /// Reciprocal 1-norm condition number below which M_a counts as singular: beyond it the inverse
 /// carries no correct digit.
 const MIN_RCOND: f64 = 1e-14;

@@ -487,6 +487,24 @@ pub struct AeroStateSpace {
 }
 
 impl AeroStateSpace {
+    /// As an LTI block: inputs [q; q̇; q̈] (3n), outputs f̄ (n), states x_a (feeds through K0, K1, K2).
+    pub fn lti(&self) -> crate::lti::StateSpace {
+        let e = from_real_rows(&self.e);
+        let (nl, n) = e.shape();
+        let mut b = DMatrix::zeros(nl, 3 * n);
+        b.view_mut((0, n), (nl, n)).copy_from(&e);
+        let mut d = DMatrix::zeros(n, 3 * n);
+        d.view_mut((0, 0), (n, n)).copy_from(&from_real_rows(&self.k0));
+        d.view_mut((0, n), (n, n)).copy_from(&from_real_rows(&self.k1));
+        d.view_mut((0, 2 * n), (n, n)).copy_from(&from_real_rows(&self.k2));
+        crate::lti::StateSpace {
+            a: DMatrix::from_diagonal(&DVector::from_column_slice(&self.lag_rates_1_s)),
+            b,
+            c: from_real_rows(&self.c),
+            d,
+        }
+    }
+
     /// Frequency response f̄/q at angular frequency ω (rad/s): q∞ Q̃(i ω b/V).
     pub fn response(&self, omega: f64) -> DMatrix<C64> {
         let s = C64::new(0.0, omega);
