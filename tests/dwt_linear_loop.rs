@@ -278,3 +278,40 @@ fn the_aero_models_lti_forms_agree_with_their_responses() {
     let got = block.eval(Complex::new(0.0, w)).unwrap();
     assert!((got - &want).norm() < 1e-9 * want.norm());
 }
+
+/// A designed loop written as JSON and read back (what an FMU's resources will hold) steps exactly like the
+/// loop it came from; a file of another format is refused by name.
+#[test]
+fn a_loop_design_round_trips_through_json() {
+    use dwt::closed_loop::design::LoopDesign;
+    let s = paper();
+    let sp = spec(4);
+    let aero = s.loop_aero(4).unwrap();
+    let (rig, design) = s.loop_controller(&sp).unwrap();
+    let lin = closed_loop::controlled(
+        &s.truth,
+        &s.candidates,
+        &sp,
+        &aero,
+        SignalPath::delay(2e-4),
+        &rig,
+        &design.controller,
+    )
+    .unwrap();
+    let d = LoopDesign::new(
+        "paper-plate",
+        sp.points.clone(),
+        lin,
+        Some(design.discrete.clone()),
+        1e-4,
+    );
+    let back = LoopDesign::from_json(&d.to_json()).unwrap();
+    let v = Velocity::Constant(240.0);
+    let a = d.time_loop().unwrap().run(v, 5000, &TimeSettings::default());
+    let b = back.time_loop().unwrap().run(v, 5000, &TimeSettings::default());
+    assert_eq!(a.displacement_m, b.displacement_m);
+    assert!(a.displacement_m.iter().any(|x| *x != 0.0));
+    let wrong = d.to_json().replace("dwt-loop-design/1", "dwt-loop-design/0");
+    let e = LoopDesign::from_json(&wrong).err().unwrap().to_string();
+    assert!(e.contains("format") && e.contains("dwt-loop-design/1"), "{e}");
+}

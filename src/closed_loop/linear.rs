@@ -15,7 +15,8 @@ use crate::lti::{pade, StateSpace, Wiring};
 use serde::{Deserialize, Serialize};
 
 /// How the force references reach the structure.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Actuation {
     /// f = f_ref: the structure alone, driven by point forces.
     Ideal { structure: StateSpace },
@@ -48,6 +49,7 @@ impl SignalPath {
     }
 }
 
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LinearLoop {
     pub actuation: Actuation,
     pub aero: LoopAero,

@@ -7,6 +7,7 @@
 
 pub mod aero;
 pub mod blocks;
+pub mod design;
 pub mod detect;
 pub mod frequency;
 pub mod linear;
