@@ -287,16 +287,18 @@ pub fn run(args: &LoopArgs) -> Result<()> {
             println!("the same loop in the frequency domain (exact aero): {f:.3} m/s");
         }
     }
-    if let Some(r) = out
-        .get("ramp")
-        .and_then(|r| r.get("onset_m_s"))
-        .and_then(|v| v.as_f64())
-    {
-        println!(
-            "velocity ramp at {} m/s²: growth starts at {r:.2} m/s (bias {:+.2} m/s against the bisection)",
-            args.ramp_rate.unwrap_or(0.0),
-            r - speed.unwrap_or(f64::NAN)
-        );
+    if let Some(ramp) = out.get("ramp") {
+        match ramp.get("onset_m_s").and_then(|v| v.as_f64()) {
+            Some(r) => println!(
+                "velocity ramp at {} m/s²: growth starts at {r:.2} m/s (bias {:+.2} m/s against the bisection)",
+                args.ramp_rate.unwrap_or(0.0),
+                r - speed.unwrap_or(f64::NAN)
+            ),
+            None => println!(
+                "velocity ramp at {} m/s²: no onset resolved inside the ramp (the envelope's minimum is at one of its ends: ramp slower)",
+                args.ramp_rate.unwrap_or(0.0)
+            ),
+        }
     }
     if let Some(d) = out["divergence_speed_m_s"].as_f64() {
         println!("loop static divergence: {d:.1} m/s");
