@@ -315,3 +315,58 @@ fn a_loop_design_round_trips_through_json() {
     let e = LoopDesign::from_json(&wrong).err().unwrap().to_string();
     assert!(e.contains("format") && e.contains("dwt-loop-design/1"), "{e}");
 }
+
+/// Stepping sample by sample equals a run; a state saved mid-run and restored (into another instance of the
+/// same design) continues exactly, sensor noise stream included; a state of another loop is refused.
+#[test]
+fn a_stepped_loop_saves_and_restores_its_state() {
+    let s = paper();
+    let sp = spec(4);
+    let aero = s.loop_aero(4).unwrap();
+    let (rig, design) = s.loop_controller(&sp).unwrap();
+    let lin = closed_loop::controlled(
+        &s.truth,
+        &s.candidates,
+        &sp,
+        &aero,
+        SignalPath::delay(3e-4),
+        &rig,
+        &design.controller,
+    )
+    .unwrap();
+    let mut a = TimeLoop::new(&lin, Some(&design.discrete), 1e-4).unwrap();
+    let ts = TimeSettings::default();
+    let v = 250.0;
+    let run = a.run(Velocity::Constant(v), 4000, &ts);
+    let sd = vec![1e-6; 12];
+    a.start(&ts);
+    let mut stepped = Vec::new();
+    for _ in 0..4000 {
+        a.step(v, None);
+        stepped.extend_from_slice(a.last().displacement_m);
+    }
+    assert_eq!(stepped, run.displacement_m);
+    // with noise: save at 2000, go on to 4000, restore into a fresh instance and go on again
+    a.start(&ts);
+    for _ in 0..2000 {
+        a.step(v, Some(&sd));
+    }
+    let saved = a.save();
+    let json = serde_json::to_string(&saved).unwrap();
+    let mut tail_a = Vec::new();
+    for _ in 0..2000 {
+        a.step(v, Some(&sd));
+        tail_a.extend_from_slice(a.last().displacement_m);
+    }
+    let mut b = TimeLoop::new(&lin, Some(&design.discrete), 1e-4).unwrap();
+    b.restore(&serde_json::from_str(&json).unwrap()).unwrap();
+    let mut tail_b = Vec::new();
+    for _ in 0..2000 {
+        b.step(v, Some(&sd));
+        tail_b.extend_from_slice(b.last().displacement_m);
+    }
+    assert_eq!(tail_a, tail_b);
+    let ideal = ideal(&sp, SignalPath::delay(0.0));
+    let mut c = TimeLoop::new(&ideal, None, 1e-4).unwrap();
+    assert!(c.restore(&saved).is_err());
+}

@@ -86,6 +86,19 @@ impl LtiStepper {
         }
     }
 
+    /// The state in the stepper's own coordinates (modal or physical), for saving.
+    pub fn internal_state(&self) -> Vec<f64> {
+        self.z[..self.n].to_vec()
+    }
+
+    /// Restore a state saved by `internal_state`.
+    pub fn set_internal_state(&mut self, xi: &[f64]) {
+        self.z[..self.n].copy_from_slice(xi);
+        if let Dynamics::Modal(s) = &mut self.dynamics {
+            s.set_state(xi);
+        }
+    }
+
     /// y = C x + D u with the input `u` (not stored).
     #[inline]
     pub fn output(&mut self, u: &[f64], y: &mut [f64]) {

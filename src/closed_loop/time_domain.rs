@@ -118,6 +118,7 @@ pub struct TimeLoop {
     density_kg_m3: f64,
     /// The released static deflection at unit disturbance (physical state, largest point displacement 1).
     pluck: Vec<f64>,
+    w: Work,
 }
 
 impl TimeLoop {
@@ -205,6 +206,14 @@ impl TimeLoop {
             None => None,
         };
         let am = lin.aero.matrices();
+        let work = Work::new(
+            j,
+            lin.eq.n_aero_modes,
+            am.lags.len(),
+            delay_samples as usize,
+            plant.n_outputs(),
+            1,
+        );
         Ok(TimeLoop {
             j,
             step_s,
@@ -227,6 +236,7 @@ impl TimeLoop {
             lags: am.lags,
             b_ref_m: lin.aero.b_ref_m,
             density_kg_m3: lin.density_kg_m3,
+            w: work,
             pluck,
         })
     }
@@ -271,24 +281,8 @@ impl TimeLoop {
         settings: &TimeSettings,
         noise_sd: Option<&[f64]>,
     ) -> Record {
-        let (j, m, nl) = (self.j, self.m, self.nl);
-        let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-        let x0: Vec<f64> = self.pluck.iter().map(|p| settings.disturbance_m * p).collect();
-        self.plant.reset(&x0);
-        if let Some(c) = self.controller.as_mut() {
-            let zero = vec![0.0; c_states(c)];
-            c.reset(&zero);
-        }
-        if let Some(b) = self.band.as_mut() {
-            b.iter_mut().for_each(|r| r.reset());
-        }
-        let mut y = vec![0.0; self.plant.n_outputs()];
-        let mut yc = vec![0.0; 3 * j];
-        let mut xa = vec![0.0; nl];
-        let mut ring = vec![0.0; j * (self.delay_samples + 1)];
-        let mut head = 0usize;
-        let (mut fref, mut fb, mut e, mut u, mut u_prev) =
-            (vec![0.0; j], vec![0.0; j], vec![0.0; j], vec![0.0; j], vec![0.0; j]);
+        let j = self.j;
+        self.start(settings);
         let mut sq = vec![0.0; 3 * j];
         let mut rec = Record {
             step_s: self.step_s,
@@ -298,123 +292,303 @@ impl TimeLoop {
             force_n: Vec::with_capacity(n_samples * j),
             sensor_rms: vec![],
         };
-        let (mut qh, mut qhd, mut qhdd) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
-        let mut fbar = vec![0.0; m];
-        let slots = self.delay_samples + 1;
-        let (mut lag_v, mut lag_phi, mut lag_gain) = (f64::NAN, vec![0.0; nl], vec![0.0; nl]);
         for k in 0..n_samples {
-            let t = k as f64 * self.step_s;
-            let v = velocity.at(t);
-            let q_dyn = 0.5 * self.density_kg_m3 * v * v;
-            let tb = self.b_ref_m / v;
-            // sensors at t_k (and the measured force), seeing the input held over the last step
-            self.plant.output(&u_prev, &mut y);
-            for (s, yi) in sq.iter_mut().zip(&y[..3 * j]) {
+            let v = velocity.at(k as f64 * self.step_s);
+            self.step(v, noise_sd);
+            let w = &self.w;
+            for (s, yi) in sq.iter_mut().zip(&w.y_clean) {
                 *s += yi * yi;
             }
-            if let Some(sd) = noise_sd {
-                for (yi, s) in y.iter_mut().zip(sd) {
-                    let n: f64 = StandardNormal.sample(&mut rng);
-                    *yi += s * n;
-                }
-            }
-            rec.displacement_m.extend_from_slice(&y[..j]);
-            match &self.comp {
-                Some(c) => matvec(&mut yc, c, &y[..3 * j]),
-                None => yc.copy_from_slice(&y[..3 * j]),
-            }
-            // estimator (eq 27)
-            for r in 0..m {
-                let row = &self.est[r * j..(r + 1) * j];
-                let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
-                for p in 0..j {
-                    a += row[p] * yc[p];
-                    b += row[p] * yc[j + p];
-                    c += row[p] * yc[2 * j + p];
-                }
-                qh[r] = a;
-                qhd[r] = b;
-                qhdd[r] = c;
-            }
-            // aero forces (eq 21 in the time domain) from the lag states at t_k
-            for (r, fb_r) in fbar.iter_mut().enumerate() {
-                let (r0, r1, r2) = (
-                    &self.a0[r * m..(r + 1) * m],
-                    &self.a1[r * m..(r + 1) * m],
-                    &self.a2[r * m..(r + 1) * m],
-                );
-                let mut s = 0.0;
-                for c in 0..m {
-                    s += r0[c] * qh[c] + tb * (r1[c] * qhd[c] + tb * r2[c] * qhdd[c]);
-                }
-                for (dl, x) in self.d_rfa[r * nl..(r + 1) * nl].iter().zip(&xa) {
-                    s += dl * x;
-                }
-                *fb_r = q_dyn * s;
-            }
-            // lags over the step, exact for the held E q̂̇ (the decay factors change only with V)
-            if v != lag_v {
-                lag_v = v;
-                for l in 0..nl {
-                    let rate = self.lags[l] / tb;
-                    let phi = (-rate * self.step_s).exp();
-                    lag_phi[l] = phi;
-                    lag_gain[l] = (1.0 - phi) / rate;
-                }
-            }
-            for l in 0..nl {
-                let ex: f64 = self.e_rfa[l * m..(l + 1) * m]
-                    .iter()
-                    .zip(&qhd)
-                    .map(|(a, b)| a * b)
-                    .sum();
-                xa[l] = lag_phi[l] * xa[l] + lag_gain[l] * ex;
-            }
-            // force mapping (eq 28)
-            for (p, f) in fref.iter_mut().enumerate() {
-                *f = self.fmap[p * m..(p + 1) * m]
-                    .iter()
-                    .zip(&fbar)
-                    .map(|(a, b)| a * b)
-                    .sum();
-            }
-            if let Some(b) = self.band.as_mut() {
-                for p in 0..j {
-                    let mut o = [0.0];
-                    b[p].step(&[fref[p]], &mut o);
-                    fb[p] = o[0];
-                }
-            } else {
-                fb.copy_from_slice(&fref);
-            }
-            rec.force_ref_n.extend_from_slice(&fb);
-            // delay line: write now, read what was written delay_samples ago
-            ring[head * j..(head + 1) * j].copy_from_slice(&fb);
-            let read = (head + 1) % slots;
-            head = read;
-            let delayed = &ring[read * j..(read + 1) * j];
-            if self.controlled {
-                let f_meas = &y[3 * j..4 * j];
-                for p in 0..j {
-                    e[p] = delayed[p] - f_meas[p];
-                }
-                let ctl = self.controller.as_mut().expect("controlled loop has a controller");
-                ctl.output(&e, &mut u);
-                ctl.advance(&e);
-                rec.force_n.extend_from_slice(f_meas);
-            } else {
-                u.copy_from_slice(delayed);
-                rec.force_n.extend_from_slice(&u);
-            }
-            // hold u over [t_k, t_k+1)
-            self.plant.advance(&u);
-            u_prev.copy_from_slice(&u);
+            rec.displacement_m.extend_from_slice(&w.y[..j]);
+            rec.force_ref_n.extend_from_slice(&w.fb);
+            rec.force_n.extend_from_slice(&w.f_applied);
         }
         rec.sensor_rms = sq.iter().map(|s| (s / n_samples.max(1) as f64).sqrt()).collect();
         rec
     }
+
+    /// Put the loop at rest in the pluck of `settings` (zero controller, filters, lags and delay line) with
+    /// the noise stream seeded: the start of a run, and of a stepped one (`step`).
+    pub fn start(&mut self, settings: &TimeSettings) {
+        let x0: Vec<f64> = self.pluck.iter().map(|p| settings.disturbance_m * p).collect();
+        self.plant.reset(&x0);
+        if let Some(c) = self.controller.as_mut() {
+            let zero = vec![0.0; c.n_states()];
+            c.reset(&zero);
+        }
+        if let Some(b) = self.band.as_mut() {
+            b.iter_mut().for_each(|r| r.reset());
+        }
+        self.w = Work::new(
+            self.j,
+            self.m,
+            self.nl,
+            self.delay_samples,
+            self.plant.n_outputs(),
+            settings.seed,
+        );
+    }
+
+    /// One loop sample at flow velocity `v` (the sensors at t_k, the force held over [t_k, t_k+1)); with
+    /// `noise_sd` the sensors get white noise of those standard deviations ([U; U̇; Ü], 3j).
+    pub fn step(&mut self, v: f64, noise_sd: Option<&[f64]>) {
+        let (j, m, nl) = (self.j, self.m, self.nl);
+        let w = &mut self.w;
+        let q_dyn = 0.5 * self.density_kg_m3 * v * v;
+        let tb = self.b_ref_m / v;
+        // sensors at t_k (and the measured force), seeing the input held over the last step
+        self.plant.output(&w.u_prev, &mut w.y);
+        w.y_clean.copy_from_slice(&w.y[..3 * j]);
+        if let Some(sd) = noise_sd {
+            for (yi, s) in w.y.iter_mut().zip(sd) {
+                let n: f64 = StandardNormal.sample(&mut w.rng);
+                *yi += s * n;
+            }
+        }
+        match &self.comp {
+            Some(c) => matvec(&mut w.yc, c, &w.y[..3 * j]),
+            None => w.yc.copy_from_slice(&w.y[..3 * j]),
+        }
+        // estimator (eq 27)
+        for r in 0..m {
+            let row = &self.est[r * j..(r + 1) * j];
+            let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+            let (u, ud, udd) = (&w.yc[..j], &w.yc[j..2 * j], &w.yc[2 * j..3 * j]);
+            for (p, e) in row.iter().enumerate() {
+                a += e * u[p];
+                b += e * ud[p];
+                c += e * udd[p];
+            }
+            w.qh[r] = a;
+            w.qhd[r] = b;
+            w.qhdd[r] = c;
+        }
+        // aero forces (eq 21 in the time domain) from the lag states at t_k
+        for (r, fb_r) in w.fbar.iter_mut().enumerate() {
+            let (r0, r1, r2) = (
+                &self.a0[r * m..(r + 1) * m],
+                &self.a1[r * m..(r + 1) * m],
+                &self.a2[r * m..(r + 1) * m],
+            );
+            let mut s = 0.0;
+            for c in 0..m {
+                s += r0[c] * w.qh[c] + tb * (r1[c] * w.qhd[c] + tb * r2[c] * w.qhdd[c]);
+            }
+            for (dl, x) in self.d_rfa[r * nl..(r + 1) * nl].iter().zip(&w.xa) {
+                s += dl * x;
+            }
+            *fb_r = q_dyn * s;
+        }
+        // lags over the step, exact for the held E q̂̇ (the decay factors change only with V)
+        if v != w.lag_v {
+            w.lag_v = v;
+            for l in 0..nl {
+                let rate = self.lags[l] / tb;
+                let phi = (-rate * self.step_s).exp();
+                w.lag_phi[l] = phi;
+                w.lag_gain[l] = (1.0 - phi) / rate;
+            }
+        }
+        for l in 0..nl {
+            let ex: f64 = self.e_rfa[l * m..(l + 1) * m]
+                .iter()
+                .zip(&w.qhd)
+                .map(|(a, b)| a * b)
+                .sum();
+            w.xa[l] = w.lag_phi[l] * w.xa[l] + w.lag_gain[l] * ex;
+        }
+        // force mapping (eq 28)
+        for (p, f) in w.fref.iter_mut().enumerate() {
+            *f = self.fmap[p * m..(p + 1) * m]
+                .iter()
+                .zip(&w.fbar)
+                .map(|(a, b)| a * b)
+                .sum();
+        }
+        if let Some(b) = self.band.as_mut() {
+            for ((filter, fr), out) in b.iter_mut().zip(&w.fref).zip(w.fb.iter_mut()) {
+                let mut o = [0.0];
+                filter.step(&[*fr], &mut o);
+                *out = o[0];
+            }
+        } else {
+            w.fb.copy_from_slice(&w.fref);
+        }
+        // delay line: write now, read what was written delay_samples ago
+        let slots = self.delay_samples + 1;
+        let head = w.head;
+        w.ring[head * j..(head + 1) * j].copy_from_slice(&w.fb);
+        let read = (head + 1) % slots;
+        w.head = read;
+        if self.controlled {
+            for p in 0..j {
+                w.e[p] = w.ring[read * j + p] - w.y[3 * j + p];
+            }
+            let ctl = self.controller.as_mut().expect("controlled loop has a controller");
+            ctl.output(&w.e, &mut w.u);
+            ctl.advance(&w.e);
+            w.f_applied.copy_from_slice(&w.y[3 * j..4 * j]);
+        } else {
+            w.u.copy_from_slice(&w.ring[read * j..(read + 1) * j]);
+            w.f_applied.copy_from_slice(&w.u);
+        }
+        // hold u over [t_k, t_k+1)
+        self.plant.advance(&w.u);
+        w.u_prev.copy_from_slice(&w.u);
+        w.sample += 1;
+    }
+
+    /// The last sample: point displacements as measured (j), the clean sensors [U; U̇; Ü] (3j), the force
+    /// references after the band limit (j), the forces on the structure (j) and the loop's drive (forces or
+    /// amplifier voltages, j).
+    pub fn last(&self) -> SampleView<'_> {
+        let j = self.j;
+        SampleView {
+            displacement_m: &self.w.y[..j],
+            sensors_clean: &self.w.y_clean,
+            force_ref_n: &self.w.fb,
+            force_n: &self.w.f_applied,
+            drive: &self.w.u,
+        }
+    }
+
+    /// What changes while running, as plain data (what an FMU state holds; the design stays out).
+    pub fn save(&self) -> LoopState {
+        LoopState {
+            sample: self.w.sample,
+            plant: self.plant.internal_state(),
+            controller: self.controller.as_ref().map(|c| c.internal_state()).unwrap_or_default(),
+            band: self
+                .band
+                .as_ref()
+                .map(|b| b.iter().map(|r| r.state().to_vec()).collect())
+                .unwrap_or_default(),
+            lags: self.w.xa.clone(),
+            ring: self.w.ring.clone(),
+            head: self.w.head,
+            u_prev: self.w.u_prev.clone(),
+            rng_seed: self.w.rng.get_seed(),
+            rng_word_pos: self.w.rng.get_word_pos(),
+        }
+    }
+
+    /// Continue from a saved state; a state of another loop (wrong sizes) is refused and nothing changes.
+    pub fn restore(&mut self, st: &LoopState) -> Result<(), LoopError> {
+        let band_ok = match &self.band {
+            Some(b) => st.band.len() == b.len() && b.iter().zip(&st.band).all(|(r, x)| r.state().len() == x.len()),
+            None => st.band.is_empty(),
+        };
+        let ctl_n = self.controller.as_ref().map_or(0, |c| c.n_states());
+        if st.plant.len() != self.plant.n_states()
+            || st.controller.len() != ctl_n
+            || !band_ok
+            || st.lags.len() != self.nl
+            || st.ring.len() != self.w.ring.len()
+            || st.head > self.delay_samples
+            || st.u_prev.len() != self.j
+        {
+            return Err(super::invalid(
+                "loop state",
+                "sizes",
+                "the state was saved from another loop",
+            ));
+        }
+        self.plant.set_internal_state(&st.plant);
+        if let Some(c) = self.controller.as_mut() {
+            c.set_internal_state(&st.controller);
+        }
+        if let Some(b) = self.band.as_mut() {
+            for (r, x) in b.iter_mut().zip(&st.band) {
+                r.set_state(x);
+            }
+        }
+        self.w.sample = st.sample;
+        self.w.xa.copy_from_slice(&st.lags);
+        self.w.ring.copy_from_slice(&st.ring);
+        self.w.head = st.head;
+        self.w.u_prev.copy_from_slice(&st.u_prev);
+        self.w.rng = ChaCha8Rng::from_seed(st.rng_seed);
+        self.w.rng.set_word_pos(st.rng_word_pos);
+        self.w.lag_v = f64::NAN;
+        Ok(())
+    }
 }
 
-fn c_states(c: &LtiStepper) -> usize {
-    c.n_states()
+/// The last sample of a stepped loop (borrowed from it).
+pub struct SampleView<'a> {
+    pub displacement_m: &'a [f64],
+    pub sensors_clean: &'a [f64],
+    pub force_ref_n: &'a [f64],
+    pub force_n: &'a [f64],
+    pub drive: &'a [f64],
+}
+
+/// What changes while the loop runs: internal states of the plant, the controller and the band-limit
+/// filters, the aero lags, the delay line, the held input and the position in the noise stream.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LoopState {
+    pub sample: u64,
+    pub plant: Vec<f64>,
+    pub controller: Vec<f64>,
+    pub band: Vec<Vec<f64>>,
+    pub lags: Vec<f64>,
+    pub ring: Vec<f64>,
+    pub head: usize,
+    pub u_prev: Vec<f64>,
+    pub rng_seed: [u8; 32],
+    pub rng_word_pos: u128,
+}
+
+/// Working storage of a run (no allocation per step).
+#[derive(Debug, Clone)]
+struct Work {
+    sample: u64,
+    y: Vec<f64>,
+    y_clean: Vec<f64>,
+    yc: Vec<f64>,
+    qh: Vec<f64>,
+    qhd: Vec<f64>,
+    qhdd: Vec<f64>,
+    fbar: Vec<f64>,
+    xa: Vec<f64>,
+    lag_v: f64,
+    lag_phi: Vec<f64>,
+    lag_gain: Vec<f64>,
+    fref: Vec<f64>,
+    fb: Vec<f64>,
+    ring: Vec<f64>,
+    head: usize,
+    e: Vec<f64>,
+    u: Vec<f64>,
+    u_prev: Vec<f64>,
+    f_applied: Vec<f64>,
+    rng: ChaCha8Rng,
+}
+
+impl Work {
+    fn new(j: usize, m: usize, nl: usize, delay_samples: usize, n_plant_outputs: usize, seed: u64) -> Work {
+        Work {
+            sample: 0,
+            y: vec![0.0; n_plant_outputs],
+            y_clean: vec![0.0; 3 * j],
+            yc: vec![0.0; 3 * j],
+            qh: vec![0.0; m],
+            qhd: vec![0.0; m],
+            qhdd: vec![0.0; m],
+            fbar: vec![0.0; m],
+            xa: vec![0.0; nl],
+            lag_v: f64::NAN,
+            lag_phi: vec![0.0; nl],
+            lag_gain: vec![0.0; nl],
+            fref: vec![0.0; j],
+            fb: vec![0.0; j],
+            ring: vec![0.0; j * (delay_samples + 1)],
+            head: 0,
+            e: vec![0.0; j],
+            u: vec![0.0; j],
+            u_prev: vec![0.0; j],
+            f_applied: vec![0.0; j],
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        }
+    }
 }

@@ -58,6 +58,12 @@ impl ControllerRuntime {
         self.z.iter_mut().for_each(|v| *v = 0.0);
     }
 
+    /// Restore a state read by `state` (same length).
+    pub fn set_state(&mut self, x: &[f64]) {
+        let n = self.n;
+        self.z[..n].copy_from_slice(x);
+    }
+
     /// The controller state (what an FMU snapshot keeps).
     pub fn state(&self) -> &[f64] {
         &self.z[..self.n]
