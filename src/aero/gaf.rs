@@ -183,7 +183,7 @@ pub struct GafSolver {
 }
 
 impl GafSolver {
-    /// `phi` holds the nodal translations of each mode (3 n_node × n_modes, tx ty tz per node).
+    /// `phi` holds the nodal DOFs of each mode (6 n_node × n_modes, tx ty tz rx ry rz per node).
     pub fn new(
         mesh: AeroMesh,
         kernel: DlmKernel,
@@ -194,12 +194,13 @@ impl GafSolver {
         if !(b_ref.is_finite() && b_ref > 0.0) {
             return Err(invalid("reference_chord_m", 2.0 * b_ref, "must be finite and > 0"));
         }
+        let [load_modes, colloc_modes, slope_modes] = spline.times_modes(phi);
         Ok(GafSolver {
             kernel,
             b_ref,
-            load_modes: &spline.load * phi,
-            colloc_modes: &spline.colloc * phi,
-            slope_modes: &spline.slope * phi,
+            load_modes,
+            colloc_modes,
+            slope_modes,
             mesh,
         })
     }

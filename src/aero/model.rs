@@ -1,4 +1,4 @@
-//! From a modal model to the GAF solver: mesh, spline node sets, nodal translations Φ.
+//! From a modal model to the GAF solver: mesh, spline node sets, nodal DOFs Φ (6 per node).
 
 use super::dlm::DlmKernel;
 use super::error::{invalid, AeroError};
@@ -9,9 +9,9 @@ use super::spline::{mesh_spline, SplineMatrices, SplineNode};
 use crate::structure::modal_model::{Component, ModalModel};
 use nalgebra::DMatrix;
 
-/// Nodal translations of the first `n_modes` modes: 3 n_node × n_modes (tx, ty, tz per node;
-/// components the model does not hold are 0). `tz` is required.
-pub fn nodal_translations(modal: &ModalModel, n_modes: usize) -> Result<DMatrix<f64>, AeroError> {
+/// Nodal DOFs of the first `n_modes` modes: 6 n_node × n_modes (tx, ty, tz, rx, ry, rz per node;
+/// components the model does not hold are 0, which only the beam spline reads). `tz` is required.
+pub fn nodal_dofs(modal: &ModalModel, n_modes: usize) -> Result<DMatrix<f64>, AeroError> {
     if modal.component_index(Component::Tz).is_none() {
         return Err(invalid(
             "structure.modal_model",
@@ -26,10 +26,18 @@ pub fn nodal_translations(modal: &ModalModel, n_modes: usize) -> Result<DMatrix<
             format!("must be in 1..={} (the modes of '{}')", modal.n_modes(), modal.name),
         ));
     }
-    let cols = [Component::Tx, Component::Ty, Component::Tz].map(|c| modal.component_index(c));
+    let cols = [
+        Component::Tx,
+        Component::Ty,
+        Component::Tz,
+        Component::Rx,
+        Component::Ry,
+        Component::Rz,
+    ]
+    .map(|c| modal.component_index(c));
     let nn = modal.n_nodes();
-    Ok(DMatrix::from_fn(3 * nn, n_modes, |r, m| {
-        let (node, c) = (r / 3, r % 3);
+    Ok(DMatrix::from_fn(6 * nn, n_modes, |r, m| {
+        let (node, c) = (r / 6, r % 6);
         cols[c].map_or(0.0, |ci| modal.modes[m].shape[node][ci])
     }))
 }
@@ -42,8 +50,9 @@ pub fn node_sets(surfaces: &[Surface], modal: &ModalModel) -> Result<Vec<Vec<usi
     surfaces
         .iter()
         .enumerate()
-        .map(|(si, s)| match &s.spline_nodes {
-            None => {
+        .map(|(si, s)| match (&s.beam_spline, &s.spline_nodes) {
+            (Some(b), _) => beam_nodes(si, &b.nodes, modal),
+            (None, None) => {
                 let set: Vec<usize> = (0..modal.n_nodes())
                     .filter(|&i| {
                         let n = &modal.nodes[i];
@@ -62,7 +71,7 @@ pub fn node_sets(surfaces: &[Surface], modal: &ModalModel) -> Result<Vec<Vec<usi
                 }
                 Ok(set)
             }
-            Some(ids) => ids
+            (None, Some(ids)) => ids
                 .iter()
                 .enumerate()
                 .map(|(k, &id)| {
@@ -75,6 +84,37 @@ pub fn node_sets(surfaces: &[Surface], modal: &ModalModel) -> Result<Vec<Vec<usi
                     })
                 })
                 .collect(),
+        })
+        .collect()
+}
+
+/// The node indices of a surface's beam line. Its rotations must be in the modal model: without
+/// them a stick wing's torsion would silently never reach the boxes.
+fn beam_nodes(si: usize, ids: &[u32], modal: &ModalModel) -> Result<Vec<usize>, AeroError> {
+    let field = format!("surfaces[{}].beam_spline", si + 1);
+    for c in [Component::Rx, Component::Ry, Component::Rz] {
+        if modal.component_index(c).is_none() {
+            return Err(invalid(
+                format!("{field}.nodes"),
+                format!("{ids:?}"),
+                format!(
+                    "the beam spline needs the rotations of the mode shapes, and modal model '{}' has no {}",
+                    modal.name,
+                    c.name()
+                ),
+            ));
+        }
+    }
+    ids.iter()
+        .enumerate()
+        .map(|(k, &id)| {
+            modal.node_index(id).ok_or_else(|| {
+                invalid(
+                    format!("{field}.nodes[{}]", k + 1),
+                    id,
+                    format!("modal model '{}' has no such node", modal.name),
+                )
+            })
         })
         .collect()
 }
@@ -126,7 +166,7 @@ pub fn dlm_solver(
 ) -> Result<GafSolver, AeroError> {
     let mesh = AeroMesh::new(surfaces, symmetry)?;
     let spline = spline_for(&mesh, modal)?;
-    let phi = nodal_translations(modal, n_modes)?;
+    let phi = nodal_dofs(modal, n_modes)?;
     GafSolver::new(mesh, kernel, b_ref_m, &spline, &phi)
 }
 
@@ -199,13 +239,13 @@ mod tests {
         let mesh = AeroMesh::new(&[Surface::rectangle(1.0, 2.0, 3, 4)], Symmetry::None).unwrap();
         let sp = spline_for(&mesh, &m).unwrap();
         let f_box = DVector::from_fn(mesh.n_boxes(), |i, _| (i as f64 * 0.7).cos());
-        let u = DVector::from_fn(3 * m.n_nodes(), |i, _| (i as f64 * 0.31).sin());
+        let u = DVector::from_fn(6 * m.n_nodes(), |i, _| (i as f64 * 0.31).sin());
         let f_nodes = sp.forces_to_nodes(&f_box);
         let d_box = &sp.load * &u;
         assert!((f_nodes.dot(&u) - f_box.dot(&d_box)).abs() < 1e-12 * f_box.norm() * d_box.norm().max(1.0));
         // the plate spline is exact for linear fields (spline.rs); this quadratic-in-y mode on
         // only three node rows comes out within 5 % of its maximum
-        let phi = nodal_translations(&m, 1).unwrap();
+        let phi = nodal_dofs(&m, 1).unwrap();
         let d = &sp.load * &phi;
         for (i, b) in mesh.boxes.iter().enumerate() {
             let (x, y) = (b.load_point[0], b.load_point[1]);

@@ -12,10 +12,11 @@ use super::error::{invalid, AeroError};
 use super::geometry::mesh::{AeroMesh, P3};
 use nalgebra::{DMatrix, DVector};
 
-/// Interpolation from nodal translations (3 per node: tx, ty, tz) to box normal displacements.
+/// Interpolation from nodal DOFs (6 per node: tx, ty, tz, rx, ry, rz) to box normal displacements.
+/// The plate spline fills only the translation columns; the beam spline uses the rotations too.
 #[derive(Debug, Clone)]
 pub struct SplineMatrices {
-    /// Normal displacement at each box's load point (n_box × 3 n_node).
+    /// Normal displacement at each box's load point (n_box × 6 n_node).
     pub load: DMatrix<f64>,
     /// Normal displacement at each box's collocation point.
     pub colloc: DMatrix<f64>,
@@ -142,17 +143,40 @@ pub fn mesh_spline(
 ) -> Result<SplineMatrices, AeroError> {
     let nb = mesh.n_boxes();
     let nn = nodes.len();
-    let mut load = DMatrix::zeros(nb, 3 * nn);
-    let mut colloc = DMatrix::zeros(nb, 3 * nn);
-    let mut slope = DMatrix::zeros(nb, 3 * nn);
+    let mut load = DMatrix::zeros(nb, 6 * nn);
+    let mut colloc = DMatrix::zeros(nb, 6 * nn);
+    let mut slope = DMatrix::zeros(nb, 6 * nn);
     for (si, range) in mesh.surface_boxes.iter().enumerate() {
         let surf = &mesh.surfaces[si];
+        let set = &node_sets[si];
+        if let Some(spec) = &surf.beam_spline {
+            // node_sets[si] holds the beam line, in the order given
+            let pts: Vec<P3> = set.iter().map(|&i| nodes[i].pos).collect();
+            let ids: Vec<u32> = set.iter().map(|&i| nodes[i].id).collect();
+            let boxes = &mesh.boxes[range.clone()];
+            let mut targets: Vec<P3> = boxes.iter().map(|b| b.load_point).collect();
+            targets.extend(boxes.iter().map(|b| b.collocation));
+            let normal = boxes.first().map_or([0.0, 0.0, 1.0], |b| b.normal);
+            let field = format!("surfaces[{}].beam_spline", si + 1);
+            let (gv, gx) = beam::beam_spline(&pts, &ids, spec.axis_direction, normal, &targets, &field)?;
+            let nbs = boxes.len();
+            for bi in 0..nbs {
+                let row = range.start + bi;
+                for (k, &node) in set.iter().enumerate() {
+                    for c in 0..6 {
+                        load[(row, 6 * node + c)] += gv[(bi, 6 * k + c)];
+                        colloc[(row, 6 * node + c)] += gv[(nbs + bi, 6 * k + c)];
+                        slope[(row, 6 * node + c)] += gx[(nbs + bi, 6 * k + c)];
+                    }
+                }
+            }
+            continue;
+        }
         let field = format!("surfaces[{}].spline_nodes", si + 1);
         let g = surf.dihedral_deg.to_radians();
         let (cg, sg) = (g.cos(), g.sin());
         let origin = surf.root_le_m;
         let local = |p: P3| [p[0], (p[1] - origin[1]) * cg + (p[2] - origin[2]) * sg];
-        let set = &node_sets[si];
         let pts: Vec<[f64; 2]> = set.iter().map(|&i| local(nodes[i].pos)).collect();
         let ids: Vec<u32> = set.iter().map(|&i| nodes[i].id).collect();
         let boxes = &mesh.boxes[range.clone()];
@@ -168,9 +192,9 @@ pub fn mesh_spline(
                     if nc == 0.0 {
                         continue;
                     }
-                    load[(row, 3 * node + c)] += gv[(bi, k)] * nc;
-                    colloc[(row, 3 * node + c)] += gv[(nbs + bi, k)] * nc;
-                    slope[(row, 3 * node + c)] += gx[(nbs + bi, k)] * nc;
+                    load[(row, 6 * node + c)] += gv[(bi, k)] * nc;
+                    colloc[(row, 6 * node + c)] += gv[(nbs + bi, k)] * nc;
+                    slope[(row, 6 * node + c)] += gx[(nbs + bi, k)] * nc;
                 }
             }
         }
@@ -179,7 +203,23 @@ pub fn mesh_spline(
 }
 
 impl SplineMatrices {
-    /// Nodal forces (3 per node) from box normal forces: the transpose of the load-point spline.
+    /// G Φ for load points, collocation points and slopes, with Φ over 6 DOFs per node. When no
+    /// column of a rotation is used (plate splines only) the products run over the translations
+    /// alone, so plate-spline models keep their old round-off to the last bit.
+    pub fn times_modes(&self, phi: &DMatrix<f64>) -> [DMatrix<f64>; 3] {
+        let mats = [&self.load, &self.colloc, &self.slope];
+        let rotations = mats
+            .iter()
+            .any(|m| (0..m.ncols()).any(|c| c % 6 >= 3 && m.column(c).iter().any(|v| *v != 0.0)));
+        if rotations {
+            return mats.map(|m| m * phi);
+        }
+        let cols: Vec<usize> = (0..self.load.ncols()).filter(|c| c % 6 < 3).collect();
+        let p3 = phi.select_rows(cols.iter());
+        mats.map(|m| m.select_columns(cols.iter()) * &p3)
+    }
+
+    /// Nodal forces and moments (6 per node) from box normal forces: the transpose of the load-point spline.
     pub fn forces_to_nodes(&self, box_forces: &DVector<f64>) -> DVector<f64> {
         self.load.transpose() * box_forces
     }
@@ -271,7 +311,7 @@ pub mod beam {
         let n = nodes.len();
         if n < 2 {
             return Err(invalid(
-                field,
+                format!("{field}.nodes"),
                 format!("{n} nodes"),
                 "the beam spline needs at least 2 nodes",
             ));
@@ -303,7 +343,7 @@ pub mod beam {
             // NaN positions fail too
             if s[i] - s[i - 1] <= 1e-9 * length.abs().max(1e-300) || s[i].is_nan() {
                 return Err(invalid(
-                    field,
+                    format!("{field}.nodes"),
                     format!("nodes {} and {}", ids[i - 1], ids[i]),
                     "beam-spline nodes must advance along the axis direction, in order",
                 ));

@@ -131,8 +131,9 @@ pub fn gaf_set_for(
     check_lists(machs, ks)?;
     let mesh = AeroMesh::new(surfaces, symmetry)?;
     let spline = super::model::spline_for(&mesh, modal)?;
-    let phi = super::model::nodal_translations(modal, n_modes)?;
-    let solver = StripSolver::new(&mesh, b_ref_m, &(&spline.load * &phi), &(&spline.colloc * &phi));
+    let phi = super::model::nodal_dofs(modal, n_modes)?;
+    let [load, colloc, _] = spline.times_modes(&phi);
+    let solver = StripSolver::new(&mesh, b_ref_m, &load, &colloc);
     let row: Vec<ComplexMatrix> = ks
         .iter()
         .map(|&k| ComplexMatrix::from_matrix(&solver.q_at(k)))

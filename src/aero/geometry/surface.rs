@@ -39,6 +39,20 @@ pub struct Surface {
     /// the surface, see `aero::model::node_sets`).
     #[serde(default)]
     pub spline_nodes: Option<Vec<u32>>,
+    /// A beam spline (NASTRAN SPLINE2-like) instead of the plate spline: a node line along the
+    /// elastic axis whose translations and rotations move the boxes (a stick model needs no arms).
+    #[serde(default)]
+    pub beam_spline: Option<BeamSplineSpec>,
+}
+
+/// `beam_spline = { nodes = [...], axis_direction = [x, y, z] }` of a surface.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BeamSplineSpec {
+    /// Node ids of the modal model along the axis, in order (at least 2).
+    pub nodes: Vec<u32>,
+    /// Elastic axis direction (projected into the surface plane).
+    pub axis_direction: [f64; 3],
 }
 
 impl Surface {
@@ -58,6 +72,7 @@ impl Surface {
             chord_spacing: Spacing::Uniform,
             span_spacing: Spacing::Uniform,
             spline_nodes: None,
+            beam_spline: None,
         }
     }
 
@@ -84,6 +99,31 @@ impl Surface {
 
     /// Check every field; `field` prefixes the names in errors (e.g. "surfaces[2]").
     pub fn validate(&self, field: &str) -> Result<(), AeroError> {
+        if let Some(b) = &self.beam_spline {
+            // the two splines are alternatives: say so rather than silently drop one
+            if self.spline_nodes.is_some() {
+                return Err(invalid(
+                    format!("{field}.spline_nodes"),
+                    format!("{:?}", self.spline_nodes.as_deref().unwrap_or(&[])),
+                    "give spline_nodes (plate spline) or beam_spline, not both",
+                ));
+            }
+            if b.nodes.len() < 2 {
+                return Err(invalid(
+                    format!("{field}.beam_spline.nodes"),
+                    format!("{:?}", b.nodes),
+                    "the beam spline needs at least 2 nodes",
+                ));
+            }
+            let d = b.axis_direction;
+            if d.iter().any(|v| !v.is_finite()) || d.iter().all(|v| *v == 0.0) {
+                return Err(invalid(
+                    format!("{field}.beam_spline.axis_direction"),
+                    format!("{d:?}"),
+                    "must be finite and nonzero",
+                ));
+            }
+        }
         for (i, v) in self.root_le_m.iter().enumerate() {
             if !v.is_finite() {
                 return Err(invalid(format!("{field}.root_le_m[{}]", i + 1), v, "must be finite"));
