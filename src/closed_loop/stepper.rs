@@ -13,12 +13,13 @@ pub struct LtiStepper {
     m: usize,
     p: usize,
     dynamics: Dynamics,
-    /// [C | D] over [ξ; u], column-major (p × (n + m)).
+    /// [C | D] over [ξ; u], column-major (p × (n + m)); C alone (p × n) without feed-through.
     cd: Vec<f64>,
     /// Physical state → internal (T⁻¹, or I).
     to_internal: DMatrix<f64>,
     z: Vec<f64>,
     pub modal: bool,
+    feeds_through: bool,
 }
 
 enum Dynamics {
@@ -53,9 +54,16 @@ impl LtiStepper {
                 )
             }
         };
-        let mut cd = DMatrix::zeros(p, n + m);
-        cd.view_mut((0, 0), (p, n)).copy_from(&c);
-        cd.view_mut((0, n), (p, m)).copy_from(&ss.d);
+        // without feed-through the output needs only C (the rig's voltages reach no output directly)
+        let feeds_through = ss.d.iter().any(|v| *v != 0.0);
+        let cd = if feeds_through {
+            let mut cd = DMatrix::zeros(p, n + m);
+            cd.view_mut((0, 0), (p, n)).copy_from(&c);
+            cd.view_mut((0, n), (p, m)).copy_from(&ss.d);
+            cd
+        } else {
+            c.clone()
+        };
         LtiStepper {
             n,
             m,
@@ -65,6 +73,7 @@ impl LtiStepper {
             to_internal,
             z: vec![0.0; n + m],
             modal,
+            feeds_through,
         }
     }
 
@@ -102,8 +111,12 @@ impl LtiStepper {
     /// y = C x + D u with the input `u` (not stored).
     #[inline]
     pub fn output(&mut self, u: &[f64], y: &mut [f64]) {
-        self.z[self.n..].copy_from_slice(u);
-        matvec(y, &self.cd, &self.z);
+        if self.feeds_through {
+            self.z[self.n..].copy_from_slice(u);
+            matvec(y, &self.cd, &self.z);
+        } else {
+            matvec(y, &self.cd, &self.z[..self.n]);
+        }
     }
 
     /// x ← A x + B u.
@@ -129,6 +142,6 @@ impl LtiStepper {
             Dynamics::Modal(_) => 2 * self.n + self.n * self.m,
             Dynamics::Dense { .. } => self.n * (self.n + self.m),
         };
-        dyn_macs + self.p * (self.n + self.m)
+        dyn_macs + self.p * (self.n + if self.feeds_through { self.m } else { 0 })
     }
 }
