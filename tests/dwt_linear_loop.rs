@@ -25,6 +25,15 @@ fn ideal(sp: &LoopSpec, path: SignalPath) -> closed_loop::LinearLoop {
     closed_loop::ideal(&s.truth, &s.candidates, sp, &aero, path).unwrap()
 }
 
+/// The loop of `sp` with Table-1 exciters at its points under the H∞ controller designed for them.
+fn controlled(sp: &LoopSpec, path: SignalPath) -> (closed_loop::LinearLoop, dwt::control::ControllerDesign) {
+    let s = paper();
+    let aero = s.loop_aero(sp.aero_modes).unwrap();
+    let (rig, design) = s.loop_controller(sp).unwrap();
+    let lin = closed_loop::controlled(&s.truth, &s.candidates, sp, &aero, path, &rig, &design.controller).unwrap();
+    (lin, design)
+}
+
 fn frequency(sp: &LoopSpec, path: &SignalPath) -> f64 {
     let s = paper();
     let eq = loops::equivalence(&s.truth, &s.candidates, sp).unwrap();
@@ -88,9 +97,7 @@ fn controlled_loop_is_the_ideal_one_through_the_force_tracking() {
     let v = &s.truth.settings.velocities_m_s;
     let sp = spec(4);
     let path = SignalPath::delay(0.0);
-    let aero = s.loop_aero(4).unwrap();
-    let (rig, design) = s.loop_controller(&sp).unwrap();
-    let lin_c = closed_loop::controlled(&s.truth, &s.candidates, &sp, &aero, path, &rig, &design.controller).unwrap();
+    let (lin_c, design) = controlled(&sp, path);
     let e_c = lin_c.onset(v[0], v[v.len() - 1], 80).unwrap().unwrap().velocity_m_s;
     let t_c = time_speed(&lin_c, Some(&design.discrete), 0.0, 1);
     assert!((t_c / e_c - 1.0).abs() < 1e-2, "time {t_c} vs eigen {e_c}");
@@ -284,20 +291,8 @@ fn the_aero_models_lti_forms_agree_with_their_responses() {
 #[test]
 fn a_loop_design_round_trips_through_json() {
     use dwt::closed_loop::design::LoopDesign;
-    let s = paper();
     let sp = spec(4);
-    let aero = s.loop_aero(4).unwrap();
-    let (rig, design) = s.loop_controller(&sp).unwrap();
-    let lin = closed_loop::controlled(
-        &s.truth,
-        &s.candidates,
-        &sp,
-        &aero,
-        SignalPath::delay(2e-4),
-        &rig,
-        &design.controller,
-    )
-    .unwrap();
+    let (lin, design) = controlled(&sp, SignalPath::delay(2e-4));
     let d = LoopDesign::new(
         "paper-plate",
         sp.points.clone(),
@@ -320,20 +315,8 @@ fn a_loop_design_round_trips_through_json() {
 /// same design) continues exactly, sensor noise stream included; a state of another loop is refused.
 #[test]
 fn a_stepped_loop_saves_and_restores_its_state() {
-    let s = paper();
     let sp = spec(4);
-    let aero = s.loop_aero(4).unwrap();
-    let (rig, design) = s.loop_controller(&sp).unwrap();
-    let lin = closed_loop::controlled(
-        &s.truth,
-        &s.candidates,
-        &sp,
-        &aero,
-        SignalPath::delay(3e-4),
-        &rig,
-        &design.controller,
-    )
-    .unwrap();
+    let (lin, design) = controlled(&sp, SignalPath::delay(3e-4));
     let mut a = TimeLoop::new(&lin, Some(&design.discrete), 1e-4).unwrap();
     let ts = TimeSettings::default();
     let v = 250.0;

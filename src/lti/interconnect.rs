@@ -65,17 +65,8 @@ impl StateSpace {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lti::test_systems::first_order;
     use nalgebra::Complex;
-
-    fn first_order(p: f64, k: f64) -> StateSpace {
-        StateSpace::new(
-            DMatrix::from_element(1, 1, -p),
-            DMatrix::from_element(1, 1, 1.0),
-            DMatrix::from_element(1, 1, k),
-            DMatrix::zeros(1, 1),
-        )
-        .unwrap()
-    }
 
     #[test]
     fn closing_negative_unity_feedback_gives_g_over_one_plus_g() {

@@ -12,3 +12,21 @@ mod wiring;
 pub use delay::pade;
 pub use state_space::StateSpace;
 pub use wiring::Wiring;
+
+/// Small systems with known transfer functions, for the tests of this module.
+#[cfg(test)]
+pub(crate) mod test_systems {
+    use super::StateSpace;
+    use nalgebra::DMatrix;
+
+    /// k / (s + p).
+    pub fn first_order(p: f64, k: f64) -> StateSpace {
+        StateSpace::new(
+            DMatrix::from_element(1, 1, -p),
+            DMatrix::from_element(1, 1, 1.0),
+            DMatrix::from_element(1, 1, k),
+            DMatrix::zeros(1, 1),
+        )
+        .unwrap()
+    }
+}

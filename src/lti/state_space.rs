@@ -168,10 +168,8 @@ impl StateSpace {
     /// Largest real part of the eigenvalues of A (−∞ for a static gain); bounded, so a NaN in A
     /// is an error rather than a hang.
     pub fn spectral_abscissa(&self) -> Result<f64, crate::linalg::EigenError> {
-        if self.n_states() == 0 {
-            return Ok(f64::NEG_INFINITY);
-        }
-        Ok(crate::linalg::eigenvalues(&self.a, "state matrix A")?
+        Ok(self
+            .poles("state matrix A")?
             .iter()
             .map(|z| z.re)
             .fold(f64::NEG_INFINITY, f64::max))
@@ -181,16 +179,7 @@ impl StateSpace {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn first_order(p: f64, k: f64) -> StateSpace {
-        StateSpace::new(
-            DMatrix::from_element(1, 1, -p),
-            DMatrix::from_element(1, 1, 1.0),
-            DMatrix::from_element(1, 1, k),
-            DMatrix::zeros(1, 1),
-        )
-        .unwrap()
-    }
+    use crate::lti::test_systems::first_order;
 
     #[test]
     fn series_multiplies_transfer_functions() {
