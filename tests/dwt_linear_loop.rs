@@ -300,13 +300,13 @@ fn a_loop_design_round_trips_through_json() {
         Some(design.discrete.clone()),
         1e-4,
     );
-    let back = LoopDesign::from_json(&d.to_json()).unwrap();
+    let back = LoopDesign::from_json(&d.to_json().unwrap()).unwrap();
     let v = Velocity::Constant(240.0);
     let a = d.time_loop().unwrap().run(v, 5000, &TimeSettings::default());
     let b = back.time_loop().unwrap().run(v, 5000, &TimeSettings::default());
     assert_eq!(a.displacement_m, b.displacement_m);
     assert!(a.displacement_m.iter().any(|x| *x != 0.0));
-    let wrong = d.to_json().replace("dwt-loop-design/1", "dwt-loop-design/0");
+    let wrong = d.to_json().unwrap().replace("dwt-loop-design/1", "dwt-loop-design/0");
     let e = LoopDesign::from_json(&wrong).err().unwrap().to_string();
     assert!(e.contains("format") && e.contains("dwt-loop-design/1"), "{e}");
 }

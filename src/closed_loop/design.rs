@@ -47,8 +47,10 @@ impl LoopDesign {
         TimeLoop::new(&self.linear, self.controller.as_ref(), self.step_s)
     }
 
-    pub fn to_json(&self) -> String {
-        serde_json::to_string(self).expect("a loop design serialises")
+    /// As JSON; a design holding a non-finite number (which JSON cannot carry) is an error, not a panic.
+    pub fn to_json(&self) -> Result<String, LoopError> {
+        serde_json::to_string(self)
+            .map_err(|e| super::invalid("loop design", &self.name, format!("cannot be written as JSON: {e}")))
     }
 
     /// Read a design written by `to_json`; a wrong format or a malformed file is an error naming it.
