@@ -19,8 +19,13 @@ cargo fmt --all -- --check
 # One release build serves the CLI, the cdylib inside the FMUs and the tests.
 cargo build --release --workspace --quiet
 cargo clippy --release --workspace --all-targets --quiet -- -D warnings
-cargo run --release --quiet -p fmu-build -- paper-plate -o "$target/fmu" --no-build
-cargo run --release --quiet -p fmu-build -- experimental-plate -o "$target/fmu/experimental-plate" --no-build
+# The rig of each case ([rig] and [[exciters]]), then the loop's FMU family (DwtLoop, DwtRig at the loop's
+# points, DwtAero, DwtController, DwtSystem.ssp) of each.
+cargo run --release --quiet -p fmu-build -- paper-plate -o "$target/fmu" --no-build --rig-only
+cargo run --release --quiet -p fmu-build -- experimental-plate -o "$target/fmu/experimental-plate" --no-build --rig-only
+for case in paper-plate experimental-plate; do
+  cargo run --release --quiet -p fmu-build -- "$case" -o "$target/fmu/family/$case" --no-build
+done
 
 cargo test --release --workspace --quiet
 DWT_BIN="$target/release/dwt" DWT_FMU_DIR="$target/fmu" \

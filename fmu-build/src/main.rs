@@ -22,9 +22,13 @@ struct Args {
     /// Use the already built target/release/libdwt.so instead of running cargo.
     #[arg(long)]
     no_build: bool,
-    /// Also write modelDescription/<id>.xml in the repository (default case only).
+    /// Also write modelDescription/ in the repository: DwtRig.xml of the rig, and <case>/<id>.xml of
+    /// the family (built-in cases without --set only).
     #[arg(long)]
     write_model_description: bool,
+    /// Only DwtRig.fmu of the case's [rig] and [[exciters]], not the loop's family.
+    #[arg(long)]
+    rig_only: bool,
 }
 
 fn workspace_root() -> PathBuf {
@@ -67,23 +71,44 @@ fn run(args: Args) -> Result<()> {
         );
     }
     let lc = dwt::case::load(&args.case, &args.sets)?;
-    let design = dwt::pipeline::rig_design(&lc)?;
-    let resources = dwt::fmi::FmuResources::rig(design);
-    let packaged = dwt::fmu_package::package(&resources, &so, &args.out)?;
-    eprintln!(
-        "wrote {} ({} variables, GUID {})",
-        packaged.fmu_path, packaged.n_variables, packaged.guid
-    );
-    if args.write_model_description {
-        if args.case != dwt::case::builtin::DEFAULT_CASE || !args.sets.is_empty() {
-            bail!("--write-model-description is for the default case without --set only");
+    let builtin = dwt::case::builtin::CASES.iter().any(|b| b.name == args.case) && args.sets.is_empty();
+    if args.write_model_description && !builtin {
+        bail!("--write-model-description is for the built-in cases without --set only");
+    }
+    if args.rig_only {
+        let design = dwt::pipeline::rig_design(&lc)?;
+        let resources = dwt::fmi::FmuResources::rig(design);
+        let packaged = dwt::fmu_package::package(&resources, &so, &args.out)?;
+        eprintln!(
+            "wrote {} ({} variables, GUID {})",
+            packaged.fmu_path, packaged.n_variables, packaged.guid
+        );
+        if args.write_model_description {
+            if args.case != dwt::case::builtin::DEFAULT_CASE {
+                bail!("modelDescription/DwtRig.xml is the default case's rig");
+            }
+            let path = root.join("modelDescription").join("DwtRig.xml");
+            std::fs::write(&path, dwt::fmu_package::model_description_xml(&resources)?)
+                .with_context(|| format!("writing {}", path.display()))?;
+            eprintln!("wrote {}", path.display());
         }
-        let path = root
-            .join("modelDescription")
-            .join(format!("{}.xml", packaged.model_identifier));
-        std::fs::write(&path, dwt::fmu_package::model_description_xml(&resources)?)
-            .with_context(|| format!("writing {}", path.display()))?;
-        eprintln!("wrote {}", path.display());
+        return Ok(());
+    }
+    let family = dwt::pipeline::fmu_family::fmu_family(&lc).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let packaged = dwt::fmu_package::package_family(&family, &so, &args.out)?;
+    for p in &packaged.fmus {
+        eprintln!("wrote {} ({} variables, GUID {})", p.fmu_path, p.n_variables, p.guid);
+    }
+    eprintln!("wrote {}, {}, {}", packaged.ssp_path, packaged.family_json, packaged.modal_points_json);
+    if args.write_model_description {
+        let dir = root.join("modelDescription").join(&args.case);
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        for r in family.resources() {
+            let path = dir.join(format!("{}.xml", r.model_identifier()));
+            std::fs::write(&path, dwt::fmu_package::model_description_xml(r)?)
+                .with_context(|| format!("writing {}", path.display()))?;
+            eprintln!("wrote {}", path.display());
+        }
     }
     Ok(())
 }

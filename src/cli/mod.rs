@@ -104,6 +104,9 @@ impl CaseArgs {
 pub struct FmuArgs {
     #[command(flatten)]
     pub case: CaseArgs,
+    /// Write only DwtRig.fmu of the case's [rig] and [[exciters]] (not the loop's family).
+    #[arg(long)]
+    pub rig_only: bool,
 }
 
 pub fn rig(args: &CaseArgs) -> Result<()> {
@@ -129,7 +132,6 @@ pub fn rig(args: &CaseArgs) -> Result<()> {
 
 pub fn fmu(args: &FmuArgs) -> Result<()> {
     let lc = args.case.load()?;
-    let design = dwt::pipeline::rig_design(&lc)?;
     let so = dwt::fmu_package::find_cdylib().ok_or_else(|| {
         anyhow::anyhow!(
             "libdwt.so not found beside the dwt executable; build it with `cargo build --release` (or use `cargo fmu`)"
@@ -139,15 +141,47 @@ pub fn fmu(args: &FmuArgs) -> Result<()> {
         .case
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from("dwt-out").join(&design.name).join("fmu"));
-    let resources = dwt::fmi::FmuResources::rig(design);
-    let packaged = dwt::fmu_package::package(&resources, &so, &dir)?;
+        .unwrap_or_else(|| PathBuf::from("dwt-out").join(&lc.case.case.name).join("fmu"));
+    if args.rig_only {
+        let design = dwt::pipeline::rig_design(&lc)?;
+        let resources = dwt::fmi::FmuResources::rig(design);
+        let packaged = dwt::fmu_package::package(&resources, &so, &dir)?;
+        if args.case.json {
+            output::print_json(&serde_json::json!({ "fmus": [packaged] }));
+        } else {
+            println!(
+                "{} ({} variables, GUID {})",
+                packaged.fmu_path, packaged.n_variables, packaged.guid
+            );
+        }
+        return Ok(());
+    }
+    let pb = output::spinner("designing the loop for its FMUs (modes, aero, controller, linear loop)");
+    let family = dwt::pipeline::fmu_family::fmu_family(&lc).map_err(|e| anyhow::anyhow!("{e}"))?;
+    pb.finish_and_clear();
+    let packaged = dwt::fmu_package::package_family(&family, &so, &dir)?;
     if args.case.json {
-        output::print_json(&serde_json::json!({ "fmus": [packaged] }));
+        output::print_json(&serde_json::json!({ "family": packaged, "info": family.info }));
     } else {
+        for p in &packaged.fmus {
+            println!("{} ({} variables, GUID {})", p.fmu_path, p.n_variables, p.guid);
+        }
+        println!("{} (DwtRig + DwtAero + DwtController wired as DwtLoop)", packaged.ssp_path);
+        println!("{}, {}", packaged.family_json, packaged.modal_points_json);
+        let i = &family.info;
+        let f = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{v:.2} m/s"));
         println!(
-            "{} ({} variables, GUID {})",
-            packaged.fmu_path, packaged.n_variables, packaged.guid
+            "points {:?}, aero modes {:?}; reference flutter {:.2} m/s, loop (eigenvalues) ideal {}, controlled {}",
+            i.points,
+            i.aero_modes,
+            i.reference_flutter_speed_m_s,
+            f(i.ideal_loop_flutter_speed_m_s),
+            f(i.controlled_loop_flutter_speed_m_s)
+        );
+        println!(
+            "run it: fmpy simulate {}/DwtLoop.fmu --start-values flow_velocity {:.1} --show-plot",
+            dir.display(),
+            i.start_velocity_m_s
         );
     }
     Ok(())

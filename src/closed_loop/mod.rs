@@ -6,12 +6,13 @@
 //! a test engineer would. The frequency-domain answer for ideal actuation lives in `dwt_flutter`.
 
 pub mod aero;
+pub mod aero_step;
 pub mod blocks;
 pub mod design;
 pub mod detect;
 pub mod frequency;
 pub mod linear;
-mod stepper;
+pub mod stepper;
 pub mod time_domain;
 
 pub use aero::LoopAero;

@@ -15,8 +15,9 @@ pub struct LtiStepper {
     dynamics: Dynamics,
     /// [C | D] over [ξ; u], column-major (p × (n + m)); C alone (p × n) without feed-through.
     cd: Vec<f64>,
-    /// Physical state → internal (T⁻¹, or I).
+    /// Physical state → internal (T⁻¹, or I), and back (T, or I).
     to_internal: DMatrix<f64>,
+    to_physical: DMatrix<f64>,
     z: Vec<f64>,
     pub modal: bool,
     feeds_through: bool,
@@ -34,10 +35,10 @@ enum Dynamics {
 impl LtiStepper {
     pub fn new(ss: &StateSpace) -> LtiStepper {
         let (n, m, p) = (ss.n_states(), ss.n_inputs(), ss.n_outputs());
-        let (dynamics, c, to_internal, modal) = match ModalForm::new(ss) {
+        let (dynamics, c, to_internal, to_physical, modal) = match ModalForm::new(ss) {
             Some(f) => {
                 let ti = f.t.clone().try_inverse().unwrap_or_else(|| DMatrix::identity(n, n));
-                (Dynamics::Modal(ModalStepper::new(&f)), f.c.clone(), ti, true)
+                (Dynamics::Modal(ModalStepper::new(&f)), f.c.clone(), ti, f.t.clone(), true)
             }
             None => {
                 let mut ab = DMatrix::zeros(n, n + m);
@@ -49,6 +50,7 @@ impl LtiStepper {
                         next: vec![0.0; n],
                     },
                     ss.c.clone(),
+                    DMatrix::identity(n, n),
                     DMatrix::identity(n, n),
                     false,
                 )
@@ -71,6 +73,7 @@ impl LtiStepper {
             dynamics,
             cd: cd.as_slice().to_vec(),
             to_internal,
+            to_physical,
             z: vec![0.0; n + m],
             modal,
             feeds_through,
@@ -98,6 +101,11 @@ impl LtiStepper {
     /// The state in the stepper's own coordinates (modal or physical), for saving.
     pub fn internal_state(&self) -> Vec<f64> {
         self.z[..self.n].to_vec()
+    }
+
+    /// The physical state x (what the state-space model's rows mean), computed on demand.
+    pub fn physical_state(&self) -> nalgebra::DVector<f64> {
+        &self.to_physical * nalgebra::DVector::from_column_slice(&self.z[..self.n])
     }
 
     /// Restore a state saved by `internal_state`.

@@ -10,6 +10,7 @@
 //! the previous step (the sensor cannot see the force being computed from it).
 
 use super::linear::{Actuation, LinearLoop};
+use super::aero_step::AeroStep;
 use super::stepper::LtiStepper;
 use super::LoopError;
 use crate::control::discretise::{discretise, DiscreteController, Method};
@@ -85,11 +86,6 @@ impl Record {
     }
 }
 
-/// Row-major copy of a matrix (the inner loops below walk rows).
-fn rows(m: &DMatrix<f64>) -> Vec<f64> {
-    m.transpose().as_slice().to_vec()
-}
-
 /// The loop laid out for stepping.
 pub struct TimeLoop {
     j: usize,
@@ -103,19 +99,8 @@ pub struct TimeLoop {
     comp: Option<Vec<f64>>,
     band: Option<Vec<ControllerRuntime>>,
     delay_samples: usize,
-    // aero, row-major
-    m: usize,
-    nl: usize,
-    est: Vec<f64>,
-    fmap: Vec<f64>,
-    a0: Vec<f64>,
-    a1: Vec<f64>,
-    a2: Vec<f64>,
-    d_rfa: Vec<f64>,
-    e_rfa: Vec<f64>,
-    lags: Vec<f64>,
-    b_ref_m: f64,
-    density_kg_m3: f64,
+    /// Estimator, minimum-state aero and force mapping, with the lag states.
+    aero: AeroStep,
     /// The released static deflection at unit disturbance (physical state, largest point displacement 1).
     pluck: Vec<f64>,
     w: Work,
@@ -176,19 +161,17 @@ impl TimeLoop {
                 )
             }
         };
-        // x = −A⁻¹ B 1: at rest under a unit held input on every channel
-        let x_static = a
-            .clone()
-            .lu()
-            .solve(&(-(&b * nalgebra::DVector::from_element(j, 1.0))))
-            .ok_or_else(|| {
-                LoopError::Numerical("the structure's state matrix is singular (a rigid-body mode?)".into())
-            })?;
-        let u_max = (c.rows(0, j) * &x_static).amax();
-        if !(u_max.is_finite() && u_max > 0.0) {
-            return Err(LoopError::Numerical("equal point forces do not move the points".into()));
-        }
-        let pluck = (x_static / u_max).as_slice().to_vec();
+        // released from the static deflection under equal held inputs (the rig FMU starts from the same)
+        let pluck = crate::lti::unit_pluck(
+            &crate::lti::StateSpace {
+                a: a.clone(),
+                b: b.clone(),
+                c: c.clone(),
+                d: dm.clone(),
+            },
+            j,
+        )
+        .map_err(|e| LoopError::Numerical(format!("the loop's disturbance: {e}")))?;
         let zd = crate::rig::discrete::zoh(&a, &b, &c, step_s).map_err(|e| LoopError::Numerical(e.to_string()))?;
         let plant = LtiStepper::new(&crate::lti::StateSpace {
             a: zd.ad,
@@ -205,15 +188,8 @@ impl TimeLoop {
             }
             None => None,
         };
-        let am = lin.aero.matrices();
-        let work = Work::new(
-            j,
-            lin.eq.n_aero_modes,
-            am.lags.len(),
-            delay_samples as usize,
-            plant.n_outputs(),
-            1,
-        );
+        let aero = AeroStep::new(&lin.aero, &lin.eq, lin.density_kg_m3);
+        let work = Work::new(j, delay_samples as usize, plant.n_outputs(), 1);
         Ok(TimeLoop {
             j,
             step_s,
@@ -224,18 +200,7 @@ impl TimeLoop {
                 .then(|| super::blocks::extrapolation(path.compensation_s, j).as_slice().to_vec()),
             band,
             delay_samples: delay_samples as usize,
-            m: lin.eq.n_aero_modes,
-            nl: am.lags.len(),
-            est: rows(&lin.eq.estimator),
-            fmap: rows(&lin.eq.force_map),
-            a0: rows(&am.a0),
-            a1: rows(&am.a1),
-            a2: rows(&am.a2),
-            d_rfa: rows(&am.d),
-            e_rfa: rows(&am.e),
-            lags: am.lags,
-            b_ref_m: lin.aero.b_ref_m,
-            density_kg_m3: lin.density_kg_m3,
+            aero,
             w: work,
             pluck,
         })
@@ -245,6 +210,29 @@ impl TimeLoop {
         self.step_s
     }
 
+    pub fn n_points(&self) -> usize {
+        self.j
+    }
+
+    pub fn n_aero_modes(&self) -> usize {
+        self.aero.n_modes()
+    }
+
+    /// Samples taken since the start.
+    pub fn sample(&self) -> u64 {
+        self.w.sample
+    }
+
+    /// Change the air density between samples (a tunable parameter of the loop FMU).
+    pub fn set_density(&mut self, density_kg_m3: f64) {
+        self.aero.density_kg_m3 = density_kg_m3;
+    }
+
+    /// The plant's physical state now: [q; q̇] of the structure, or the rig's [q̇; q; I].
+    pub fn plant_state(&self) -> nalgebra::DVector<f64> {
+        self.plant.physical_state()
+    }
+
     /// Whether the plant and the controller step in modal form (what the benchmark reports).
     pub fn modal(&self) -> (bool, Option<bool>) {
         (self.plant.modal, self.controller.as_ref().map(|c| c.modal))
@@ -252,9 +240,9 @@ impl TimeLoop {
 
     /// Flops of one step (2 × multiply-adds), for the benchmark's report.
     pub fn flops_per_step(&self) -> usize {
-        let (j, m, nl) = (self.j, self.m, self.nl);
+        let j = self.j;
         let mut macs = self.plant.macs_per_step() + 9 * j * j;
-        macs += 3 * m * j + 3 * m * m + m * nl + nl * m + j * m;
+        macs += self.aero.macs();
         if let Some(c) = &self.controller {
             macs += c.macs_per_step();
         }
@@ -319,120 +307,94 @@ impl TimeLoop {
         if let Some(b) = self.band.as_mut() {
             b.iter_mut().for_each(|r| r.reset());
         }
-        self.w = Work::new(
-            self.j,
-            self.m,
-            self.nl,
-            self.delay_samples,
-            self.plant.n_outputs(),
-            settings.seed,
-        );
+        self.aero.reset();
+        self.w = Work::new(self.j, self.delay_samples, self.plant.n_outputs(), settings.seed);
     }
 
     /// One loop sample at flow velocity `v` (the sensors at t_k, the force held over [t_k, t_k+1)); with
     /// `noise_sd` the sensors get white noise of those standard deviations ([U; U̇; Ü], 3j).
     pub fn step(&mut self, v: f64, noise_sd: Option<&[f64]>) {
-        let (j, m, nl) = (self.j, self.m, self.nl);
+        self.prepare(v, noise_sd);
+        self.commit();
+    }
+
+    /// The first half of a sample: everything at t_k (sensors, estimate, aero forces, delayed reference,
+    /// drive) from the state at t_k, with nothing committed. Calling it again at the same sample (a master
+    /// that changes V after reading the outputs) gives the answer for the new V; the sample's noise is drawn
+    /// once.
+    pub fn prepare(&mut self, v: f64, noise_sd: Option<&[f64]>) {
+        let j = self.j;
         let w = &mut self.w;
-        let q_dyn = 0.5 * self.density_kg_m3 * v * v;
-        let tb = self.b_ref_m / v;
+        w.v = v;
         // sensors at t_k (and the measured force), seeing the input held over the last step
         self.plant.output(&w.u_prev, &mut w.y);
         w.y_clean.copy_from_slice(&w.y[..3 * j]);
         if let Some(sd) = noise_sd {
-            for (yi, s) in w.y.iter_mut().zip(sd) {
-                let n: f64 = StandardNormal.sample(&mut w.rng);
-                *yi += s * n;
+            if w.noise_for != Some(w.sample) {
+                for (nz, _) in w.noise.iter_mut().zip(sd) {
+                    *nz = StandardNormal.sample(&mut w.rng);
+                }
+                w.noise_for = Some(w.sample);
+            }
+            for ((yi, s), nz) in w.y.iter_mut().zip(sd).zip(&w.noise) {
+                *yi += s * nz;
             }
         }
         match &self.comp {
             Some(c) => matvec(&mut w.yc, c, &w.y[..3 * j]),
             None => w.yc.copy_from_slice(&w.y[..3 * j]),
         }
-        // estimator (eq 27)
-        for r in 0..m {
-            let row = &self.est[r * j..(r + 1) * j];
-            let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
-            let (u, ud, udd) = (&w.yc[..j], &w.yc[j..2 * j], &w.yc[2 * j..3 * j]);
-            for (p, e) in row.iter().enumerate() {
-                a += e * u[p];
-                b += e * ud[p];
-                c += e * udd[p];
-            }
-            w.qh[r] = a;
-            w.qhd[r] = b;
-            w.qhdd[r] = c;
-        }
-        // aero forces (eq 21 in the time domain) from the lag states at t_k
-        for (r, fb_r) in w.fbar.iter_mut().enumerate() {
-            let (r0, r1, r2) = (
-                &self.a0[r * m..(r + 1) * m],
-                &self.a1[r * m..(r + 1) * m],
-                &self.a2[r * m..(r + 1) * m],
-            );
-            let mut s = 0.0;
-            for c in 0..m {
-                s += r0[c] * w.qh[c] + tb * (r1[c] * w.qhd[c] + tb * r2[c] * w.qhdd[c]);
-            }
-            for (dl, x) in self.d_rfa[r * nl..(r + 1) * nl].iter().zip(&w.xa) {
-                s += dl * x;
-            }
-            *fb_r = q_dyn * s;
-        }
-        // lags over the step, exact for the held E q̂̇ (the decay factors change only with V)
-        if v != w.lag_v {
-            w.lag_v = v;
-            for l in 0..nl {
-                let rate = self.lags[l] / tb;
-                let phi = (-rate * self.step_s).exp();
-                w.lag_phi[l] = phi;
-                w.lag_gain[l] = (1.0 - phi) / rate;
-            }
-        }
-        for l in 0..nl {
-            let ex: f64 = self.e_rfa[l * m..(l + 1) * m]
-                .iter()
-                .zip(&w.qhd)
-                .map(|(a, b)| a * b)
-                .sum();
-            w.xa[l] = w.lag_phi[l] * w.xa[l] + w.lag_gain[l] * ex;
-        }
-        // force mapping (eq 28)
-        for (p, f) in w.fref.iter_mut().enumerate() {
-            *f = self.fmap[p * m..(p + 1) * m]
-                .iter()
-                .zip(&w.fbar)
-                .map(|(a, b)| a * b)
-                .sum();
-        }
+        // estimator (eq 27), aero forces from the lag states at t_k, force mapping (eq 28)
+        self.aero.forces(&w.yc, v);
+        let fref = &self.aero.fref;
         if let Some(b) = self.band.as_mut() {
-            for ((filter, fr), out) in b.iter_mut().zip(&w.fref).zip(w.fb.iter_mut()) {
+            for ((filter, fr), out) in b.iter_mut().zip(fref).zip(w.fb.iter_mut()) {
                 let mut o = [0.0];
-                filter.step(&[*fr], &mut o);
+                filter.output(&[*fr], &mut o);
                 *out = o[0];
             }
         } else {
-            w.fb.copy_from_slice(&w.fref);
+            w.fb.copy_from_slice(fref);
         }
-        // delay line: write now, read what was written delay_samples ago
-        let slots = self.delay_samples + 1;
-        let head = w.head;
-        w.ring[head * j..(head + 1) * j].copy_from_slice(&w.fb);
-        let read = (head + 1) % slots;
-        w.head = read;
+        // delay line: what was written delay_samples ago (now, without delay)
+        let delayed: &[f64] = if self.delay_samples == 0 {
+            &w.fb
+        } else {
+            let read = (w.head + 1) % (self.delay_samples + 1);
+            &w.ring[read * j..(read + 1) * j]
+        };
         if self.controlled {
             for p in 0..j {
-                w.e[p] = w.ring[read * j + p] - w.y[3 * j + p];
+                w.e[p] = delayed[p] - w.y[3 * j + p];
             }
             let ctl = self.controller.as_mut().expect("controlled loop has a controller");
             ctl.output(&w.e, &mut w.u);
-            ctl.advance(&w.e);
             w.f_applied.copy_from_slice(&w.y[3 * j..4 * j]);
         } else {
-            w.u.copy_from_slice(&w.ring[read * j..(read + 1) * j]);
+            w.u.copy_from_slice(delayed);
             w.f_applied.copy_from_slice(&w.u);
         }
-        // hold u over [t_k, t_k+1)
+    }
+
+    /// The second half: the lags, the filters, the delay line and the controller take their step, and the
+    /// plant is held at the drive over [t_k, t_k+1).
+    pub fn commit(&mut self) {
+        let j = self.j;
+        let w = &mut self.w;
+        // lags over the step, exact for the held E q̂̇
+        self.aero.advance(w.v, self.step_s);
+        if let Some(b) = self.band.as_mut() {
+            for (filter, fr) in b.iter_mut().zip(&self.aero.fref) {
+                filter.advance(&[*fr]);
+            }
+        }
+        let slots = self.delay_samples + 1;
+        let head = w.head;
+        w.ring[head * j..(head + 1) * j].copy_from_slice(&w.fb);
+        w.head = (head + 1) % slots;
+        if let Some(ctl) = self.controller.as_mut() {
+            ctl.advance(&w.e);
+        }
         self.plant.advance(&w.u);
         w.u_prev.copy_from_slice(&w.u);
         w.sample += 1;
@@ -445,7 +407,9 @@ impl TimeLoop {
         let j = self.j;
         SampleView {
             displacement_m: &self.w.y[..j],
+            sensors: &self.w.y[..3 * j],
             sensors_clean: &self.w.y_clean,
+            modal_estimate: &self.aero.qh,
             force_ref_n: &self.w.fb,
             force_n: &self.w.f_applied,
             drive: &self.w.u,
@@ -463,12 +427,13 @@ impl TimeLoop {
                 .as_ref()
                 .map(|b| b.iter().map(|r| r.state().to_vec()).collect())
                 .unwrap_or_default(),
-            lags: self.w.xa.clone(),
+            lags: self.aero.xa.clone(),
             ring: self.w.ring.clone(),
             head: self.w.head,
             u_prev: self.w.u_prev.clone(),
             rng_seed: self.w.rng.get_seed(),
             rng_word_pos: self.w.rng.get_word_pos(),
+            pending_noise: (self.w.noise_for == Some(self.w.sample)).then(|| self.w.noise.clone()),
         }
     }
 
@@ -482,10 +447,11 @@ impl TimeLoop {
         if st.plant.len() != self.plant.n_states()
             || st.controller.len() != ctl_n
             || !band_ok
-            || st.lags.len() != self.nl
+            || st.lags.len() != self.aero.n_lags()
             || st.ring.len() != self.w.ring.len()
             || st.head > self.delay_samples
             || st.u_prev.len() != self.j
+            || st.pending_noise.as_ref().is_some_and(|n| n.len() != 3 * self.j)
         {
             return Err(super::invalid(
                 "loop state",
@@ -503,13 +469,19 @@ impl TimeLoop {
             }
         }
         self.w.sample = st.sample;
-        self.w.xa.copy_from_slice(&st.lags);
+        self.aero.xa.copy_from_slice(&st.lags);
         self.w.ring.copy_from_slice(&st.ring);
         self.w.head = st.head;
         self.w.u_prev.copy_from_slice(&st.u_prev);
         self.w.rng = ChaCha8Rng::from_seed(st.rng_seed);
         self.w.rng.set_word_pos(st.rng_word_pos);
-        self.w.lag_v = f64::NAN;
+        match &st.pending_noise {
+            Some(n) => {
+                self.w.noise.copy_from_slice(n);
+                self.w.noise_for = Some(st.sample);
+            }
+            None => self.w.noise_for = None,
+        }
         Ok(())
     }
 }
@@ -517,7 +489,11 @@ impl TimeLoop {
 /// The last sample of a stepped loop (borrowed from it).
 pub struct SampleView<'a> {
     pub displacement_m: &'a [f64],
+    /// [U; U̇; Ü] as measured (with the noise).
+    pub sensors: &'a [f64],
     pub sensors_clean: &'a [f64],
+    /// q̂ of the estimator (eq 27), m.
+    pub modal_estimate: &'a [f64],
     pub force_ref_n: &'a [f64],
     pub force_n: &'a [f64],
     pub drive: &'a [f64],
@@ -537,6 +513,9 @@ pub struct LoopState {
     pub u_prev: Vec<f64>,
     pub rng_seed: [u8; 32],
     pub rng_word_pos: u128,
+    /// The noise already drawn for the current sample (a state saved between prepare and commit).
+    #[serde(default)]
+    pub pending_noise: Option<Vec<f64>>,
 }
 
 /// Working storage of a run (no allocation per step).
@@ -546,15 +525,8 @@ struct Work {
     y: Vec<f64>,
     y_clean: Vec<f64>,
     yc: Vec<f64>,
-    qh: Vec<f64>,
-    qhd: Vec<f64>,
-    qhdd: Vec<f64>,
-    fbar: Vec<f64>,
-    xa: Vec<f64>,
-    lag_v: f64,
-    lag_phi: Vec<f64>,
-    lag_gain: Vec<f64>,
-    fref: Vec<f64>,
+    /// Flow velocity of the prepared sample.
+    v: f64,
     fb: Vec<f64>,
     ring: Vec<f64>,
     head: usize,
@@ -562,25 +534,20 @@ struct Work {
     u: Vec<f64>,
     u_prev: Vec<f64>,
     f_applied: Vec<f64>,
+    /// The noise of sample `noise_for` (drawn once per sample).
+    noise: Vec<f64>,
+    noise_for: Option<u64>,
     rng: ChaCha8Rng,
 }
 
 impl Work {
-    fn new(j: usize, m: usize, nl: usize, delay_samples: usize, n_plant_outputs: usize, seed: u64) -> Work {
+    fn new(j: usize, delay_samples: usize, n_plant_outputs: usize, seed: u64) -> Work {
         Work {
             sample: 0,
             y: vec![0.0; n_plant_outputs],
             y_clean: vec![0.0; 3 * j],
             yc: vec![0.0; 3 * j],
-            qh: vec![0.0; m],
-            qhd: vec![0.0; m],
-            qhdd: vec![0.0; m],
-            fbar: vec![0.0; m],
-            xa: vec![0.0; nl],
-            lag_v: f64::NAN,
-            lag_phi: vec![0.0; nl],
-            lag_gain: vec![0.0; nl],
-            fref: vec![0.0; j],
+            v: f64::NAN,
             fb: vec![0.0; j],
             ring: vec![0.0; j * (delay_samples + 1)],
             head: 0,
@@ -588,6 +555,8 @@ impl Work {
             u: vec![0.0; j],
             u_prev: vec![0.0; j],
             f_applied: vec![0.0; j],
+            noise: vec![0.0; 3 * j],
+            noise_for: None,
             rng: ChaCha8Rng::seed_from_u64(seed),
         }
     }

@@ -83,6 +83,28 @@ impl ControllerRuntime {
         self.z[..n].copy_from_slice(&self.next[..n]);
         u.copy_from_slice(&self.next[n..]);
     }
+
+    /// The output u = C x + D e of the current state, without advancing (a communication point
+    /// where the input may still change; `advance` commits). Same products as `step`.
+    #[inline]
+    pub fn output(&mut self, e: &[f64], u: &mut [f64]) {
+        let (n, w) = (self.n, self.n + self.m);
+        self.z[n..].copy_from_slice(e);
+        for (row, out) in self.abcd[n * w..].chunks_exact(w).zip(u.iter_mut()) {
+            *out = row.iter().zip(&self.z).map(|(a, b)| a * b).sum();
+        }
+    }
+
+    /// x ← A x + B e (the state half of `step`).
+    #[inline]
+    pub fn advance(&mut self, e: &[f64]) {
+        let (n, w) = (self.n, self.n + self.m);
+        self.z[n..].copy_from_slice(e);
+        for (row, out) in self.abcd[..n * w].chunks_exact(w).zip(self.next.iter_mut()) {
+            *out = row.iter().zip(&self.z).map(|(a, b)| a * b).sum();
+        }
+        self.z[..n].copy_from_slice(&self.next[..n]);
+    }
 }
 
 #[cfg(test)]

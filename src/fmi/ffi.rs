@@ -12,6 +12,7 @@ use super::instance::{CallError, Instance, LogFn, INSTANCE_MAGIC};
 use super::registry;
 use super::state::{FmiFunction, FmiState};
 use super::types::*;
+use super::variables::VarType;
 use super::uri::resource_dir;
 use libc::{c_char, size_t};
 use std::ffi::{CStr, CString};
@@ -300,7 +301,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     guard(c, FmiFunction::GetReal, |i| {
-        i.get_real(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)
+        i.get_values(VarType::Real, slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)
     })
 }
 
@@ -309,10 +310,17 @@ pub unsafe extern "C" fn fmi2GetInteger(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: size_t,
-    _value: *mut fmi2Integer,
+    value: *mut fmi2Integer,
 ) -> fmi2Status {
     guard(c, FmiFunction::GetInteger, |i| {
-        i.no_such_variables("Integer", slice(vr, nvr, "vr")?)
+        let vrs = slice(vr, nvr, "vr")?;
+        let out = slice_mut(value, nvr, "value")?;
+        let mut buf = vec![0.0; vrs.len()];
+        let status = i.get_values(VarType::Integer, vrs, &mut buf)?;
+        for (o, v) in out.iter_mut().zip(&buf) {
+            *o = *v as fmi2Integer;
+        }
+        Ok(status)
     })
 }
 
@@ -321,10 +329,17 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: size_t,
-    _value: *mut fmi2Boolean,
+    value: *mut fmi2Boolean,
 ) -> fmi2Status {
     guard(c, FmiFunction::GetBoolean, |i| {
-        i.no_such_variables("Boolean", slice(vr, nvr, "vr")?)
+        let vrs = slice(vr, nvr, "vr")?;
+        let out = slice_mut(value, nvr, "value")?;
+        let mut buf = vec![0.0; vrs.len()];
+        let status = i.get_values(VarType::Boolean, vrs, &mut buf)?;
+        for (o, v) in out.iter_mut().zip(&buf) {
+            *o = if *v != 0.0 { FMI2_TRUE } else { FMI2_FALSE };
+        }
+        Ok(status)
     })
 }
 
@@ -348,7 +363,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const fmi2Real,
 ) -> fmi2Status {
     guard(c, FmiFunction::SetReal, |i| {
-        i.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)
+        i.set_values(VarType::Real, slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)
     })
 }
 
@@ -357,10 +372,12 @@ pub unsafe extern "C" fn fmi2SetInteger(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: size_t,
-    _value: *const fmi2Integer,
+    value: *const fmi2Integer,
 ) -> fmi2Status {
     guard(c, FmiFunction::SetInteger, |i| {
-        i.no_such_variables("Integer", slice(vr, nvr, "vr")?)
+        let vrs = slice(vr, nvr, "vr")?;
+        let buf: Vec<f64> = slice(value, nvr, "value")?.iter().map(|v| *v as f64).collect();
+        i.set_values(VarType::Integer, vrs, &buf)
     })
 }
 
@@ -369,10 +386,16 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: size_t,
-    _value: *const fmi2Boolean,
+    value: *const fmi2Boolean,
 ) -> fmi2Status {
     guard(c, FmiFunction::SetBoolean, |i| {
-        i.no_such_variables("Boolean", slice(vr, nvr, "vr")?)
+        let vrs = slice(vr, nvr, "vr")?;
+        // fmi2True is 1; any other non-zero int is read as true too (C's notion of truth)
+        let buf: Vec<f64> = slice(value, nvr, "value")?
+            .iter()
+            .map(|v| if *v != FMI2_FALSE { 1.0 } else { 0.0 })
+            .collect();
+        i.set_values(VarType::Boolean, vrs, &buf)
     })
 }
 

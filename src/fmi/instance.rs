@@ -6,6 +6,7 @@ use super::resources::FmuResources;
 use super::state::{is_allowed, FmiFunction, FmiState};
 use super::state_bytes::{self, Header};
 use super::types::Status;
+use super::variables::{Causality, VarType, Variability, Variable};
 use std::path::Path;
 
 /// Sent to the importer's logger: (status, category, message).
@@ -190,20 +191,62 @@ impl Instance {
         Ok(Status::Ok)
     }
 
-    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<Status, CallError> {
-        self.model.get_reals(vrs, values)?;
+    /// The declared variable behind `vr`, of type `kind`, or why not.
+    fn variable(&self, vr: u32, kind: VarType) -> Result<&Variable, CallError> {
+        let table = self.model.variables();
+        let v = table.get(vr).ok_or_else(|| {
+            failed(format!(
+                "unknown value reference {vr} ({} has 1..={})",
+                self.model_identifier,
+                table.len()
+            ))
+        })?;
+        if v.var_type != kind {
+            return Err(failed(format!(
+                "value reference {vr} is {} ({}), not {}",
+                v.name,
+                v.var_type.name(),
+                kind.name()
+            )));
+        }
+        Ok(v)
+    }
+
+    /// fmi2Get{Real,Integer,Boolean}: every reference checked against its type first.
+    pub fn get_values(&mut self, kind: VarType, vrs: &[u32], values: &mut [f64]) -> Result<Status, CallError> {
+        for vr in vrs {
+            self.variable(*vr, kind)?;
+        }
+        self.model.get_values(vrs, values)?;
         Ok(Status::Ok)
     }
 
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<Status, CallError> {
+    /// fmi2Set{Real,Integer,Boolean}: the shared rules, then the model. Outputs are never set;
+    /// fixed parameters only before initialization ends; tunable parameters and inputs any time;
+    /// a value must be finite and within the declared min/max.
+    pub fn set_values(&mut self, kind: VarType, vrs: &[u32], values: &[f64]) -> Result<Status, CallError> {
         let phase = self.phase();
-        for (vr, v) in vrs.iter().zip(values.iter()) {
-            self.model.set_real(*vr, *v, phase)?;
+        for (vr, value) in vrs.iter().zip(values.iter()) {
+            let v = self.variable(*vr, kind)?;
+            match (v.causality, v.variability) {
+                (Causality::Output, _) => {
+                    return Err(failed(format!("{} is an output and cannot be set", v.name)));
+                }
+                (Causality::Parameter, Variability::Fixed) if phase == Phase::Running => {
+                    return Err(failed(format!(
+                        "{} is a fixed parameter: set it before fmi2ExitInitializationMode (tried {value})",
+                        v.name
+                    )));
+                }
+                _ => {}
+            }
+            v.check(*value).map_err(failed)?;
+            self.model.set_value(*vr, *value, phase)?;
         }
         Ok(Status::Ok)
     }
 
-    /// Integer, Boolean and String: this FMU has no such variables, so any reference is unknown.
+    /// String: no FMU here has String variables, so any reference is unknown.
     pub fn no_such_variables(&self, kind: &str, vrs: &[u32]) -> Result<Status, CallError> {
         match vrs.first() {
             None => Ok(Status::Ok),

@@ -2,9 +2,12 @@
 //! table and model description generated from it, and the model adapters. One cdylib serves
 //! every FMU; `resources/dwt-fmu.json` and the GUID say which.
 
+pub mod aero_fmu;
+pub mod controller_fmu;
 pub mod ffi;
 pub mod guid;
 pub mod instance;
+pub mod loop_fmu;
 pub mod model;
 pub mod model_description;
 pub mod registry;

@@ -1,5 +1,7 @@
 //! What the FMI layer asks of a model: FMI-shaped calls on plain Rust types, every failure a
-//! `Result`. The ABI in `ffi.rs` knows no model; `instance.rs` drives one through this trait.
+//! `Result`. The ABI in `ffi.rs` knows no model; `instance.rs` drives one through this trait and
+//! checks every value against the variable table first (type, causality, variability, bounds), so a
+//! model sees only references it declared, settable in the current phase, with values in range.
 
 use super::state_bytes::{StateReader, StateWriter};
 use super::variables::VariableTable;
@@ -20,20 +22,42 @@ pub enum Phase {
     Running,
 }
 
-pub trait FmuModel {
+/// What the model description's <CoSimulation> element promises for a model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Capabilities {
+    /// Any communication step (whole multiples of an internal step count as variable here: the
+    /// model checks each step and says which multiples it takes).
+    pub variable_step: bool,
+    pub can_get_set_state: bool,
+    pub can_serialize_state: bool,
+}
+
+impl Default for Capabilities {
+    fn default() -> Self {
+        Capabilities {
+            variable_step: true,
+            can_get_set_state: true,
+            can_serialize_state: true,
+        }
+    }
+}
+
+pub trait FmuModel: Send {
     fn variables(&self) -> &VariableTable;
 
-    fn get_real(&mut self, vr: u32) -> Result<f64, FmiError>;
+    /// The value of a declared variable of any type, as f64.
+    fn get_value(&mut self, vr: u32) -> Result<f64, FmiError>;
 
-    /// Several values at once (fmi2GetReal); models may override it to share work per call.
-    fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), FmiError> {
+    /// Several values at once (one fmi2Get call); models may override it to share work per call.
+    fn get_values(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), FmiError> {
         for (vr, v) in vrs.iter().zip(values.iter_mut()) {
-            *v = self.get_real(*vr)?;
+            *v = self.get_value(*vr)?;
         }
         Ok(())
     }
 
-    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), FmiError>;
+    /// Store a value the shared layer has checked against the table (settable now, in range).
+    fn set_value(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), FmiError>;
 
     /// End of initialization: check the parameters together and build what stepping needs.
     fn exit_initialization(&mut self) -> Result<(), FmiError>;
@@ -43,6 +67,16 @@ pub trait FmuModel {
 
     /// Back to the state right after instantiation (start values, zero state).
     fn reset(&mut self) -> Result<(), FmiError>;
+
+    /// For each output, in table order, the inputs it depends on directly (feed-through at a
+    /// communication point). The model description's <Outputs> states exactly this.
+    fn output_dependencies(&self) -> Vec<Vec<u32>> {
+        self.variables().outputs().map(|_| Vec::new()).collect()
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities::default()
+    }
 
     /// Write what changes while running (states, inputs, settable parameters) into an FMU
     /// state; the design itself stays out (masters that roll back call this every step).

@@ -2,8 +2,9 @@
 //! child order: CoSimulation, UnitDefinitions, LogCategories, DefaultExperiment, ModelVariables,
 //! ModelStructure. No generation date, so the checked-in file is reproducible.
 
+use super::model::Capabilities;
 use super::units::base_exponents;
-use super::variables::{Causality, VariableTable};
+use super::variables::{Causality, VarType, VariableTable};
 use serde::Serialize;
 
 /// Everything the XML says about one FMU.
@@ -13,6 +14,9 @@ pub struct FmuInterface {
     pub description: String,
     pub guid: String,
     pub variables: VariableTable,
+    /// For each output in table order, the inputs it depends on directly.
+    pub dependencies: Vec<Vec<u32>>,
+    pub capabilities: Capabilities,
     pub default_step_s: f64,
     pub default_stop_s: f64,
 }
@@ -161,8 +165,12 @@ struct ScalarVariable {
     variability: &'static str,
     #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
     initial: Option<&'static str>,
-    #[serde(rename = "Real")]
-    real: Real,
+    #[serde(rename = "Real", skip_serializing_if = "Option::is_none")]
+    real: Option<Real>,
+    #[serde(rename = "Integer", skip_serializing_if = "Option::is_none")]
+    integer: Option<Integer>,
+    #[serde(rename = "Boolean", skip_serializing_if = "Option::is_none")]
+    boolean: Option<Boolean>,
 }
 
 #[derive(Serialize)]
@@ -173,6 +181,24 @@ struct Real {
     start: Option<f64>,
     #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
     min: Option<f64>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct Integer {
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<i64>,
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<i64>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<i64>,
+}
+
+#[derive(Serialize)]
+struct Boolean {
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<bool>,
 }
 
 #[derive(Serialize)]
@@ -193,9 +219,12 @@ struct Unknowns {
 struct Unknown {
     #[serde(rename = "@index")]
     index: u32,
-    /// Empty: no output depends directly on an input (the rig has no feed-through, D = 0).
-    #[serde(rename = "@dependencies")]
-    dependencies: String,
+    /// The inputs (indices) this output depends on directly; empty: none. Absent (initial
+    /// unknowns): it may depend on every known, which is the honest statement at initialization.
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    dependencies: Option<String>,
+    #[serde(rename = "@dependenciesKind", skip_serializing_if = "Option::is_none")]
+    dependencies_kind: Option<String>,
 }
 
 fn nz(v: i32) -> Option<i32> {
@@ -235,23 +264,47 @@ pub fn to_xml(fi: &FmuInterface) -> String {
                 Causality::Parameter => Some("exact"),
                 _ => None,
             },
-            real: Real {
+            real: (v.var_type == VarType::Real).then(|| Real {
                 unit: (!v.unit.is_empty()).then(|| v.unit.to_string()),
                 start: v.start,
                 min: v.min,
-            },
+                max: v.max,
+            }),
+            integer: (v.var_type == VarType::Integer).then(|| Integer {
+                start: v.start.map(|x| x as i64),
+                min: v.min.map(|x| x as i64),
+                max: v.max.map(|x| x as i64),
+            }),
+            boolean: (v.var_type == VarType::Boolean).then(|| Boolean {
+                start: v.start.map(|x| x != 0.0),
+            }),
         })
         .collect();
-    // Outputs and initial unknowns are the same list: every output, none fed through.
-    let unknowns = || -> Vec<Unknown> {
-        fi.variables
-            .outputs()
-            .map(|v| Unknown {
+    // <Outputs>: every output with exactly the inputs it feeds through from (the model says which);
+    // <InitialUnknowns>: the same outputs, free to depend on any known during initialization.
+    let outputs: Vec<Unknown> = fi
+        .variables
+        .outputs()
+        .enumerate()
+        .map(|(k, v)| {
+            let deps = fi.dependencies.get(k).cloned().unwrap_or_default();
+            let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
+            Unknown {
                 index: v.value_reference,
-                dependencies: String::new(),
-            })
-            .collect()
-    };
+                dependencies_kind: (!deps.is_empty()).then(|| vec!["dependent"; deps.len()].join(" ")),
+                dependencies: Some(list.join(" ")),
+            }
+        })
+        .collect();
+    let initial: Vec<Unknown> = fi
+        .variables
+        .outputs()
+        .map(|v| Unknown {
+            index: v.value_reference,
+            dependencies: None,
+            dependencies_kind: None,
+        })
+        .collect();
     let md = Md {
         fmi_version: "2.0",
         model_name: fi.model_identifier.clone(),
@@ -263,14 +316,14 @@ pub fn to_xml(fi: &FmuInterface) -> String {
         co_simulation: CoSim {
             model_identifier: fi.model_identifier.clone(),
             needs_execution_tool: false,
-            variable_step: true,
+            variable_step: fi.capabilities.variable_step,
             interpolate_inputs: false,
             max_output_derivative_order: 0,
             asynchronous: false,
             once_per_process: false,
             no_memory_functions: true,
-            get_set_state: true,
-            serialize_state: true,
+            get_set_state: fi.capabilities.can_get_set_state,
+            serialize_state: fi.capabilities.can_serialize_state,
             directional_derivative: false,
         },
         unit_definitions: UnitDefs { units },
@@ -290,8 +343,8 @@ pub fn to_xml(fi: &FmuInterface) -> String {
         },
         model_variables: ModelVariables { variables },
         model_structure: ModelStructure {
-            outputs: Unknowns { unknowns: unknowns() },
-            initial_unknowns: Unknowns { unknowns: unknowns() },
+            outputs: Unknowns { unknowns: outputs },
+            initial_unknowns: Unknowns { unknowns: initial },
         },
     };
     let mut body = String::new();

@@ -11,6 +11,7 @@ use crate::rig::{discrete::whole_steps, simulator::SimState, OutputKind, RigDesi
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Role {
     InternalStep,
+    Pluck,
     Input(usize),
     Output(usize),
     Param(usize, ExciterParam),
@@ -39,7 +40,7 @@ fn output_name(kind: OutputKind) -> (&'static str, &'static str, &'static str) {
 }
 
 /// The variable table of a rig design and the role of each value reference.
-fn rig_variables(design: &RigDesign) -> (VariableTable, Vec<Role>) {
+fn rig_variables(design: &RigDesign, pluck_m: f64) -> (VariableTable, Vec<Role>) {
     let j = design.n_exciters();
     let mut t = VariableTable::default();
     let mut roles = Vec::new();
@@ -54,6 +55,16 @@ fn rig_variables(design: &RigDesign) -> (VariableTable, Vec<Role>) {
         None,
     );
     roles.push(Role::InternalStep);
+    t.push(
+        "pluck_displacement_m",
+        Causality::Parameter,
+        Variability::Fixed,
+        "m",
+        "start released from the static deflection under equal amplifier voltages, scaled to this largest point displacement (0: at rest; the DWT loop's disturbance)",
+        Some(pluck_m),
+        Some(0.0),
+    );
+    roles.push(Role::Pluck);
     for i in 0..j {
         t.push(
             format!("amplifier_voltage[{}]", i + 1),
@@ -112,6 +123,7 @@ fn rig_variables(design: &RigDesign) -> (VariableTable, Vec<Role>) {
 /// An FMU state of the rig, decoded: the settable parameters and the simulator's running part.
 struct RigState {
     internal_step_s: f64,
+    pluck_m: f64,
     /// ExciterParam::ALL of each exciter in turn.
     params: Vec<f64>,
     sim: SimState,
@@ -120,6 +132,10 @@ struct RigState {
 pub struct RigFmu {
     nominal: RigDesign,
     current: RigDesign,
+    nominal_pluck_m: f64,
+    pluck_m: f64,
+    /// The unit pluck in the simulator's (physical) state, when pluck_m > 0.
+    unit_pluck: Vec<f64>,
     table: VariableTable,
     roles: Vec<Role>,
     sim: Simulator,
@@ -128,12 +144,18 @@ pub struct RigFmu {
 }
 
 impl RigFmu {
-    pub fn new(design: RigDesign) -> Result<Self, String> {
-        let (table, roles) = rig_variables(&design);
-        let (_, sim) = crate::rig::simulator_for(&design)?;
+    pub fn new(design: RigDesign, pluck_m: f64) -> Result<Self, String> {
+        if !(pluck_m.is_finite() && pluck_m >= 0.0) {
+            return Err(format!("pluck_m = {pluck_m}: must be finite and >= 0"));
+        }
+        let (table, roles) = rig_variables(&design, pluck_m);
+        let (ss, sim) = crate::rig::simulator_for(&design)?;
         Ok(RigFmu {
+            unit_pluck: crate::lti::unit_pluck(&ss.lti(), design.n_exciters())?,
             current: design.clone(),
             nominal: design,
+            nominal_pluck_m: pluck_m,
+            pluck_m,
             table,
             roles,
             sim,
@@ -157,7 +179,8 @@ impl RigFmu {
     }
 
     fn rebuild(&mut self) -> Result<(), FmiError> {
-        let (_, mut sim) = crate::rig::simulator_for(&self.current).map_err(fmi_error)?;
+        let (ss, mut sim) = crate::rig::simulator_for(&self.current).map_err(fmi_error)?;
+        self.unit_pluck = crate::lti::unit_pluck(&ss.lti(), self.current.n_exciters()).map_err(fmi_error)?;
         for i in 0..sim.n_inputs() {
             sim.set_input(i, self.sim.input(i));
         }
@@ -173,9 +196,10 @@ impl FmuModel for RigFmu {
     }
 
     #[inline]
-    fn get_real(&mut self, vr: u32) -> Result<f64, FmiError> {
+    fn get_value(&mut self, vr: u32) -> Result<f64, FmiError> {
         Ok(match self.role(vr)? {
             Role::InternalStep => self.current.internal_step_s,
+            Role::Pluck => self.pluck_m,
             Role::Input(i) => self.sim.input(i),
             Role::Output(row) => {
                 if self.dirty {
@@ -188,14 +212,14 @@ impl FmuModel for RigFmu {
     }
 
     /// One dynamic call per fmi2GetReal; the per-value lookups below inline.
-    fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), FmiError> {
+    fn get_values(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), FmiError> {
         for (vr, v) in vrs.iter().zip(values.iter_mut()) {
-            *v = self.get_real(*vr)?;
+            *v = self.get_value(*vr)?;
         }
         Ok(())
     }
 
-    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), FmiError> {
+    fn set_value(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), FmiError> {
         match self.role(vr)? {
             Role::Output(_) => Err(fmi_error(format!("{} is an output and cannot be set", self.name(vr)))),
             Role::Input(i) => {
@@ -205,7 +229,7 @@ impl FmuModel for RigFmu {
                 self.sim.set_input(i, value);
                 Ok(())
             }
-            Role::InternalStep | Role::Param(..) if phase == Phase::Running => Err(fmi_error(format!(
+            Role::InternalStep | Role::Pluck | Role::Param(..) if phase == Phase::Running => Err(fmi_error(format!(
                 "{} is a fixed parameter: set it before fmi2ExitInitializationMode (tried {value})",
                 self.name(vr)
             ))),
@@ -218,6 +242,10 @@ impl FmuModel for RigFmu {
                 }
                 self.current.internal_step_s = value;
                 self.dirty = true;
+                Ok(())
+            }
+            Role::Pluck => {
+                self.pluck_m = value;
                 Ok(())
             }
             Role::Param(i, p) => {
@@ -233,6 +261,11 @@ impl FmuModel for RigFmu {
     fn exit_initialization(&mut self) -> Result<(), FmiError> {
         if self.dirty {
             self.rebuild()?;
+        }
+        if self.pluck_m > 0.0 && self.sim.steps_taken() == 0 {
+            let mut s = self.sim.snapshot();
+            s.x = self.unit_pluck.iter().map(|p| self.pluck_m * p).collect();
+            self.sim.restore(&s).map_err(fmi_error)?;
         }
         Ok(())
     }
@@ -250,12 +283,14 @@ impl FmuModel for RigFmu {
 
     fn reset(&mut self) -> Result<(), FmiError> {
         self.current = self.nominal.clone();
+        self.pluck_m = self.nominal_pluck_m;
         self.sim.reset();
         self.rebuild()
     }
 
     fn save_state(&self, w: &mut StateWriter) {
         w.f64(self.current.internal_step_s);
+        w.f64(self.pluck_m);
         w.u32((self.current.exciters.len() * ExciterParam::ALL.len()) as u32);
         for e in &self.current.exciters {
             for p in ExciterParam::ALL {
@@ -300,6 +335,7 @@ impl FmuModel for RigFmu {
             self.sim = sim;
             self.dirty = false;
         }
+        self.pluck_m = s.pluck_m;
         self.sim.restore(&s.sim).map_err(fmi_error)
     }
 }
@@ -311,6 +347,12 @@ impl RigFmu {
         if !(internal_step_s.is_finite() && internal_step_s > 0.0) {
             return Err(fmi_error(format!(
                 "FMU state holds internal_step_s = {internal_step_s}, which must be finite and > 0"
+            )));
+        }
+        let pluck_m = r.f64("pluck_displacement_m")?;
+        if !(pluck_m.is_finite() && pluck_m >= 0.0) {
+            return Err(fmi_error(format!(
+                "FMU state holds pluck_displacement_m = {pluck_m}, which must be finite and >= 0"
             )));
         }
         let n_params = self.current.exciters.len() * ExciterParam::ALL.len();
@@ -333,6 +375,7 @@ impl RigFmu {
         }
         Ok(RigState {
             internal_step_s,
+            pluck_m,
             params,
             sim: SimState { x, u, steps_taken },
         })

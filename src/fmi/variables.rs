@@ -1,5 +1,6 @@
 //! The one table of an FMU's variables: the ABI looks values up in it and the model description
-//! is generated from it, so the two cannot drift apart.
+//! is generated from it, so the two cannot drift apart. The shared layer checks every get and set
+//! against it (type, causality, variability, min/max) before a model sees the value.
 
 use serde::Serialize;
 
@@ -25,8 +26,11 @@ impl Causality {
 #[serde(rename_all = "camelCase")]
 pub enum Variability {
     Fixed,
+    /// A parameter that may change between communication steps (settable in step mode).
     Tunable,
     Continuous,
+    /// An Integer or Boolean input or output (changes only at communication points).
+    Discrete,
 }
 
 impl Variability {
@@ -35,32 +39,72 @@ impl Variability {
             Variability::Fixed => "fixed",
             Variability::Tunable => "tunable",
             Variability::Continuous => "continuous",
+            Variability::Discrete => "discrete",
         }
     }
 }
 
-/// One Real scalar variable. Value references are 1-based positions in the table, so
-/// `index` in the XML and `valueReference` coincide.
+/// The FMI base type of a variable. Values of every type travel through the model as f64 (an
+/// Integer is exact in f64; a Boolean is 0 or 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+}
+
+impl VarType {
+    pub fn name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+        }
+    }
+}
+
+/// One scalar variable. Value references are 1-based positions in the table (unique over all
+/// types), so `index` in the XML and `valueReference` coincide.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RealVariable {
+pub struct Variable {
     pub name: String,
     pub value_reference: u32,
+    pub var_type: VarType,
     pub causality: Causality,
     pub variability: Variability,
     pub unit: &'static str,
     pub description: String,
     /// Start value (inputs and parameters; outputs are calculated and carry none).
     pub start: Option<f64>,
+    /// Inclusive bounds as the XML states them; the shared layer refuses values outside.
     pub min: Option<f64>,
+    pub max: Option<f64>,
+}
+
+impl Variable {
+    /// Whether `value` may be stored, as a message naming the variable if not.
+    pub fn check(&self, value: f64) -> Result<(), String> {
+        let name = &self.name;
+        if !value.is_finite() {
+            return Err(format!("{name} = {value}: values must be finite"));
+        }
+        if let Some(lo) = self.min.filter(|lo| value < *lo) {
+            return Err(format!("{name} = {value}: below its min = {lo}"));
+        }
+        if let Some(hi) = self.max.filter(|hi| value > *hi) {
+            return Err(format!("{name} = {value}: above its max = {hi}"));
+        }
+        Ok(())
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct VariableTable {
-    pub variables: Vec<RealVariable>,
+    pub variables: Vec<Variable>,
 }
 
 impl VariableTable {
-    /// Append a variable; its value reference is its 1-based position.
+    /// Append a Real variable; its value reference is its 1-based position.
     #[allow(clippy::too_many_arguments)] // one argument per XML attribute reads best at the call sites
     pub fn push(
         &mut self,
@@ -72,28 +116,68 @@ impl VariableTable {
         start: Option<f64>,
         min: Option<f64>,
     ) -> u32 {
-        let vr = self.variables.len() as u32 + 1;
-        self.variables.push(RealVariable {
+        self.push_var(Variable {
             name: name.into(),
-            value_reference: vr,
+            value_reference: 0,
+            var_type: VarType::Real,
             causality,
             variability,
             unit,
             description: description.into(),
             start,
             min,
-        });
+            max: None,
+        })
+    }
+
+    /// Append any variable (its value reference is set here).
+    pub fn push_var(&mut self, mut v: Variable) -> u32 {
+        let vr = self.variables.len() as u32 + 1;
+        v.value_reference = vr;
+        self.variables.push(v);
         vr
     }
 
-    pub fn get(&self, vr: u32) -> Option<&RealVariable> {
+    /// A fixed Integer parameter in [min, max].
+    pub fn push_integer_parameter(&mut self, name: &str, description: &str, start: i32, min: i32, max: i32) -> u32 {
+        self.push_var(Variable {
+            name: name.into(),
+            value_reference: 0,
+            var_type: VarType::Integer,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: "",
+            description: description.into(),
+            start: Some(start as f64),
+            min: Some(min as f64),
+            max: Some(max as f64),
+        })
+    }
+
+    /// A fixed Boolean parameter (a switch).
+    pub fn push_boolean_parameter(&mut self, name: &str, description: &str, start: bool) -> u32 {
+        self.push_var(Variable {
+            name: name.into(),
+            value_reference: 0,
+            var_type: VarType::Boolean,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: "",
+            description: description.into(),
+            start: Some(if start { 1.0 } else { 0.0 }),
+            min: None,
+            max: None,
+        })
+    }
+
+    pub fn get(&self, vr: u32) -> Option<&Variable> {
         if vr == 0 {
             return None;
         }
         self.variables.get(vr as usize - 1)
     }
 
-    pub fn by_name(&self, name: &str) -> Option<&RealVariable> {
+    pub fn by_name(&self, name: &str) -> Option<&Variable> {
         self.variables.iter().find(|v| v.name == name)
     }
 
@@ -105,8 +189,21 @@ impl VariableTable {
         self.variables.is_empty()
     }
 
-    pub fn outputs(&self) -> impl Iterator<Item = &RealVariable> {
+    pub fn outputs(&self) -> impl Iterator<Item = &Variable> {
         self.variables.iter().filter(|v| v.causality == Causality::Output)
+    }
+
+    pub fn inputs(&self) -> impl Iterator<Item = &Variable> {
+        self.variables.iter().filter(|v| v.causality == Causality::Input)
+    }
+
+    /// The value references of the variables whose name starts with `prefix` (e.g. "point_velocity[").
+    pub fn refs_with_prefix(&self, prefix: &str) -> Vec<u32> {
+        self.variables
+            .iter()
+            .filter(|v| v.name.starts_with(prefix))
+            .map(|v| v.value_reference)
+            .collect()
     }
 
     /// The units the table uses, in first-use order.

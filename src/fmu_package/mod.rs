@@ -1,7 +1,10 @@
 //! Zip an FMU: modelDescription.xml from the variable table, the cdylib as
 //! binaries/linux64/<modelIdentifier>.so, and the designed data in resources/.
 
+pub mod ssp;
+
 use crate::fmi::{to_xml, FmuResources};
+use crate::pipeline::fmu_family::FmuFamily;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -89,4 +92,62 @@ pub fn package(resources: &FmuResources, cdylib: &Path, out_dir: &Path) -> Resul
 /// The model description text of a resources set (what `modelDescription/<id>.xml` holds).
 pub fn model_description_xml(resources: &FmuResources) -> Result<String, PackageError> {
     Ok(to_xml(&resources.interface().map_err(PackageError::Design)?))
+}
+
+/// What `package_family` wrote.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PackagedFamily {
+    pub fmus: Vec<Packaged>,
+    pub ssp_path: String,
+    pub family_json: String,
+    pub modal_points_json: String,
+}
+
+/// Write the four FMUs, DwtSystem.ssp, family.json and modal_points.json into `out_dir`.
+pub fn package_family(family: &FmuFamily, cdylib: &Path, out_dir: &Path) -> Result<PackagedFamily, PackageError> {
+    let mut fmus = Vec::new();
+    for r in family.resources() {
+        fmus.push(package(r, cdylib, out_dir)?);
+    }
+    // the SSP: the system structure and the three FMUs it wires
+    let parts = ["DwtRig", "DwtAero", "DwtController"];
+    let ssd = ssp::system_structure("DwtSystem", &parts, &family.info.connections);
+    let ssp_path = out_dir.join("DwtSystem.ssp");
+    let file = std::fs::File::create(&ssp_path).map_err(io("create", &ssp_path))?;
+    let zerr = |source| PackageError::Zip {
+        path: ssp_path.display().to_string(),
+        source,
+    };
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    zip.start_file("SystemStructure.ssd", opts).map_err(zerr)?;
+    zip.write_all(ssd.as_bytes()).map_err(io("write into", &ssp_path))?;
+    for id in parts {
+        let fmu = out_dir.join(format!("{id}.fmu"));
+        let bytes = std::fs::read(&fmu).map_err(io("read", &fmu))?;
+        // already compressed: stored as is
+        let stored = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+        zip.start_file(format!("resources/{id}.fmu"), stored).map_err(zerr)?;
+        zip.write_all(&bytes).map_err(io("write into", &ssp_path))?;
+    }
+    zip.finish().map_err(zerr)?;
+    let write_json = |name: &str, text: String| -> Result<String, PackageError> {
+        let p = out_dir.join(name);
+        std::fs::write(&p, text).map_err(io("write", &p))?;
+        Ok(p.display().to_string())
+    };
+    let family_json = write_json(
+        "family.json",
+        serde_json::to_string_pretty(&family.info).map_err(|e| PackageError::Design(e.to_string()))?,
+    )?;
+    let modal_points_json = write_json(
+        "modal_points.json",
+        serde_json::to_string_pretty(&family.modal_points).map_err(|e| PackageError::Design(e.to_string()))?,
+    )?;
+    Ok(PackagedFamily {
+        fmus,
+        ssp_path: ssp_path.display().to_string(),
+        family_json,
+        modal_points_json,
+    })
 }

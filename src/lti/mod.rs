@@ -6,10 +6,12 @@
 pub mod delay;
 mod interconnect;
 pub mod modal;
+mod pluck;
 mod state_space;
 mod wiring;
 
 pub use delay::pade;
+pub use pluck::unit_pluck;
 pub use state_space::StateSpace;
 pub use wiring::Wiring;
 

@@ -1,0 +1,233 @@
+//! DwtController: the discrete H∞ force controller alone (eq 18, discretised at its own sample time).
+//! Inputs the force references and the measured exciter forces, outputs the amplifier voltages
+//! u = C x + D (f_ref − f); with D ≠ 0 the voltages depend directly on both inputs. Communication
+//! steps are whole multiples of the sample time; the error is held over a step.
+
+use super::model::{fmi_error, FmiError, FmuModel, Phase};
+use super::state_bytes::{StateReader, StateWriter};
+use super::variables::{Causality, Variability, VariableTable};
+use crate::closed_loop::stepper::LtiStepper;
+use crate::control::discretise::DiscreteController;
+use crate::rig::discrete::whole_steps;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Role {
+    ForceRef(usize),
+    Measured(usize),
+    Voltage(usize),
+}
+
+pub struct ControllerFmu {
+    design: DiscreteController,
+    table: VariableTable,
+    roles: Vec<Role>,
+    stepper: LtiStepper,
+    f_ref: Vec<f64>,
+    f_meas: Vec<f64>,
+    e: Vec<f64>,
+    u: Vec<f64>,
+    /// The inputs changed since `u` was computed.
+    stale: bool,
+}
+
+fn variables(j: usize) -> (VariableTable, Vec<Role>) {
+    let mut t = VariableTable::default();
+    let mut roles = Vec::new();
+    for i in 0..j {
+        t.push(
+            format!("force_reference[{}]", i + 1),
+            Causality::Input,
+            Variability::Continuous,
+            "N",
+            format!("force reference of exciter {} (held over a communication step)", i + 1),
+            Some(0.0),
+            None,
+        );
+        roles.push(Role::ForceRef(i));
+    }
+    for i in 0..j {
+        t.push(
+            format!("exciter_force[{}]", i + 1),
+            Causality::Input,
+            Variability::Continuous,
+            "N",
+            format!("measured force of exciter {} (force transducer)", i + 1),
+            Some(0.0),
+            None,
+        );
+        roles.push(Role::Measured(i));
+    }
+    for i in 0..j {
+        t.push(
+            format!("amplifier_voltage[{}]", i + 1),
+            Causality::Output,
+            Variability::Continuous,
+            "V",
+            format!("voltage command to power amplifier {}", i + 1),
+            None,
+            None,
+        );
+        roles.push(Role::Voltage(i));
+    }
+    (t, roles)
+}
+
+impl ControllerFmu {
+    pub fn new(design: DiscreteController) -> Result<Self, String> {
+        let j = design.ss.n_inputs();
+        if design.ss.n_outputs() != j || j == 0 {
+            return Err(format!(
+                "the force controller must be square with at least one channel, it is {}x{}",
+                design.ss.n_outputs(),
+                j
+            ));
+        }
+        if !(design.step_s.is_finite() && design.step_s > 0.0) {
+            return Err(format!("controller sample time {} s must be finite and > 0", design.step_s));
+        }
+        let (table, roles) = variables(j);
+        Ok(ControllerFmu {
+            stepper: LtiStepper::new(&design.ss),
+            design,
+            table,
+            roles,
+            f_ref: vec![0.0; j],
+            f_meas: vec![0.0; j],
+            e: vec![0.0; j],
+            u: vec![0.0; j],
+            stale: true,
+        })
+    }
+
+    pub fn sample_time_s(&self) -> f64 {
+        self.design.step_s
+    }
+
+    fn role(&self, vr: u32) -> Result<Role, FmiError> {
+        (vr as usize)
+            .checked_sub(1)
+            .and_then(|i| self.roles.get(i))
+            .copied()
+            .ok_or_else(|| fmi_error(format!("unknown value reference {vr}")))
+    }
+
+    fn refresh(&mut self) {
+        if self.stale {
+            for ((e, r), f) in self.e.iter_mut().zip(&self.f_ref).zip(&self.f_meas) {
+                *e = r - f;
+            }
+            self.stepper.output(&self.e, &mut self.u);
+            self.stale = false;
+        }
+    }
+}
+
+impl FmuModel for ControllerFmu {
+    fn variables(&self) -> &VariableTable {
+        &self.table
+    }
+
+    fn get_value(&mut self, vr: u32) -> Result<f64, FmiError> {
+        Ok(match self.role(vr)? {
+            Role::ForceRef(i) => self.f_ref[i],
+            Role::Measured(i) => self.f_meas[i],
+            Role::Voltage(i) => {
+                self.refresh();
+                self.u[i]
+            }
+        })
+    }
+
+    fn set_value(&mut self, vr: u32, value: f64, _phase: Phase) -> Result<(), FmiError> {
+        match self.role(vr)? {
+            Role::ForceRef(i) => self.f_ref[i] = value,
+            Role::Measured(i) => self.f_meas[i] = value,
+            Role::Voltage(i) => {
+                return Err(fmi_error(format!("amplifier_voltage[{}] is an output and cannot be set", i + 1)))
+            }
+        }
+        self.stale = true;
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), FmiError> {
+        Ok(())
+    }
+
+    fn do_step(&mut self, step_s: f64) -> Result<(), FmiError> {
+        let dt = self.design.step_s;
+        let n = whole_steps(step_s, dt).ok_or_else(|| {
+            fmi_error(format!(
+                "communication step {step_s} s is not a whole multiple of the controller's sample time {dt} s"
+            ))
+        })?;
+        self.refresh();
+        for _ in 0..n {
+            self.stepper.advance(&self.e);
+        }
+        self.stale = true;
+        Ok(())
+    }
+
+    fn reset(&mut self) -> Result<(), FmiError> {
+        let zero = vec![0.0; self.stepper.n_states()];
+        self.stepper.reset(&zero);
+        self.f_ref.iter_mut().for_each(|v| *v = 0.0);
+        self.f_meas.iter_mut().for_each(|v| *v = 0.0);
+        self.stale = true;
+        Ok(())
+    }
+
+    /// u_i depends on e_p wherever D_ip ≠ 0, so on both f_ref[p] and f[p].
+    fn output_dependencies(&self) -> Vec<Vec<u32>> {
+        let j = self.f_ref.len();
+        let d = &self.design.ss.d;
+        (0..j)
+            .map(|i| {
+                let mut deps: Vec<u32> = Vec::new();
+                for p in 0..j {
+                    if d[(i, p)] != 0.0 {
+                        deps.push(p as u32 + 1);
+                        deps.push((j + p) as u32 + 1);
+                    }
+                }
+                deps.sort_unstable();
+                deps
+            })
+            .collect()
+    }
+
+    fn save_state(&self, w: &mut StateWriter) {
+        w.f64s(&self.stepper.internal_state());
+        w.f64s(&self.f_ref);
+        w.f64s(&self.f_meas);
+    }
+
+    fn check_state(&self, r: &mut StateReader) -> Result<(), FmiError> {
+        self.parse(r).map(|_| ())
+    }
+
+    fn load_state(&mut self, r: &mut StateReader) -> Result<(), FmiError> {
+        let (x, f_ref, f_meas) = self.parse(r)?;
+        self.stepper.set_internal_state(&x);
+        self.f_ref = f_ref;
+        self.f_meas = f_meas;
+        self.stale = true;
+        Ok(())
+    }
+}
+
+impl ControllerFmu {
+    #[allow(clippy::type_complexity)]
+    fn parse(&self, r: &mut StateReader) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), FmiError> {
+        let j = self.f_ref.len();
+        let x = r.f64s(self.stepper.n_states(), "controller states")?;
+        let f_ref = r.f64s(j, "force references")?;
+        let f_meas = r.f64s(j, "measured forces")?;
+        r.finish()?;
+        if x.iter().chain(&f_ref).chain(&f_meas).any(|v| !v.is_finite()) {
+            return Err(fmi_error("FMU state holds non-finite controller states or inputs"));
+        }
+        Ok((x, f_ref, f_meas))
+    }
+}
