@@ -533,7 +533,46 @@ pub unsafe extern "C" fn fmi2DoStep(
     h: fmi2Real,
     _no_set_prior: fmi2Boolean,
 ) -> fmi2Status {
+    let _ftz = FlushDenormals::on();
     guard(c, FmiFunction::DoStep, |i| i.do_step(t, h))
+}
+
+/// Subnormal numbers flushed to zero for the length of a step (MXCSR FTZ and DAZ), the host's mode put
+/// back afterwards, also on unwind. A loop decaying below flutter for minutes reaches 1e-308 and would
+/// otherwise step ~100 times slower in microcode; nothing physical lives below 2.2e-308.
+struct FlushDenormals {
+    #[cfg(target_arch = "x86_64")]
+    saved: u32,
+}
+
+impl FlushDenormals {
+    const FTZ_DAZ: u32 = 0x8040;
+
+    fn on() -> FlushDenormals {
+        #[cfg(target_arch = "x86_64")]
+        {
+            let mut saved: u32 = 0;
+            // SAFETY: stmxcsr/ldmxcsr read and write the SSE control word of this thread only.
+            unsafe {
+                std::arch::asm!("stmxcsr [{}]", in(reg) &mut saved, options(nostack));
+                let flushed = saved | Self::FTZ_DAZ;
+                std::arch::asm!("ldmxcsr [{}]", in(reg) &flushed, options(nostack, readonly));
+            }
+            FlushDenormals { saved }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        FlushDenormals {}
+    }
+}
+
+impl Drop for FlushDenormals {
+    fn drop(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: restores the control word read in `on`.
+        unsafe {
+            std::arch::asm!("ldmxcsr [{}]", in(reg) &self.saved, options(nostack, readonly));
+        }
+    }
 }
 
 #[no_mangle]

@@ -698,8 +698,7 @@ impl FmuModel for LoopFmu {
             // the monitor follows the true displacement at the new sample
             b.tl.prepare(v, b.noise_sd.as_deref());
             b.prepared = true;
-            let u = b.tl.last().sensors_clean[..j].to_vec();
-            b.monitor.add(&u, dt);
+            b.monitor.add(&b.tl.last().sensors_clean[..j], dt);
         }
         Ok(())
     }
