@@ -1,0 +1,228 @@
+"""DwtRig + DwtAero + DwtController wired by examples/python/dwt_master.py against DwtLoop (issue 12).
+
+a. At h = step_s and below flutter, the three FMUs in the contract's Gauss-Seidel order reproduce
+   DwtLoop's outputs (the contract says they are equal at every t_k; we allow 1 % RMS).
+b. The flutter speed, found from each system's own point displacements (zero of the growth rate of the
+   log-RMS envelope), moves with a 1 ms aero -> controller delay as DwtLoop's does with delay_s, and
+   as family.json's delay_study (eigenvalues, Pade delay) predicts.
+c. A velocity ramp put on DwtLoop's flow_velocity input by the master shows its onset (the minimum of
+   the displacement envelope) where `dwt loop --method time --ramp-rate` finds it, and near the
+   eigenvalue speed within the bias a ramp implies.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import dwt_reference as ref
+from conftest import report
+from fmu_family import family_dir, family_info
+
+sys.path.insert(0, str(ref.REPO_ROOT / "examples" / "python"))
+from dwt_master import Master, rel_rms_error  # noqa: E402
+
+CASE = "paper-plate"
+KINDS = ("point_displacement", "force_reference", "amplifier_voltage", "exciter_force")
+RUN_S = 2.0  # test a, and each run of the flutter search
+SKIP_S = 0.3  # the pluck's fast transients, left out of the growth-rate fit
+DELAY_S = 1e-3
+RAMP_RATE = 5.0  # m/s^2
+
+
+def names(j: int, kinds=KINDS) -> list[str]:
+    return [f"{k}[{i}]" for k in kinds for i in range(1, j + 1)]
+
+
+@pytest.fixture(scope="module")
+def fam() -> dict:
+    return family_info(CASE)
+
+
+@pytest.fixture(scope="module")
+def loop3(tmp_path_factory):
+    with Master(family_dir(CASE), unzip_root=tmp_path_factory.mktemp("loop3")) as m:
+        yield m
+
+
+@pytest.fixture(scope="module")
+def loop1(tmp_path_factory):
+    with Master(family_dir(CASE), loop=True, unzip_root=tmp_path_factory.mktemp("loop1")) as m:
+        yield m
+
+
+# ---- a. the wired FMUs are DwtLoop -----------------------------------------------------------------
+
+
+def test_three_fmus_reproduce_dwtloop(fam, loop3, loop1):
+    j = len(fam["points"])
+    v = 0.95 * fam["controlled_loop_flutter_speed_m_s"]
+    outs = names(j)
+    r3 = loop3.run(v, RUN_S, outs)
+    r1 = loop1.run(v, RUN_S, outs)
+    assert r3.y.shape == r1.y.shape == (int(round(RUN_S / fam["step_s"])), len(outs))
+    # the comparison means something only if the loop moves: the pluck must still be visible at the end
+    late = r1.kind("point_displacement")[-int(0.2 / fam["step_s"]):]
+    assert np.sqrt(np.mean(late**2)) > 1e-4 * fam.get("disturbance_m", 1e-3), "DwtLoop's response died out"
+    errs = {n: rel_rms_error(r3[n], r1[n]) for n in outs}
+    for k in KINDS:
+        worst = max((e, n) for n, e in errs.items() if n.startswith(k + "["))
+        report(f"master vs DwtLoop at {v:.2f} m/s, {RUN_S} s, h = {fam['step_s']}: {k} worst RMS error "
+               f"{worst[0]:.2e} ({worst[1]})")
+    bad = {n: e for n, e in errs.items() if not e < 0.01}
+    assert not bad, f"three FMUs differ from DwtLoop by more than 1 % RMS: {bad}"
+
+
+# ---- b. the flutter speed and the delay ------------------------------------------------------------
+
+
+def growth_rate(r, freq_hz: float) -> float:
+    """Slope (1/s) of ln RMS of the point displacements over windows of one flutter period, after SKIP_S.
+    One whole period per window, so the oscillation itself does not ripple the envelope."""
+    u = r.kind("point_displacement")
+    h = r.t[1] - r.t[0]
+    w = max(1, int(round(1.0 / (freq_hz * h))))
+    nw = len(u) // w
+    ms = (u[: nw * w] ** 2).reshape(nw, w * u.shape[1]).mean(axis=1)
+    tc = (np.arange(nw) + 0.5) * w * h
+    keep = tc >= SKIP_S
+    return float(np.polyfit(tc[keep], 0.5 * np.log(ms[keep]), 1)[0])
+
+
+def zero_of(rate, v0: float, rel: float = 0.03, tol: float = 1e-4, max_runs: int = 12):
+    """The velocity where rate(v) crosses zero, from a bracket v0 (1 -/+ rel), widened if needed, by the
+    Illinois variant of regula falsi (the growth rate is smooth and nearly linear in v there)."""
+    tried = []
+
+    def r(v):
+        tried.append((v, rate(v)))
+        return tried[-1][1]
+
+    lo, hi = v0 * (1 - rel), v0 * (1 + rel)
+    r_lo, r_hi = r(lo), r(hi)
+    while r_lo > 0 and len(tried) < max_runs:
+        hi, r_hi, lo = lo, r_lo, lo * (1 - rel)
+        r_lo = r(lo)
+    while r_hi < 0 and len(tried) < max_runs:
+        lo, r_lo, hi = hi, r_hi, hi * (1 + rel)
+        r_hi = r(hi)
+    assert r_lo < 0 < r_hi, f"no sign change of the growth rate around {v0:.2f} m/s: {tried}"
+    v, side = None, 0
+    while len(tried) < max_runs:
+        v_new = (lo * r_hi - hi * r_lo) / (r_hi - r_lo)
+        if v is not None and abs(v_new - v) < tol * v_new:
+            return v_new, tried
+        v = v_new
+        rv = r(v)
+        if rv < 0:
+            lo, r_lo = v, rv
+            r_hi = r_hi / 2 if side == -1 else r_hi
+            side = -1
+        else:
+            hi, r_hi = v, rv
+            r_lo = r_lo / 2 if side == 1 else r_lo
+            side = 1
+    return v, tried
+
+
+def eigen_speed(fam: dict, delay_s: float) -> float:
+    for row in fam["delay_study"]:
+        if abs(row["delay_s"] - delay_s) < 1e-9:
+            return row["controlled_loop_flutter_speed_m_s"]
+    if delay_s == 0.0:
+        return fam["controlled_loop_flutter_speed_m_s"]
+    pytest.fail(f"family.json delay_study has no row at delay_s = {delay_s}: {fam['delay_study']}")
+
+
+def test_flutter_speed_moves_with_delay(fam, loop3, loop1):
+    j = len(fam["points"])
+    h = fam["step_s"]
+    d = int(round(DELAY_S / h))
+    assert abs(d * h - DELAY_S) < 1e-12, "the delay must be whole steps"
+    f = fam["controlled_loop_flutter_frequency_hz"]
+    disp = names(j, ["point_displacement"])
+    v_eig = {0.0: eigen_speed(fam, 0.0), DELAY_S: eigen_speed(fam, DELAY_S)}
+
+    def master_rate(steps):
+        return lambda v: growth_rate(loop3.run(v, RUN_S, disp, delay_steps=steps), f)
+
+    def loop_rate(delay_s):
+        return lambda v: growth_rate(loop1.run(v, RUN_S, disp, start={"DwtLoop": {"delay_s": delay_s}}), f)
+
+    speeds = {}
+    v0 = fam["controlled_loop_flutter_speed_m_s"]
+    for label, rate, delay_s in [("master", master_rate(0), 0.0), ("master", master_rate(d), DELAY_S),
+                                 ("DwtLoop", loop_rate(0.0), 0.0), ("DwtLoop", loop_rate(DELAY_S), DELAY_S)]:
+        v, tried = zero_of(rate, v0)
+        speeds[label, delay_s] = v
+        report(f"flutter speed, {label}, delay {delay_s * 1e3:g} ms: {v:.3f} m/s from {len(tried)} runs of "
+               f"{RUN_S} s (eigen {v_eig[delay_s]:.3f} m/s)")
+
+    for delay_s in (0.0, DELAY_S):
+        vm, vl = speeds["master", delay_s], speeds["DwtLoop", delay_s]
+        assert abs(vm / vl - 1) < 5e-3, (
+            f"delay {delay_s} s: master flutter speed {vm:.3f} m/s vs DwtLoop {vl:.3f} m/s, more than 0.5 % apart")
+
+    shift_eig = v_eig[DELAY_S] - v_eig[0.0]
+    for label in ("master", "DwtLoop"):
+        shift = speeds[label, DELAY_S] - speeds[label, 0.0]
+        report(f"flutter speed shift of a {DELAY_S * 1e3:g} ms delay: {label} {shift:+.3f} m/s, "
+               f"delay_study (eigen) {shift_eig:+.3f} m/s, ratio {shift / shift_eig:.3f}")
+        assert np.sign(shift) == np.sign(shift_eig) and abs(shift / shift_eig - 1) < 0.3, (
+            f"{label}: a {DELAY_S} s delay moves the flutter speed by {shift:+.3f} m/s, "
+            f"delay_study predicts {shift_eig:+.3f} m/s (allowed: same sign, within 30 %)")
+
+
+# ---- c. a velocity ramp through DwtLoop's input --------------------------------------------------------
+
+
+def ramp_onset(r, window_s: float) -> float:
+    """Time of the minimum of the log-RMS displacement envelope over windows of window_s (the first
+    window, the pluck's transients, left out), refined by a parabola through it and its neighbours."""
+    u = r.kind("point_displacement")
+    h = r.t[1] - r.t[0]
+    w = int(round(window_s / h))
+    nw = len(u) // w
+    env = 0.5 * np.log((u[: nw * w] ** 2).reshape(nw, w * u.shape[1]).mean(axis=1))
+    i = 1 + int(np.argmin(env[1:]))
+    assert 2 <= i < nw - 1, f"the envelope's minimum is at an end of the ramp (window {i} of {nw}): no onset inside"
+    y0, y1, y2 = env[i - 1 : i + 2]
+    den = y0 - 2 * y1 + y2
+    shift = 0.5 * (y0 - y2) / den if den > 0 else 0.0
+    return (i + 0.5 + float(np.clip(shift, -1, 1))) * w * h
+
+
+def test_ramp_onset(fam, loop1, tmp_path):
+    nodes = ",".join(str(n) for n in fam["points"])
+    cmd = [str(ref.dwt_bin()), "loop", CASE, "--method", "time", "--actuation", "controlled",
+           "--ramp-rate", str(RAMP_RATE), "--nodes", nodes, "--json", "-o", str(tmp_path)]
+    p = subprocess.run(cmd, capture_output=True, text=True, env=os.environ)
+    assert p.returncode == 0, f"{' '.join(cmd)} failed:\n{p.stderr[-2000:]}"
+    dwt = json.loads(p.stdout)
+    assert dwt["points"] == fam["points"], f"dwt loop used points {dwt['points']}, the family {fam['points']}"
+    ramp = dwt["ramp"]
+    assert ramp["onset_m_s"] is not None, f"dwt found no onset in its ramp: {ramp}"
+    window = dwt["time"]["window_s"]
+    start = ramp["start_m_s"]  # 0.97 x dwt's own time-domain flutter speed
+    v_eig = fam["controlled_loop_flutter_speed_m_s"]
+    assert abs(start / (0.97 * v_eig) - 1) < 0.01, f"dwt's ramp starts at {start} m/s, not near 0.97 x {v_eig}"
+    run_s = (1.03 * v_eig - start) / RAMP_RATE + 1.0  # well past the onset
+    r = loop1.run(lambda t: start + RAMP_RATE * t, run_s, names(len(fam["points"]), ["point_displacement"]))
+    onset = start + RAMP_RATE * ramp_onset(r, window)
+    report(f"ramp {RAMP_RATE} m/s^2 from {start:.3f} m/s: onset through DwtLoop {onset:.3f} m/s, "
+           f"dwt loop --method time {ramp['onset_m_s']:.3f} m/s, eigen speed {v_eig:.3f} m/s")
+    # Same loop, same envelope: the onsets agree to a tenth of what the ramp covers in one window.
+    tol = 0.1 * RAMP_RATE * window
+    assert abs(onset - ramp["onset_m_s"]) < tol, (
+        f"onset through DwtLoop {onset:.3f} m/s vs dwt loop's {ramp['onset_m_s']:.3f} m/s (tolerance {tol:.3f})")
+    # Against the eigenvalue speed: the envelope lags sigma(V(t)) by about a window, i.e. rate x window
+    # (src/closed_loop/detect.rs), and the onset sits after the speed, never before it by more than that.
+    bias = onset - v_eig
+    assert -0.25 * RAMP_RATE * window < bias < RAMP_RATE * window, (
+        f"ramp onset {onset:.3f} m/s is {bias:+.3f} m/s off the eigen speed {v_eig:.3f} m/s; "
+        f"a ramp at {RAMP_RATE} m/s^2 with {window} s windows allows 0 .. {RAMP_RATE * window:.2f} m/s")

@@ -1,0 +1,141 @@
+"""DwtSystem.ssp (issue 12) read and run by fmpy 0.3.32's SSP support.
+
+- read_ssd(validate=True) accepts it and the SSP 1.0 schema finds 0 problems;
+- it wires exactly family.json's connections, every component input is connected (fmpy silently
+  re-uses the previous connection's source for an unconnected input: SSP_NOTES.md) and each connector's
+  kind is its FMU variable's causality;
+- fmpy.ssp.simulation.simulate_ssp runs it at step_s below flutter and matches the Python master.
+
+What simulate_ssp does (fmpy/ssp/simulation.py, see SSP_NOTES.md): the step is only its step_size
+argument (default stop_time / 100; nothing in the .ssd is read for it); the start values only come from
+its parameter_set argument (ParameterBindings in the .ssd are parsed and ignored); every connector starts
+at 0.0; and it is a Jacobi scheme (all components step with the previous exchange's values, outputs are
+read after doStep), so each feed-through FMU (aero, controller) adds a step of lag compared with the
+contract's Gauss-Seidel order. It has no connection delays. We therefore compare it with the master run
+in the very same scheme (scheme="jacobi", jacobi_start="zeros"), and report how far that is from the
+contract's Gauss-Seidel run.
+"""
+
+from __future__ import annotations
+
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from lxml import etree
+
+import dwt_reference as ref
+from conftest import report
+from fmu_family import family_dir, family_info
+
+sys.path.insert(0, str(ref.REPO_ROOT / "examples" / "python"))
+from dwt_master import LOOP3, Master, rel_rms_error  # noqa: E402
+
+CASE = "paper-plate"
+STOP_S = 2.0
+KINDS = ("point_displacement", "force_reference", "amplifier_voltage", "exciter_force")
+
+
+@pytest.fixture(scope="module")
+def ssp():
+    path = family_dir(CASE) / "DwtSystem.ssp"
+    if not path.is_file():
+        pytest.fail(f"{path} missing: `dwt fmu {CASE}` writes it")
+    return path
+
+
+@pytest.fixture(scope="module")
+def fam():
+    return family_info(CASE)
+
+
+def test_ssd_valid(ssp):
+    from fmpy.ssp.ssd import read_ssd
+
+    # the same schema read_ssd validates with, to count the problems instead of stopping at the first
+    schema = etree.XMLSchema(file=str(Path(read_ssd.__code__.co_filename).parent / "schema" /
+                                      "SystemStructureDescription.xsd"))
+    with zipfile.ZipFile(ssp) as z:
+        root = etree.fromstring(z.read("SystemStructure.ssd"))
+        names = set(z.namelist())
+    ok = schema.validate(root)
+    problems = [f"line {e.line}: {e.message}" for e in schema.error_log]
+    report(f"DwtSystem.ssp: {len(problems)} SSP 1.0 schema problems")
+    assert ok and not problems, "SystemStructure.ssd fails fmpy's SSP 1.0 schema:\n" + "\n".join(problems)
+    ssd = read_ssd(str(ssp), validate=True)  # raises on any problem
+    comps = {c.name: c for c in ssd.system.elements}
+    assert set(comps) == set(LOOP3), f"components {sorted(comps)}, expected {LOOP3}"
+    for c in comps.values():
+        assert c.source in names, f"{c.name}: source {c.source} is not in the SSP"
+
+
+def test_ssd_wiring(ssp, fam, tmp_path):
+    from fmpy import read_model_description
+    from fmpy.ssp.ssd import read_ssd
+
+    ssd = read_ssd(str(ssp), validate=True)
+    got = [(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections]
+    want = [tuple(c) for c in fam["connections"]]
+    assert len(got) == len(set(got)), "duplicate connections in the .ssd"
+    extra = set(got) - set(want)
+    # a system-level connector feeding DwtAero.flow_velocity is the one connection family.json need not list
+    extra = {c for c in extra if not (c[0] is None and c[2] == "DwtAero" and c[3] == "flow_velocity")}
+    assert not extra and not set(want) - set(got), (
+        f"the .ssd wires {sorted(extra, key=str)} that family.json does not, and misses {sorted(set(want) - set(got))}")
+    for comp in ssd.system.elements:
+        with zipfile.ZipFile(ssp) as z:
+            fmu = z.extract(comp.source, tmp_path)
+        md = read_model_description(fmu)
+        causality = {v.name: v.causality for v in md.modelVariables}
+        for con in comp.connectors:
+            assert con.name in causality, f"{comp.name}: connector {con.name} is no variable of the FMU"
+            assert con.kind == causality[con.name], (
+                f"{comp.name}.{con.name}: connector kind {con.kind}, FMU causality {causality[con.name]}")
+            if con.kind == "input":
+                fed = [c for c in ssd.system.connections if c.endElement == comp.name and c.endConnector == con.name]
+                assert len(fed) == 1, (
+                    f"{comp.name}.{con.name} is an input connector with {len(fed)} connections: fmpy needs exactly one "
+                    "(an unconnected one silently takes the previous input's source)")
+
+
+def test_simulate_ssp_matches_master(ssp, fam, tmp_path):
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
+
+    h = fam["step_s"]
+    v = 0.9 * fam["controlled_loop_flutter_speed_m_s"]
+    ssd = read_ssd(str(ssp), validate=True)
+    # flow_velocity: through a system input connector if the .ssd has one, else as DwtAero's start value
+    sys_in = {c.endConnector: c.startConnector for c in ssd.system.connections
+              if c.startElement is None and c.endElement == "DwtAero"}
+    kwargs = {}
+    if "flow_velocity" in sys_in:
+        kwargs["input"] = {sys_in["flow_velocity"]: lambda t: v}
+    else:
+        kwargs["parameter_set"] = ParameterSet(parameters=[
+            Parameter(name="DwtAero.flow_velocity", type="Real", value=repr(v))])
+    res = simulate_ssp(str(ssp), stop_time=STOP_S, step_size=h, **kwargs)
+    j = len(fam["points"])
+    cols = {f"{k}[{i}]": f"{fmu}.{k}[{i}]" for k, fmu in
+            zip(KINDS, ("DwtRig", "DwtAero", "DwtController", "DwtRig")) for i in range(1, j + 1)}
+    missing = [c for c in cols.values() if c not in res.dtype.names]
+    assert not missing, f"simulate_ssp gives no {missing} (connectors of the .ssd?)"
+    # fmpy's row i holds the values read after the step from t_i, i.e. at t_{i+1}
+    n = int(round(STOP_S / h))
+    assert len(res) in (n, n + 1), f"simulate_ssp made {len(res)} steps of {h} s to {STOP_S} s"
+    assert abs(res["time"][1] - res["time"][0] - h) < 1e-12, "simulate_ssp did not use step_size"
+    with Master(family_dir(CASE), unzip_root=tmp_path) as m:
+        jac = m.run(v, STOP_S, list(cols), scheme="jacobi", jacobi_start="zeros")
+        gs = m.run(v, STOP_S, list(cols))
+    err_j, err_gs = {}, {}
+    for name, col in cols.items():
+        ssp_at = res[col][: n - 1]  # at t_1 .. t_{n-1}
+        err_j[name] = rel_rms_error(ssp_at, jac[name][1:])
+        err_gs[name] = rel_rms_error(ssp_at, gs[name][1:])
+    wj = max(err_j.items(), key=lambda x: x[1])
+    wg = max(err_gs.items(), key=lambda x: x[1])
+    report(f"simulate_ssp at {v:.2f} m/s, h = {h}: worst RMS error vs master (Jacobi, as fmpy) {wj[1]:.2e} "
+           f"({wj[0]}); vs master (contract Gauss-Seidel) {wg[1]:.2e} ({wg[0]})")
+    assert wj[1] < 0.01, f"simulate_ssp differs from the master in fmpy's own scheme by {wj[1]:.2e} RMS ({wj[0]})"
