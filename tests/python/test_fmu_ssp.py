@@ -76,14 +76,16 @@ def test_ssd_wiring(ssp, fam, tmp_path):
     from fmpy.ssp.ssd import read_ssd
 
     ssd = read_ssd(str(ssp), validate=True)
-    got = [(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections]
-    want = [tuple(c) for c in fam["connections"]]
-    assert len(got) == len(set(got)), "duplicate connections in the .ssd"
-    extra = set(got) - set(want)
-    # a system-level connector feeding DwtAero.flow_velocity is the one connection family.json need not list
-    extra = {c for c in extra if not (c[0] is None and c[2] == "DwtAero" and c[3] == "flow_velocity")}
-    assert not extra and not set(want) - set(got), (
-        f"the .ssd wires {sorted(extra, key=str)} that family.json does not, and misses {sorted(set(want) - set(got))}")
+    all_ = [(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections]
+    assert len(all_) == len(set(all_)), "duplicate connections in the .ssd"
+    # family.json lists the FMU-to-FMU links; connections to system connectors (None) are the boundary
+    got = {c for c in all_ if c[0] is not None and c[2] is not None}
+    boundary = sorted(set(all_) - got, key=str)
+    want = {tuple(c) for c in fam["connections"]}
+    report(f"DwtSystem.ssp: {len(got)} FMU-to-FMU connections (family.json: {len(want)}), "
+           f"{len(boundary)} to system connectors")
+    assert got == want, (f"the .ssd wires {sorted(got - want)} that family.json does not, "
+                         f"and misses {sorted(want - got)}")
     for comp in ssd.system.elements:
         with zipfile.ZipFile(ssp) as z:
             fmu = z.extract(comp.source, tmp_path)
@@ -139,3 +141,46 @@ def test_simulate_ssp_matches_master(ssp, fam, tmp_path):
     report(f"simulate_ssp at {v:.2f} m/s, h = {h}: worst RMS error vs master (Jacobi, as fmpy) {wj[1]:.2e} "
            f"({wj[0]}); vs master (contract Gauss-Seidel) {wg[1]:.2e} ({wg[0]})")
     assert wj[1] < 0.01, f"simulate_ssp differs from the master in fmpy's own scheme by {wj[1]:.2e} RMS ({wj[0]})"
+
+
+def test_fmpy_ignores_parameter_bindings(ssp, fam, tmp_path):
+    """Pins down a limit of fmpy 0.3.32 reported to the lead: simulate_ssp never applies an .ssd's
+    ParameterBindings (only its parameter_set argument). A binding of DwtAero.flow_velocity
+    changes nothing against the same file without it; the argument does change the run."""
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
+
+    ssv = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
+    if any(c.endElement == "DwtAero" and c.endConnector == "flow_velocity"
+           for c in read_ssd(str(ssp), validate=True).system.connections):
+        pytest.skip("flow_velocity is fed by a connection here: a binding could not show through")
+    with zipfile.ZipFile(ssp) as z:
+        root = etree.fromstring(z.read("SystemStructure.ssd"))
+        files = {n: z.read(n) for n in z.namelist() if n != "SystemStructure.ssd"}
+    v = 0.5 * fam["controlled_loop_flutter_speed_m_s"]  # binding and argument far from DwtAero's start value
+    aero = root.find(".//ssd:Component[@name='DwtAero']", ns)
+    for old in aero.findall("ssd:ParameterBindings", ns):
+        aero.remove(old)
+    pb = etree.fromstring(
+        f'<ssd:ParameterBindings xmlns:ssd="{ns["ssd"]}" xmlns:ssv="{ssv}"><ssd:ParameterBinding>'
+        '<ssd:ParameterValues><ssv:ParameterSet version="1.0" name="slow"><ssv:Parameters>'
+        f'<ssv:Parameter name="flow_velocity"><ssv:Real value="{0.25 * v!r}"/></ssv:Parameter>'
+        '</ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>')
+    # TElement's order: Connectors, ElementGeometry, ParameterBindings
+    after = [e for e in aero if etree.QName(e).localname in ("Connectors", "ElementGeometry")]
+    aero.insert(aero.index(after[-1]) + 1 if after else 0, pb)
+    bound = tmp_path / "bound.ssp"
+    with zipfile.ZipFile(bound, "w") as z:
+        z.writestr("SystemStructure.ssd", etree.tostring(root, xml_declaration=True, encoding="UTF-8"))
+        for n, data in files.items():
+            z.writestr(n, data)
+    assert read_ssd(str(bound), validate=True).system.elements  # still valid SSP 1.0
+    args = dict(stop_time=200 * fam["step_s"], step_size=fam["step_s"])
+    col = "DwtAero.force_reference[1]"
+    plain = simulate_ssp(str(ssp), **args)[col]
+    with_binding = simulate_ssp(str(bound), **args)[col]
+    with_argument = simulate_ssp(str(ssp), parameter_set=ParameterSet(parameters=[
+        Parameter(name="DwtAero.flow_velocity", type="Real", value=repr(v))]), **args)[col]
+    assert np.array_equal(plain, with_binding), "fmpy applied the .ssd's ParameterBinding (no longer ignored?)"
+    assert not np.allclose(plain, with_argument), "the parameter_set argument had no effect on the aero force"
