@@ -88,7 +88,7 @@ def fam():
 def test_container_matches_master(fam, tmp_path, mode):
     h = fam["step_s"]
     n = int(round(STOP_S / h))
-    v = 0.9 * fam["controlled_loop_flutter_speed_m_s"]
+    v = 0.95 * fam["controlled_loop_flutter_speed_m_s"]
     j = len(fam["points"])
     outs = [f"{k}[{i}]" for k in OUTPUTS for i in range(1, j + 1)]
     (tmp_path / "build").mkdir()

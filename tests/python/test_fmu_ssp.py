@@ -107,7 +107,7 @@ def test_simulate_ssp_matches_master(ssp, fam, tmp_path):
     from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
 
     h = fam["step_s"]
-    v = 0.9 * fam["controlled_loop_flutter_speed_m_s"]
+    v = 0.95 * fam["controlled_loop_flutter_speed_m_s"]
     ssd = read_ssd(str(ssp), validate=True)
     # flow_velocity: through a system input connector if the .ssd has one, else as DwtAero's start value
     sys_in = {c.endConnector: c.startConnector for c in ssd.system.connections
