@@ -79,6 +79,12 @@ def run_container(path: Path, unzip: Path, v: float, h: float, n: int, outs: lis
     return y
 
 
+def by_kind(err: dict) -> str:
+    """'kind worst-error' for each output kind, to show where the scheme's lags show."""
+    kinds = dict.fromkeys(n.split("[")[0] for n in err)
+    return ", ".join(f"{k} {max(e for n, e in err.items() if n.startswith(k + '[')):.1e}" for k in kinds)
+
+
 @pytest.fixture(scope="module")
 def fam():
     return family_info(CASE)
@@ -101,8 +107,7 @@ def test_container_matches_master(fam, tmp_path, mode):
     err = {o: rel_rms_error(y[:, k], same[o]) for k, o in enumerate(outs)}
     err_gs = {o: rel_rms_error(y[:, k], gs[o]) for k, o in enumerate(outs)}
     w = max(err.items(), key=lambda x: x[1])
-    wg = max(err_gs.items(), key=lambda x: x[1])
     report(f"container ({mode}) at {v:.2f} m/s, h = {h}: worst RMS error vs master in the same scheme "
-           f"{w[1]:.2e} ({w[0]}); vs master in the contract's Gauss-Seidel order {wg[1]:.2e} ({wg[0]})")
+           f"{w[1]:.2e} ({w[0]}); vs master in the contract's Gauss-Seidel order: " + by_kind(err_gs))
     # The same scheme on the same FMUs: round-off only. 1e-6 is far below 1 % and far above round-off.
     assert w[1] < 1e-6, f"container ({mode}) differs from the master in its own scheme by {w[1]:.2e} RMS ({w[0]})"

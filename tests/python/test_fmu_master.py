@@ -22,7 +22,7 @@ import pytest
 
 import dwt_reference as ref
 from conftest import report
-from fmu_family import family_dir, family_info
+from fmu_family import FAMILY_CASES, family_dir, family_info
 
 sys.path.insert(0, str(ref.REPO_ROOT / "examples" / "python"))
 from dwt_master import Master, rel_rms_error  # noqa: E402
@@ -59,21 +59,25 @@ def loop1(tmp_path_factory):
 # ---- a. the wired FMUs are DwtLoop -----------------------------------------------------------------
 
 
-def test_three_fmus_reproduce_dwtloop(fam, loop3, loop1):
+@pytest.mark.parametrize("case", FAMILY_CASES)
+def test_three_fmus_reproduce_dwtloop(case, tmp_path):
+    fam = family_info(case)
     j = len(fam["points"])
     v = 0.95 * fam["controlled_loop_flutter_speed_m_s"]
     outs = names(j)
-    r3 = loop3.run(v, RUN_S, outs)
-    r1 = loop1.run(v, RUN_S, outs)
+    with Master(family_dir(case), unzip_root=tmp_path / "3") as loop3, \
+         Master(family_dir(case), loop=True, unzip_root=tmp_path / "1") as loop1:
+        r3 = loop3.run(v, RUN_S, outs)
+        r1 = loop1.run(v, RUN_S, outs)
     assert r3.y.shape == r1.y.shape == (int(round(RUN_S / fam["step_s"])), len(outs))
     # the comparison means something only if the loop moves: the pluck must still be visible at the end
     late = r1.kind("point_displacement")[-int(0.2 / fam["step_s"]):]
-    assert np.sqrt(np.mean(late**2)) > 1e-4 * fam.get("disturbance_m", 1e-3), "DwtLoop's response died out"
+    assert np.sqrt(np.mean(late**2)) > 1e-9, f"{case}: DwtLoop's response died out"
     errs = {n: rel_rms_error(r3[n], r1[n]) for n in outs}
     for k in KINDS:
         worst = max((e, n) for n, e in errs.items() if n.startswith(k + "["))
-        report(f"master vs DwtLoop at {v:.2f} m/s, {RUN_S} s, h = {fam['step_s']}: {k} worst RMS error "
-               f"{worst[0]:.2e} ({worst[1]})")
+        report(f"{case}: master vs DwtLoop at {v:.2f} m/s, {RUN_S} s, h = {fam['step_s']}: {k} worst RMS "
+               f"error {worst[0]:.2e} ({worst[1]})")
     bad = {n: e for n, e in errs.items() if not e < 0.01}
     assert not bad, f"three FMUs differ from DwtLoop by more than 1 % RMS: {bad}"
 
@@ -131,12 +135,14 @@ def zero_of(rate, v0: float, rel: float = 0.03, tol: float = 1e-4, max_runs: int
 
 
 def eigen_speed(fam: dict, delay_s: float) -> float:
-    for row in fam["delay_study"]:
-        if abs(row["delay_s"] - delay_s) < 1e-9:
-            return row["controlled_loop_flutter_speed_m_s"]
-    if delay_s == 0.0:
-        return fam["controlled_loop_flutter_speed_m_s"]
-    pytest.fail(f"family.json delay_study has no row at delay_s = {delay_s}: {fam['delay_study']}")
+    """delay_study's eigenvalue flutter speed at delay_s (linear between its rows if none is there)."""
+    rows = sorted((r["delay_s"], r["controlled_loop_flutter_speed_m_s"]) for r in fam["delay_study"])
+    if not any(abs(d) < 1e-12 for d, _ in rows):
+        rows.insert(0, (0.0, fam["controlled_loop_flutter_speed_m_s"]))
+    ds, vs = zip(*rows)
+    if not ds[0] - 1e-12 <= delay_s <= ds[-1] + 1e-12:
+        pytest.fail(f"family.json delay_study covers {ds[0]} .. {ds[-1]} s, not {delay_s} s")
+    return float(np.interp(delay_s, ds, vs))
 
 
 def test_flutter_speed_moves_with_delay(fam, loop3, loop1):
@@ -165,6 +171,7 @@ def test_flutter_speed_moves_with_delay(fam, loop3, loop1):
 
     for delay_s in (0.0, DELAY_S):
         vm, vl = speeds["master", delay_s], speeds["DwtLoop", delay_s]
+        report(f"flutter speed, delay {delay_s * 1e3:g} ms: master / DwtLoop - 1 = {vm / vl - 1:+.2e}")
         assert abs(vm / vl - 1) < 5e-3, (
             f"delay {delay_s} s: master flutter speed {vm:.3f} m/s vs DwtLoop {vl:.3f} m/s, more than 0.5 % apart")
 

@@ -28,27 +28,37 @@ from lxml import etree
 
 import dwt_reference as ref
 from conftest import report
-from fmu_family import family_dir, family_info
+from fmu_family import FAMILY_CASES, family_dir, family_info
 
 sys.path.insert(0, str(ref.REPO_ROOT / "examples" / "python"))
 from dwt_master import LOOP3, Master, rel_rms_error  # noqa: E402
 
-CASE = "paper-plate"
 STOP_S = 2.0
 KINDS = ("point_displacement", "force_reference", "amplifier_voltage", "exciter_force")
 
 
+@pytest.fixture(scope="module", params=FAMILY_CASES)
+def case(request):
+    return request.param
+
+
 @pytest.fixture(scope="module")
-def ssp():
-    path = family_dir(CASE) / "DwtSystem.ssp"
+def ssp(case):
+    path = family_dir(case) / "DwtSystem.ssp"
     if not path.is_file():
-        pytest.fail(f"{path} missing: `dwt fmu {CASE}` writes it")
+        pytest.fail(f"{path} missing: `dwt fmu {case}` writes it")
     return path
 
 
+def by_kind(err: dict) -> str:
+    """'kind worst-error' for each output kind, to show where the scheme's lags show."""
+    kinds = dict.fromkeys(n.split("[")[0] for n in err)
+    return ", ".join(f"{k} {max(e for n, e in err.items() if n.startswith(k + '[')):.1e}" for k in kinds)
+
+
 @pytest.fixture(scope="module")
-def fam():
-    return family_info(CASE)
+def fam(case):
+    return family_info(case)
 
 
 def test_ssd_valid(ssp):
@@ -62,7 +72,7 @@ def test_ssd_valid(ssp):
         names = set(z.namelist())
     ok = schema.validate(root)
     problems = [f"line {e.line}: {e.message}" for e in schema.error_log]
-    report(f"DwtSystem.ssp: {len(problems)} SSP 1.0 schema problems")
+    report(f"{ssp.parent.name}/DwtSystem.ssp: {len(problems)} SSP 1.0 schema problems")
     assert ok and not problems, "SystemStructure.ssd fails fmpy's SSP 1.0 schema:\n" + "\n".join(problems)
     ssd = read_ssd(str(ssp), validate=True)  # raises on any problem
     comps = {c.name: c for c in ssd.system.elements}
@@ -82,7 +92,7 @@ def test_ssd_wiring(ssp, fam, tmp_path):
     got = {c for c in all_ if c[0] is not None and c[2] is not None}
     boundary = sorted(set(all_) - got, key=str)
     want = {tuple(c) for c in fam["connections"]}
-    report(f"DwtSystem.ssp: {len(got)} FMU-to-FMU connections (family.json: {len(want)}), "
+    report(f"{ssp.parent.name}/DwtSystem.ssp: {len(got)} FMU-to-FMU connections (family.json: {len(want)}), "
            f"{len(boundary)} to system connectors")
     assert got == want, (f"the .ssd wires {sorted(got - want)} that family.json does not, "
                          f"and misses {sorted(want - got)}")
@@ -128,7 +138,7 @@ def test_simulate_ssp_matches_master(ssp, fam, tmp_path):
     n = int(round(STOP_S / h))
     assert len(res) in (n, n + 1), f"simulate_ssp made {len(res)} steps of {h} s to {STOP_S} s"
     assert abs(res["time"][1] - res["time"][0] - h) < 1e-12, "simulate_ssp did not use step_size"
-    with Master(family_dir(CASE), unzip_root=tmp_path) as m:
+    with Master(ssp.parent, unzip_root=tmp_path) as m:
         jac = m.run(v, STOP_S, list(cols), scheme="jacobi", jacobi_start="zeros")
         gs = m.run(v, STOP_S, list(cols))
     err_j, err_gs = {}, {}
@@ -137,9 +147,8 @@ def test_simulate_ssp_matches_master(ssp, fam, tmp_path):
         err_j[name] = rel_rms_error(ssp_at, jac[name][1:])
         err_gs[name] = rel_rms_error(ssp_at, gs[name][1:])
     wj = max(err_j.items(), key=lambda x: x[1])
-    wg = max(err_gs.items(), key=lambda x: x[1])
-    report(f"simulate_ssp at {v:.2f} m/s, h = {h}: worst RMS error vs master (Jacobi, as fmpy) {wj[1]:.2e} "
-           f"({wj[0]}); vs master (contract Gauss-Seidel) {wg[1]:.2e} ({wg[0]})")
+    report(f"{ssp.parent.name}: simulate_ssp at {v:.2f} m/s, h = {h}: worst RMS error vs master (Jacobi, as fmpy) "
+           f"{wj[1]:.2e} ({wj[0]}); vs master (contract Gauss-Seidel): " + by_kind(err_gs))
     assert wj[1] < 0.01, f"simulate_ssp differs from the master in fmpy's own scheme by {wj[1]:.2e} RMS ({wj[0]})"
 
 
