@@ -1,13 +1,13 @@
 """DwtRig + DwtAero + DwtController wired by examples/python/dwt_master.py against DwtLoop (issue 12).
 
 a. At h = step_s and below flutter, the three FMUs in the contract's Gauss-Seidel order reproduce
-   DwtLoop's outputs (the contract says they are equal at every t_k; we allow 1 % RMS).
+   DwtLoop's outputs (the contract says they are equal at every t_k; we allow 1 % RMS). Both cases.
 b. The flutter speed, found from each system's own point displacements (zero of the growth rate of the
    log-RMS envelope), moves with a 1 ms aero -> controller delay as DwtLoop's does with delay_s, and
-   as family.json's delay_study (eigenvalues, Pade delay) predicts.
+   as family.json's delay_study (eigenvalues, Pade delay) predicts. Both cases, ~15 s of CPU.
 c. A velocity ramp put on DwtLoop's flow_velocity input by the master shows its onset (the minimum of
    the displacement envelope) where `dwt loop --method time --ramp-rate` finds it, and near the
-   eigenvalue speed within the bias a ramp implies.
+   eigenvalue speed within the bias a ramp implies. paper-plate (the case `dwt loop` runs here).
 """
 
 from __future__ import annotations
@@ -42,12 +42,6 @@ def names(j: int, kinds=KINDS) -> list[str]:
 @pytest.fixture(scope="module")
 def fam() -> dict:
     return family_info(CASE)
-
-
-@pytest.fixture(scope="module")
-def loop3(tmp_path_factory):
-    with Master(family_dir(CASE), unzip_root=tmp_path_factory.mktemp("loop3")) as m:
-        yield m
 
 
 @pytest.fixture(scope="module")
@@ -145,7 +139,15 @@ def eigen_speed(fam: dict, delay_s: float) -> float:
     return float(np.interp(delay_s, ds, vs))
 
 
-def test_flutter_speed_moves_with_delay(fam, loop3, loop1):
+@pytest.mark.parametrize("case", FAMILY_CASES)
+def test_flutter_speed_moves_with_delay(case, tmp_path):
+    fam = family_info(case)
+    with Master(family_dir(case), unzip_root=tmp_path / "3") as loop3, \
+         Master(family_dir(case), loop=True, unzip_root=tmp_path / "1") as loop1:
+        flutter_speeds_with_delay(case, fam, loop3, loop1)
+
+
+def flutter_speeds_with_delay(case, fam, loop3, loop1):
     j = len(fam["points"])
     h = fam["step_s"]
     d = int(round(DELAY_S / h))
@@ -166,19 +168,19 @@ def test_flutter_speed_moves_with_delay(fam, loop3, loop1):
                                  ("DwtLoop", loop_rate(0.0), 0.0), ("DwtLoop", loop_rate(DELAY_S), DELAY_S)]:
         v, tried = zero_of(rate, v0)
         speeds[label, delay_s] = v
-        report(f"flutter speed, {label}, delay {delay_s * 1e3:g} ms: {v:.3f} m/s from {len(tried)} runs of "
+        report(f"{case}: flutter speed, {label}, delay {delay_s * 1e3:g} ms: {v:.3f} m/s from {len(tried)} runs of "
                f"{RUN_S} s (eigen {v_eig[delay_s]:.3f} m/s)")
 
     for delay_s in (0.0, DELAY_S):
         vm, vl = speeds["master", delay_s], speeds["DwtLoop", delay_s]
-        report(f"flutter speed, delay {delay_s * 1e3:g} ms: master / DwtLoop - 1 = {vm / vl - 1:+.2e}")
+        report(f"{case}: flutter speed, delay {delay_s * 1e3:g} ms: master / DwtLoop - 1 = {vm / vl - 1:+.2e}")
         assert abs(vm / vl - 1) < 5e-3, (
             f"delay {delay_s} s: master flutter speed {vm:.3f} m/s vs DwtLoop {vl:.3f} m/s, more than 0.5 % apart")
 
     shift_eig = v_eig[DELAY_S] - v_eig[0.0]
     for label in ("master", "DwtLoop"):
         shift = speeds[label, DELAY_S] - speeds[label, 0.0]
-        report(f"flutter speed shift of a {DELAY_S * 1e3:g} ms delay: {label} {shift:+.3f} m/s, "
+        report(f"{case}: flutter speed shift of a {DELAY_S * 1e3:g} ms delay: {label} {shift:+.3f} m/s, "
                f"delay_study (eigen) {shift_eig:+.3f} m/s, ratio {shift / shift_eig:.3f}")
         assert np.sign(shift) == np.sign(shift_eig) and abs(shift / shift_eig - 1) < 0.3, (
             f"{label}: a {DELAY_S} s delay moves the flutter speed by {shift:+.3f} m/s, "
