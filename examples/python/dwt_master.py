@@ -157,7 +157,8 @@ class Master:
         named outputs at t_k = k h, k < stop / h.
 
         velocity: m/s, or a function of t (set at every t_k before the step). delay_steps: the controller
-        gets force_reference of that many steps ago (zeros before). start: {"DwtLoop": {"delay_s": 1e-3}}.
+        gets force_reference of that many steps ago (zeros before); for DwtLoop, its delay_s = delay_steps x
+        step_s. start: {"DwtLoop": {"delay_s": 1e-3}}.
         scheme: "gauss-seidel" (the contract), "jacobi" or "sequential" (see the module docstring);
         jacobi_start: "propagate" (the container: inputs of the first step from one Gauss-Seidel pass at
         t = 0) or "zeros" (fmpy's simulate_ssp: every connected input is 0 in the first step).
@@ -176,7 +177,13 @@ class Master:
 
         links = [(self.index[a], slot(self.index[a], av), self.index[b], bv) for a, av, b, bv in self.connections]
         rec = [(k, slot(k, var)) for k, var in map(self.resolve, outputs)]
-        delay = {(self.index["DwtAero"], self.index["DwtController"]): delay_steps} if delay_steps else {}
+        start = {name: dict(values) for name, values in (start or {}).items()}
+        if "DwtLoop" in self.index:  # DwtLoop delays inside: whole loop steps as its delay_s
+            if delay_steps:
+                start.setdefault("DwtLoop", {})["delay_s"] = delay_steps * self.step
+            delay = {}
+        else:
+            delay = {(self.index["DwtAero"], self.index["DwtController"]): delay_steps} if delay_steps else {}
         # per destination FMU: its input vrs and where each value comes from (source FMU, slot, delay)
         dst = []
         for k, u in enumerate(units):
@@ -189,10 +196,7 @@ class Master:
         v_vr = units[vk].vrs(["flow_velocity"])
         v_of = velocity if callable(velocity) else (lambda t, v=float(velocity): v)
 
-        start = dict(start or {})
-        first = dict(start.get(self.velocity_unit, {}))
-        first.setdefault("flow_velocity", v_of(0.0))
-        start[self.velocity_unit] = first
+        start.setdefault(self.velocity_unit, {}).setdefault("flow_velocity", v_of(0.0))
         fmus = [u.start(start.get(u.name), f"{u.name}-{id(self)}") for u in units]
         get = [f.getReal for f in fmus]
         set_ = [f.setReal for f in fmus]
@@ -287,7 +291,8 @@ def main(argv=None):
     p.add_argument("dir", help="directory with the FMUs and family.json")
     p.add_argument("--velocity", type=float, help="flow velocity, m/s (default 0.95 x the family's controlled-loop flutter speed)")
     p.add_argument("--ramp-rate", type=float, default=0.0, help="ramp the velocity at this rate, m/s^2")
-    p.add_argument("--delay-steps", type=int, default=0, help="whole-step delay aero -> controller")
+    p.add_argument("--delay-steps", type=int, default=0,
+                   help="whole-step delay aero -> controller (with --loop: DwtLoop's delay_s)")
     p.add_argument("--stop", type=float, default=2.0)
     p.add_argument("--scheme", default="gauss-seidel", choices=["gauss-seidel", "jacobi", "sequential"])
     p.add_argument("--loop", action="store_true", help="run DwtLoop alone (the delay goes to its delay_s)")
@@ -297,10 +302,8 @@ def main(argv=None):
     with Master(a.dir, loop=a.loop) as m:
         v0 = a.velocity or 0.95 * m.family["controlled_loop_flutter_speed_m_s"]
         vel = (lambda t: v0 + a.ramp_rate * t) if a.ramp_rate else v0
-        start = {"DwtLoop": {"delay_s": a.delay_steps * m.step}} if a.loop and a.delay_steps else None
         outputs = a.outputs or default_outputs(m)
-        r = m.run(vel, a.stop, outputs, delay_steps=0 if a.loop else a.delay_steps, start=start,
-                  scheme=a.scheme)
+        r = m.run(vel, a.stop, outputs, delay_steps=a.delay_steps, scheme=a.scheme)
     with open(a.out, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["time_s"] + r.names)
