@@ -184,7 +184,10 @@ def test_fmpy_ignores_parameter_bindings(ssp, fam, tmp_path):
         z.writestr("SystemStructure.ssd", etree.tostring(root, xml_declaration=True, encoding="UTF-8"))
         for n, data in files.items():
             z.writestr(n, data)
-    assert read_ssd(str(bound), validate=True).system.elements  # still valid SSP 1.0
+    # still valid SSP 1.0, and fmpy reads the binding (it just never applies it)
+    aero_read = next(c for c in read_ssd(str(bound), validate=True).system.elements if c.name == "DwtAero")
+    values = [p.value for b in aero_read.parameterBindings for ps in b.parameterValues for p in ps.parameters]
+    assert values == [repr(0.25 * v)], f"the binding did not land in the .ssd: {values}"
     args = dict(stop_time=200 * fam["step_s"], step_size=fam["step_s"])
     col = "DwtAero.force_reference[1]"
     plain = simulate_ssp(str(ssp), **args)[col]
