@@ -57,8 +57,10 @@ class Slave:
         self.fmu.exitInitializationMode()
 
     def free(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
+        try:
+            self.fmu.terminate()
+        finally:
+            self.fmu.freeInstance()
         shutil.rmtree(self.unzip, ignore_errors=True)
 
 

@@ -139,11 +139,12 @@ def outputs(s: couple.Slave, j: int) -> list[int]:
     return [vr for kind in KINDS for vr in s.vrs(kind, j)]
 
 
-def era_poles(y: np.ndarray, h: float, rel_sv: float = 1e-9) -> np.ndarray:
+def era_poles(y: np.ndarray, h: float, order: int, rel_sv: float = 1e-9) -> np.ndarray:
     """Continuous poles of a free response y[k] = C A^k x0 (rows k, one column per channel) by the
     eigensystem realization algorithm (Juang & Pappa 1985): SVD of the block Hankel matrix of the
-    samples, realised state matrix from the shifted Hankel matrix, log of its eigenvalues over h."""
-    rows = 12
+    samples, realised state matrix from the shifted Hankel matrix, log of its eigenvalues over h.
+    order: the number of states (the Hankel matrix gets enough block rows to show them all)."""
+    rows = max(12, order // y.shape[1] + 4)
     cols = y.shape[0] - rows - 1
     H0 = np.vstack([y[i : i + cols].T for i in range(rows)])
     H1 = np.vstack([y[i + 1 : i + 1 + cols].T for i in range(rows)])
@@ -234,7 +235,7 @@ def test_free_decay_from_pluck(source, plate):
     # first mode: ERA on the point displacements decimated to ~20 samples per period of the highest mode
     f_nat = m.natural_hz()
     dec = max(1, int(1 / (20 * f_nat[-1] * h)))
-    poles = era_poles(y[::dec, : m.j], dec * h)
+    poles = era_poles(y[::dec, : m.j], dec * h, 2 * m.n)
     found = np.min(np.abs(poles[poles.imag > 0])) / (2 * np.pi)  # natural frequency |lambda| / 2 pi
     lam1 = m.lam[m.lam.imag > 0][np.argmin(np.abs(m.lam[m.lam.imag > 0]))]
     near = poles[np.argmin(np.abs(poles - lam1))]
