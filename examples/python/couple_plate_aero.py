@@ -174,16 +174,23 @@ def bisect(rate, guess: float, rel_tol: float = 2e-3) -> tuple[float, list[tuple
 
 
 def flutter_speed(family_dir: Path, run_s: float = 2.0, skip_s: float = 0.3, rel_tol: float = 2e-3,
-                  h: float | None = None, workdir: Path | None = None) -> dict:
+                  step_s: float | None = None, workdir: Path | None = None) -> dict:
     """Build the plate for the family, couple it with the family's DwtAero and bisect the flutter speed.
-    The bracket starts around the p-k reference speed, not the loop speed it is compared with."""
+    The bracket starts around the p-k reference speed, not the loop speed it is compared with.
+    step_s: run the loop at this step instead of the family's (the plate is built with it as internal
+    step; DwtAero takes any step), to see how the sampled loop converges as the step shrinks."""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     from build_modal_plate import build
 
+    family_dir = Path(family_dir)
     family = json.loads((family_dir / "family.json").read_text())
     tmp = Path(workdir or tempfile.mkdtemp(prefix="couple-plate-"))
-    plate_fmu = build(family_dir / "modal_points.json", tmp)
-    loop = PlateAero(plate_fmu, family_dir / "DwtAero.fmu", family, h=h)
+    points = json.loads((family_dir / "modal_points.json").read_text())
+    if step_s is not None:
+        points["step_s"] = step_s
+    (tmp / "modal_points.json").write_text(json.dumps(points))
+    plate_fmu = build(tmp / "modal_points.json", tmp)
+    loop = PlateAero(plate_fmu, family_dir / "DwtAero.fmu", family, h=points["step_s"])
     try:
         t0 = time.process_time()
         speed, tried = bisect(lambda v: loop.growth_rate(v, run_s, skip_s),
@@ -202,15 +209,16 @@ def main(argv=None):
     p.add_argument("--run-s", type=float, default=2.0, help="simulated time per run (s)")
     p.add_argument("--skip-s", type=float, default=0.3, help="transient skipped by the envelope fit (s)")
     p.add_argument("--rel-tol", type=float, default=2e-3, help="relative bracket width to stop at")
+    p.add_argument("--step-s", type=float, default=None, help="loop step (default: the family's step_s)")
     a = p.parse_args(argv)
-    res = flutter_speed(a.family_dir, a.run_s, a.skip_s, a.rel_tol)
+    res = flutter_speed(a.family_dir, a.run_s, a.skip_s, a.rel_tol, a.step_s)
     ref = res["ideal_loop_flutter_speed_m_s"]
     for v, r in res["tried"]:
         print(f"  V = {v:9.4f} m/s   growth rate {r:+.4f} 1/s")
     print(f"flutter speed (ModalPlate.fmu + DwtAero.fmu, time domain): {res['speed_m_s']:.4f} m/s")
     print(f"family.json ideal_loop_flutter_speed_m_s:                  {ref:.4f} m/s")
     print(f"relative difference {res['speed_m_s'] / ref - 1:+.3%}; {res['runs']} runs, "
-          f"{res['cpu_s']:.1f} s CPU, {res['cpu_us_per_step']:.1f} us per communication step")
+          f"{res['cpu_s']:.1f} s CPU, {res['cpu_us_per_step']:.1f} us per communication step at h = {res['h']:g} s")
 
 
 if __name__ == "__main__":

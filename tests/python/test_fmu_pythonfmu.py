@@ -17,7 +17,8 @@ from a family's modal_points.json and driven through fmpy (issue 12).
   speed bisected from the growth rate of the time response is within 1 % of family.json's
   ideal_loop_flutter_speed_m_s, which the Rust side computes from the eigenvalues of its linear loop
   for the same modes and points. The bracket starts around the p-k reference speed, not that number.
-  2 s per run, growth rate after 0.3 s, bisection to 0.2 %, h = step_s.
+  2 s per run, growth rate after 0.3 s, bisection to 0.2 %, h = step_s. That number is the
+  continuous-time limit; the sampled loop converges to it as h halves (Richardson, within 0.1 %).
 
 The report lists the speeds, their error, and the CPU cost per communication step of the plate alone
 and of the coupled loop (pythonfmu's per-call overhead).
@@ -139,17 +140,18 @@ def outputs(s: couple.Slave, j: int) -> list[int]:
     return [vr for kind in KINDS for vr in s.vrs(kind, j)]
 
 
-def era_poles(y: np.ndarray, h: float, order: int, rel_sv: float = 1e-9) -> np.ndarray:
+def era_poles(y: np.ndarray, h: float, order: int, rel_sv: float = 1e-13) -> np.ndarray:
     """Continuous poles of a free response y[k] = C A^k x0 (rows k, one column per channel) by the
     eigensystem realization algorithm (Juang & Pappa 1985): SVD of the block Hankel matrix of the
     samples, realised state matrix from the shifted Hankel matrix, log of its eigenvalues over h.
-    order: the number of states (the Hankel matrix gets enough block rows to show them all)."""
-    rows = max(12, order // y.shape[1] + 4)
+    order: the number of states. The realisation keeps every singular value above rounding (rel_sv),
+    up to order: weakly plucked modes sit near 1e-10 of the largest, and dropping them moves the others."""
+    rows = max(24, order // y.shape[1] + 4)
     cols = y.shape[0] - rows - 1
     H0 = np.vstack([y[i : i + cols].T for i in range(rows)])
     H1 = np.vstack([y[i + 1 : i + 1 + cols].T for i in range(rows)])
     U, S, Vt = np.linalg.svd(H0, full_matrices=False)
-    r = int(np.sum(S > rel_sv * S[0]))
+    r = min(order, int(np.sum(S > rel_sv * S[0])))
     w = 1 / np.sqrt(S[:r])
     Ar = (w[:, None] * U[:, :r].T) @ H1 @ (Vt[:r].T * w[None, :])
     return np.log(np.linalg.eigvals(Ar).astype(complex)) / h
@@ -281,10 +283,25 @@ def test_outputs_do_not_feel_the_force_being_set(plate):
 # ---- coupled to DwtAero -------------------------------------------------------------------------
 
 
+@pytest.fixture(scope="module")
+def speed(tmp_path_factory):
+    """speed(case, step_s) -> couple.flutter_speed result (2 s runs, skip 0.3 s, bisection to 0.2 %), once."""
+    cache = {}
+
+    def get(case: str, step_s: float):
+        if (case, step_s) not in cache:
+            work = tmp_path_factory.mktemp(f"couple-{case}")
+            cache[case, step_s] = couple.flutter_speed(family_dir(case), run_s=2.0, skip_s=0.3, rel_tol=2e-3,
+                                                       step_s=step_s, workdir=work)
+        return cache[case, step_s]
+
+    return get
+
+
 @pytest.mark.parametrize("case", FAMILY_CASES)
-def test_flutter_speed_matches_the_rust_ideal_loop(case, tmp_path):
+def test_flutter_speed_matches_the_rust_ideal_loop(case, speed):
     fam = family_info(case)
-    res = couple.flutter_speed(family_dir(case), run_s=2.0, skip_s=0.3, rel_tol=2e-3, workdir=tmp_path)
+    res = speed(case, fam["step_s"])
     ref = fam["ideal_loop_flutter_speed_m_s"]
     err = res["speed_m_s"] / ref - 1
     report(f"ModalPlate + DwtAero {case}: flutter {res['speed_m_s']:.4f} m/s, family ideal loop {ref:.4f} m/s "
@@ -292,3 +309,21 @@ def test_flutter_speed_matches_the_rust_ideal_loop(case, tmp_path):
            f"{res['cpu_us_per_step']:.1f} us per coupled step")
     tried = ", ".join(f"{v:.3f}: {r:+.3f}" for v, r in res["tried"])
     assert abs(err) <= 0.01, f"{case}: {res['speed_m_s']:.4f} m/s vs {ref:.4f} m/s ({err:+.2%}); V: growth rate {tried}"
+
+
+@pytest.mark.parametrize("case", FAMILY_CASES)
+def test_sampled_loop_converges_to_the_ideal_loop_speed(case, speed):
+    """family.json's speed comes from continuous-time eigenvalues; the loop sampled at h (force held by the
+    plate, DwtAero's lag states driven by held inputs) is O(h) off it: -0.74 % on the experimental plate
+    at h = 1e-4 s, and DwtLoop's own time response is off its eigen speed by about as much (HANDOFF.md).
+    Halving h halves that error, so the Richardson extrapolation 2 V(h/2) - V(h) must land on the
+    eigenvalue number, far tighter than the 1 % of the test above."""
+    fam = family_info(case)
+    h = fam["step_s"]
+    v1, v2 = speed(case, h)["speed_m_s"], speed(case, h / 2)["speed_m_s"]
+    ref = fam["ideal_loop_flutter_speed_m_s"]
+    v0 = 2 * v2 - v1
+    report(f"ModalPlate + DwtAero {case}: flutter at h = {h:g} s {v1 / ref - 1:+.3%}, at h/2 {v2 / ref - 1:+.3%}, "
+           f"extrapolated to h = 0 {v0:.4f} m/s ({v0 / ref - 1:+.3%}) vs the family's {ref:.4f} m/s")
+    assert abs(v0 / ref - 1) <= 1e-3, (
+        f"{case}: V(h) = {v1:.4f}, V(h/2) = {v2:.4f}, extrapolated {v0:.4f} m/s vs {ref:.4f} m/s ({v0 / ref - 1:+.3%})")
