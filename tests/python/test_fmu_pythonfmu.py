@@ -315,7 +315,8 @@ def test_flutter_speed_matches_the_rust_ideal_loop(case, speed):
 def test_sampled_loop_converges_to_the_ideal_loop_speed(case, speed):
     """family.json's speed comes from continuous-time eigenvalues; the loop sampled at h (force held by the
     plate, DwtAero's lag states driven by held inputs) is O(h) off it: -0.74 % on the experimental plate
-    at h = 1e-4 s, and DwtLoop's own time response is off its eigen speed by about as much (HANDOFF.md).
+    at h = 1e-4 s, most of it from the held inputs of DwtAero's fast lags (lambda h up to 0.23); DwtLoop's
+    own time response, measured with the same estimator, is off its eigen speed by -0.95 %.
     Halving h halves that error, so the Richardson extrapolation 2 V(h/2) - V(h) must land on the
     eigenvalue number, far tighter than the 1 % of the test above."""
     fam = family_info(case)
