@@ -47,7 +47,10 @@ fn family(c: &mut Criterion) {
             last = last.max(u);
         }
     }
-    assert!(last.is_finite() && last < 1e-2 * first, "DwtLoop must decay at 0.9 V_ref: {first:e} → {last:e}");
+    assert!(
+        last.is_finite() && last < 1e-2 * first,
+        "DwtLoop must decay at 0.9 V_ref: {first:e} → {last:e}"
+    );
     let mut g = c.benchmark_group("fmu_family");
     g.sample_size(20);
     // each sample starts from the pluck (a fresh instance, built outside the timing)

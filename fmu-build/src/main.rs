@@ -99,7 +99,10 @@ fn run(args: Args) -> Result<()> {
     for p in &packaged.fmus {
         eprintln!("wrote {} ({} variables, GUID {})", p.fmu_path, p.n_variables, p.guid);
     }
-    eprintln!("wrote {}, {}, {}", packaged.ssp_path, packaged.family_json, packaged.modal_points_json);
+    eprintln!(
+        "wrote {}, {}, {}",
+        packaged.ssp_path, packaged.family_json, packaged.modal_points_json
+    );
     if args.write_model_description {
         let dir = root.join("modelDescription").join(&args.case);
         std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;

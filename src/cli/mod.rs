@@ -166,7 +166,10 @@ pub fn fmu(args: &FmuArgs) -> Result<()> {
         for p in &packaged.fmus {
             println!("{} ({} variables, GUID {})", p.fmu_path, p.n_variables, p.guid);
         }
-        println!("{} (DwtRig + DwtAero + DwtController wired as DwtLoop)", packaged.ssp_path);
+        println!(
+            "{} (DwtRig + DwtAero + DwtController wired as DwtLoop)",
+            packaged.ssp_path
+        );
         println!("{}, {}", packaged.family_json, packaged.modal_points_json);
         let i = &family.info;
         let f = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{v:.2} m/s"));

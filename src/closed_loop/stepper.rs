@@ -38,7 +38,13 @@ impl LtiStepper {
         let (dynamics, c, to_internal, to_physical, modal) = match ModalForm::new(ss) {
             Some(f) => {
                 let ti = f.t.clone().try_inverse().unwrap_or_else(|| DMatrix::identity(n, n));
-                (Dynamics::Modal(ModalStepper::new(&f)), f.c.clone(), ti, f.t.clone(), true)
+                (
+                    Dynamics::Modal(ModalStepper::new(&f)),
+                    f.c.clone(),
+                    ti,
+                    f.t.clone(),
+                    true,
+                )
             }
             None => {
                 let mut ab = DMatrix::zeros(n, n + m);

@@ -9,8 +9,8 @@
 //! current V (V may change every step: a ramp). The acceleration sampled at t_k sees the input held over
 //! the previous step (the sensor cannot see the force being computed from it).
 
-use super::linear::{Actuation, LinearLoop};
 use super::aero_step::AeroStep;
+use super::linear::{Actuation, LinearLoop};
 use super::stepper::LtiStepper;
 use super::LoopError;
 use crate::control::discretise::{discretise, DiscreteController, Method};
@@ -364,8 +364,8 @@ impl TimeLoop {
             &w.ring[read * j..(read + 1) * j]
         };
         if self.controlled {
-            for p in 0..j {
-                w.e[p] = delayed[p] - w.y[3 * j + p];
+            for ((e, r), f) in w.e.iter_mut().zip(delayed).zip(&w.y[3 * j..4 * j]) {
+                *e = r - f;
             }
             let ctl = self.controller.as_mut().expect("controlled loop has a controller");
             ctl.output(&w.e, &mut w.u);

@@ -199,7 +199,9 @@ impl FmuModel for AeroFmu {
             Role::Density => self.step.density_kg_m3 = value,
             Role::Sensor(k) => self.y[k] = value,
             Role::ForceRef(_) | Role::Estimate(_) => {
-                return Err(fmi_error(format!("value reference {vr} is an output and cannot be set")))
+                return Err(fmi_error(format!(
+                    "value reference {vr} is an output and cannot be set"
+                )))
             }
         }
         self.stale = true;

@@ -83,7 +83,10 @@ impl ControllerFmu {
             ));
         }
         if !(design.step_s.is_finite() && design.step_s > 0.0) {
-            return Err(format!("controller sample time {} s must be finite and > 0", design.step_s));
+            return Err(format!(
+                "controller sample time {} s must be finite and > 0",
+                design.step_s
+            ));
         }
         let (table, roles) = variables(j);
         Ok(ControllerFmu {
@@ -143,7 +146,10 @@ impl FmuModel for ControllerFmu {
             Role::ForceRef(i) => self.f_ref[i] = value,
             Role::Measured(i) => self.f_meas[i] = value,
             Role::Voltage(i) => {
-                return Err(fmi_error(format!("amplifier_voltage[{}] is an output and cannot be set", i + 1)))
+                return Err(fmi_error(format!(
+                    "amplifier_voltage[{}] is an output and cannot be set",
+                    i + 1
+                )))
             }
         }
         self.stale = true;

@@ -143,7 +143,13 @@ fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
     ];
     let mut ints: Vec<(Variable, Param)> = Vec::new();
     let mut tmp = VariableTable::default();
-    tmp.push_integer_parameter("noise_model", "which noise noise_level sets: 1 sensor, 2 mode shape, 3 both", 1, 1, 3);
+    tmp.push_integer_parameter(
+        "noise_model",
+        "which noise noise_level sets: 1 sensor, 2 mode shape, 3 both",
+        1,
+        1,
+        3,
+    );
     tmp.push_integer_parameter("seed", "seed of the noise draws", 1, 0, i32::MAX);
     tmp.push_boolean_parameter(
         "delay_compensation",
@@ -238,7 +244,10 @@ fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
             &mut t,
             format!("force_reference[{}]", i + 1),
             "N",
-            format!("force reference at point {} (node {node}; eq 28, after the band limit, before the delay)", i + 1),
+            format!(
+                "force reference at point {} (node {node}; eq 28, after the band limit, before the delay)",
+                i + 1
+            ),
             Role::ForceRef(i),
         );
     }
@@ -276,7 +285,10 @@ fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
             &mut t,
             format!("modal_coordinate[{}]", r + 1),
             "",
-            format!("generalised coordinate of truth mode {} (mass-normalised shapes)", r + 1),
+            format!(
+                "generalised coordinate of truth mode {} (mass-normalised shapes)",
+                r + 1
+            ),
             Role::Modal(r),
         );
     }
@@ -372,7 +384,13 @@ impl Monitor {
     }
 
     fn to_vec(&self) -> Vec<f64> {
-        let mut v = vec![self.window as f64, self.count as f64, self.prev_rms, self.growth_1_s, self.damping];
+        let mut v = vec![
+            self.window as f64,
+            self.count as f64,
+            self.prev_rms,
+            self.growth_1_s,
+            self.damping,
+        ];
         v.extend(&self.sum_sq);
         v.extend(&self.crossings);
         v.extend(&self.last_sign);
@@ -473,7 +491,11 @@ impl LoopFmu {
     }
 
     fn param(&self, p: Param) -> f64 {
-        let k = self.param_kinds.iter().position(|q| *q == p).expect("declared parameter");
+        let k = self
+            .param_kinds
+            .iter()
+            .position(|q| *q == p)
+            .expect("declared parameter");
         self.params[k]
     }
 
@@ -537,7 +559,8 @@ impl LoopFmu {
                 for e in r.exciters.iter_mut() {
                     for (p, s) in &scales {
                         let v = p.get(&e.params) * s;
-                        p.check(v).map_err(|m| format!("exciter_scale.{} = {s}: {m}", scale_name(*p)))?;
+                        p.check(v)
+                            .map_err(|m| format!("exciter_scale.{} = {s}: {m}", scale_name(*p)))?;
                         p.set(&mut e.params, v);
                     }
                 }
@@ -550,7 +573,7 @@ impl LoopFmu {
         }
         let window_s = self.param(Param::DampingWindow);
         let window = (window_s / step).round();
-        if !(window >= 1.0) {
+        if window.is_nan() || window < 1.0 {
             return Err(format!(
                 "damping_window_s = {window_s}: must be at least one loop step ({step} s)"
             ));
@@ -671,7 +694,9 @@ impl FmuModel for LoopFmu {
                 }
                 Ok(())
             }
-            _ => Err(fmi_error(format!("value reference {vr} is an output and cannot be set"))),
+            _ => Err(fmi_error(format!(
+                "value reference {vr} is an output and cannot be set"
+            ))),
         }
     }
 
@@ -823,7 +848,9 @@ fn read_loop_state(r: &mut StateReader) -> Result<LoopState, FmiError> {
     if nb > 1024 {
         return Err(fmi_error(format!("FMU state: {nb} band filters")));
     }
-    let band = (0..nb).map(|_| read_vec(r, "band filter")).collect::<Result<Vec<_>, _>>()?;
+    let band = (0..nb)
+        .map(|_| read_vec(r, "band filter"))
+        .collect::<Result<Vec<_>, _>>()?;
     let head = r.u64("delay head")? as usize;
     let mut rng_seed = [0u8; 32];
     for k in 0..4 {

@@ -1,11 +1,11 @@
 //! What `fmu-build` writes into `resources/` and `fmi2Instantiate` reads back: which FMU this is
 //! and its designed data. One file, `resources/dwt-fmu.json`.
 
+use super::aero_fmu::AeroFmuDesign;
 use super::guid::guid_for;
+use super::loop_fmu::LoopFmuDesign;
 use super::model::FmuModel;
 use super::model_description::FmuInterface;
-use super::aero_fmu::AeroFmuDesign;
-use super::loop_fmu::LoopFmuDesign;
 use crate::control::discretise::DiscreteController;
 use crate::rig::RigDesign;
 use serde::{Deserialize, Serialize};
@@ -25,7 +25,9 @@ pub enum FmuPayload {
     },
     DwtLoop(Box<LoopFmuDesign>),
     DwtAero(Box<AeroFmuDesign>),
-    DwtController { controller: DiscreteController },
+    DwtController {
+        controller: DiscreteController,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -162,7 +164,11 @@ impl FmuResources {
             variables,
             default_step_s: step,
             // the loop's start values show a decay within 2 s (0.9 x the flutter speed)
-            default_stop_s: if matches!(self.fmu, FmuPayload::DwtLoop(_)) { 2.0 } else { 1.0 },
+            default_stop_s: if matches!(self.fmu, FmuPayload::DwtLoop(_)) {
+                2.0
+            } else {
+                1.0
+            },
         }
     }
 }

@@ -126,14 +126,18 @@ pub fn system_structure(name: &str, components: &[&str], connections: &[Connecti
                     connectors.push(Connector {
                         name: out.clone(),
                         kind: "output",
-                        real: RealType { unit: unit_of(out).into() },
+                        real: RealType {
+                            unit: unit_of(out).into(),
+                        },
                     });
                 }
                 if to == c {
                     connectors.push(Connector {
                         name: inp.clone(),
                         kind: "input",
-                        real: RealType { unit: unit_of(inp).into() },
+                        real: RealType {
+                            unit: unit_of(inp).into(),
+                        },
                     });
                 }
             }

@@ -8,12 +8,11 @@ use nalgebra::DVector;
 
 pub fn unit_pluck(ss: &StateSpace, n_points: usize) -> Result<Vec<f64>, String> {
     let ones = DVector::from_element(ss.n_inputs(), 1.0);
-    let x_static = ss
-        .a
-        .clone()
-        .lu()
-        .solve(&(-(&ss.b * ones)))
-        .ok_or_else(|| "the state matrix is singular (a rigid-body mode?)".to_string())?;
+    let x_static =
+        ss.a.clone()
+            .lu()
+            .solve(&(-(&ss.b * ones)))
+            .ok_or_else(|| "the state matrix is singular (a rigid-body mode?)".to_string())?;
     let u_max = (ss.c.rows(0, n_points) * &x_static).amax();
     if !(u_max.is_finite() && u_max > 0.0) {
         return Err("equal inputs do not move the points".into());

@@ -178,7 +178,13 @@ pub fn family_of(s: &LoopSetup) -> Result<FmuFamily, LoopError> {
     let v_ref = s.truth.reference.velocity_m_s;
     let start_v = 0.9 * v_ref;
     let points = spec.points.clone();
-    let design = LoopDesign::new(&s.name, points.clone(), lin.clone(), Some(cdesign.discrete.clone()), step_s);
+    let design = LoopDesign::new(
+        &s.name,
+        points.clone(),
+        lin.clone(),
+        Some(cdesign.discrete.clone()),
+        step_s,
+    );
     // the loop's own check: it must step (delay in whole samples, controller at the loop rate)
     design.time_loop()?;
     let looped = FmuResources::new(FmuPayload::DwtLoop(Box::new(LoopFmuDesign {

@@ -5,8 +5,8 @@ use crate::rig::{ExciterPlacement, RigDesign};
 use crate::structure::modal_model::ModalModel;
 
 pub mod dwt_loop;
-pub mod fmu_family;
 mod flutter;
+pub mod fmu_family;
 mod rig;
 pub use flutter::{flutter, flutter_settings, FlutterRun};
 
