@@ -157,7 +157,11 @@ fn declared_min_values_are_accepted_and_zero_is_declared_only_where_accepted() {
             }
         }
     }
-    assert_eq!(with_min, 2 * 4 + 1, "damping and stiffness of 4 exciters, and the pluck");
+    assert_eq!(
+        with_min,
+        2 * 4 + 1,
+        "damping and stiffness of 4 exciters, and the pluck"
+    );
 }
 
 #[test]
