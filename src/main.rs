@@ -29,6 +29,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Demo(a) => cli::demo::run(a),
+        Command::Sweep(a) => cli::sweep::run(a),
         Command::Rig(a) => cli::rig(a),
         Command::Fmu(a) => cli::fmu(a),
         Command::Cases { json } => cli::cases(*json),

@@ -170,11 +170,11 @@ fn refused(args: &[&str], needles: &[&str]) {
 }
 
 #[test]
-fn a_demo_with_a_nanosecond_step_is_refused_with_its_estimate() {
+fn a_sweep_with_a_nanosecond_step_is_refused_with_its_estimate() {
     // (4 s sweep + 12 s tail) / 1e-9 s = 1.6e10 samples of 1 voltage + 4 forces, 8 B each.
     refused(
         &[
-            "demo",
+            "sweep",
             "--set",
             "rig.internal_step_s=1e-9",
             "--set",
@@ -190,10 +190,10 @@ fn a_demo_with_a_nanosecond_step_is_refused_with_its_estimate() {
 }
 
 #[test]
-fn a_demo_sweep_of_1e7_s_is_refused_with_its_estimate() {
+fn a_sweep_of_1e7_s_is_refused_with_its_estimate() {
     // (1e7 + 12) s / 1e-4 s = 1.0e11 samples x 5 signals x 8 B = 4.0e12 B.
     refused(
-        &["demo", "--set", "demo.sweep_duration_s=1e7"],
+        &["sweep", "--set", "demo.sweep_duration_s=1e7"],
         &[
             "--set demo.sweep_duration_s=1e7",
             "demo.sweep_duration_s = 1e7",
@@ -203,10 +203,10 @@ fn a_demo_sweep_of_1e7_s_is_refused_with_its_estimate() {
 }
 
 #[test]
-fn a_demo_of_more_internal_steps_than_the_cap_is_refused() {
+fn a_sweep_of_more_internal_steps_than_the_cap_is_refused() {
     // 16 s / 1e-8 s = 1.6e9 internal steps (the record, 1.6e5 samples, would fit).
     refused(
-        &["demo", "--set", "rig.internal_step_s=1e-8"],
+        &["sweep", "--set", "rig.internal_step_s=1e-8"],
         &[
             "--set rig.internal_step_s=1e-8",
             "rig.internal_step_s = 1e-8",
@@ -269,7 +269,7 @@ fn too_many_fe_modes_are_blamed_on_the_mode_count() {
 
 #[test]
 fn the_memory_limit_variable_is_honoured() {
-    // The default demo stores 1.6e5 samples x 5 signals x 8 B = 6.4e6 B: over 1 MiB.
+    // The default sweep stores 1.6e5 samples x 5 signals x 8 B = 6.4e6 B: over 1 MiB.
     let out = common::dwt_within(&["check"], &[("DWT_MEMORY_LIMIT_MB", "1")], QUICK);
     common::assert_one_line_error(&out, &["6.4e6 bytes", "1.6e5 samples", "DWT_MEMORY_LIMIT_MB"]);
     let out = common::dwt_within(&["check"], &[("DWT_MEMORY_LIMIT_MB", "8")], QUICK);

@@ -58,7 +58,7 @@ fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 }
 
 /// σ̄(S), σ̄(KS), σ̄(T) with γ/|W| of channel 1; PNGs and one CSV. Returns file names.
-fn write_bode(dir: &Path, d: &ControllerDesign) -> Result<Vec<String>> {
+pub(super) fn write_bode(dir: &Path, d: &ControllerDesign) -> Result<Vec<String>> {
     let f = log_grid(0.5, 0.45 / d.discrete.step_s, 500);
     let resp = loops::responses(&d.plant, &d.controller, &f);
     let mut rows = Vec::new();

@@ -241,7 +241,7 @@ fn write_table(path: &std::path::Path, r: &MethodResult) -> Result<()> {
     write_csv(path, &header, rows)
 }
 
-fn write_diagram(path: &std::path::Path, r: &MethodResult, case: &str) -> Result<()> {
+pub(super) fn write_diagram(path: &std::path::Path, r: &MethodResult, case: &str) -> Result<()> {
     let [v0, v1] = r.velocity_range_m_s;
     let in_range = |p: &&dwt::flutter::VgPoint| p.velocity_m_s >= v0 && p.velocity_m_s <= v1;
     let g: Vec<Series> = r

@@ -3,6 +3,7 @@
 pub mod aero;
 pub mod controller;
 pub mod demo;
+mod demo_plots;
 pub mod dwt_loop;
 pub mod flutter;
 pub mod loop_methods;
@@ -13,8 +14,10 @@ pub mod noise_study;
 pub mod output;
 pub mod placement;
 pub mod plot;
+mod report;
 pub mod rig_report;
 pub mod study;
+pub mod sweep;
 
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
@@ -33,9 +36,13 @@ pub struct Cli {
 
 #[derive(Subcommand)]
 pub enum Command {
-    /// The main job on a case (default: the built-in paper-plate): design the rig, sweep it,
-    /// check the simulated forces against the coupled model (Fig. 16).
-    Demo(CaseArgs),
+    /// The main job on a case (default: the built-in paper-plate), end to end: modes, aerodynamics,
+    /// reference flutter, point placement, force controller, DWT flutter for 2-5 points with and
+    /// without noise, delay study, the FMUs, and a report (report.md, report.html).
+    Demo(demo::DemoArgs),
+    /// Sweep one amplifier of the case's rig 5-100 Hz and compare the simulated exciter forces with
+    /// the sampled model (a self-consistency check of the simulator, the paper's Fig. 16 plot).
+    Sweep(CaseArgs),
     /// The coupled plate-exciter rig: size, poles, DC force gains, force FRFs.
     Rig(CaseArgs),
     /// Build the FMUs of a case into a directory.

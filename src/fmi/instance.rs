@@ -203,10 +203,11 @@ impl Instance {
         })?;
         if v.var_type != kind {
             return Err(failed(format!(
-                "value reference {vr} is {} ({}), not {}",
+                "unknown value reference {vr} for {}: {}'s {vr} is {}, a {}",
+                kind.name(),
+                self.model_identifier,
                 v.name,
-                v.var_type.name(),
-                kind.name()
+                v.var_type.name()
             )));
         }
         Ok(v)

@@ -89,10 +89,10 @@ impl Variable {
             return Err(format!("{name} = {value}: values must be finite"));
         }
         if let Some(lo) = self.min.filter(|lo| value < *lo) {
-            return Err(format!("{name} = {value}: below its min = {lo}"));
+            return Err(format!("{name} = {value}: must be >= {lo} (the declared min)"));
         }
         if let Some(hi) = self.max.filter(|hi| value > *hi) {
-            return Err(format!("{name} = {value}: above its max = {hi}"));
+            return Err(format!("{name} = {value}: must be <= {hi} (the declared max)"));
         }
         Ok(())
     }

@@ -155,9 +155,26 @@ pub fn family_of(s: &LoopSetup) -> Result<FmuFamily, LoopError> {
     };
     let aero = s.loop_aero_in(&spec.aero_mode_indices())?;
     let (rig, cdesign) = s.loop_controller(&spec)?;
+    family_from(s, &spec, &aero, &rig, &cdesign)
+}
+
+/// The family of a loop whose points, aero model and controller are already designed (the demo hands its
+/// own over, so nothing is designed twice).
+pub fn family_from(
+    s: &LoopSetup,
+    spec: &LoopSpec,
+    aero: &crate::closed_loop::LoopAero,
+    rig: &crate::rig::RigDesign,
+    cdesign: &crate::control::ControllerDesign,
+) -> Result<FmuFamily, LoopError> {
+    let spec = LoopSpec {
+        delay_s: 0.0,
+        shape_noise: 0.0,
+        ..spec.clone()
+    };
     let path = SignalPath::delay(0.0);
-    let lin = closed_loop::controlled(&s.truth, &s.candidates, &spec, &aero, path, &rig, &cdesign.controller)?;
-    let ideal = closed_loop::ideal(&s.truth, &s.candidates, &spec, &aero, path)?;
+    let lin = closed_loop::controlled(&s.truth, &s.candidates, &spec, aero, path, rig, &cdesign.controller)?;
+    let ideal = closed_loop::ideal(&s.truth, &s.candidates, &spec, aero, path)?;
     let v = &s.truth.settings.velocities_m_s;
     let (v_lo, v_hi) = (v[0], v[v.len() - 1]);
     let onset = |l: &closed_loop::LinearLoop| l.onset(v_lo, v_hi, SCAN_POINTS).map_err(LoopError::Numerical);

@@ -2,7 +2,7 @@
 
 * `dwt rig CASE --json` prints exactly one JSON object whose size, exciter nodes, coupled poles and
   DC force gains equal the reference's, and writes a force FRF table equal to the reference FRF.
-* `dwt demo --json` runs the Fig. 16 sweep; its own check is within 1 %/1°, and its simulated FRF
+* `dwt sweep --json` runs the Fig. 16 sweep; its own check is within 1 %/1°, and its simulated FRF
   table (force_frf_sweep.csv) matches our exact ZOH-sampled reference within 1 %/1° at 5, 10, 20,
   50 and 100 Hz for every force.
 * A malformed case file (unknown key, negative resistance_ohm, a node the modal model lacks, a
@@ -100,7 +100,7 @@ def test_rig_json_matches_reference(case, reference, tmp_path):
         assert np.max(np.abs(got - want) / np.maximum(np.abs(want), 1e-3 * scale)) < 1e-6, i + 1
 
 
-# ---- dwt demo ------------------------------------------------------------------------------------
+# ---- dwt sweep ------------------------------------------------------------------------------------
 
 
 @pytest.mark.parametrize(
@@ -108,18 +108,18 @@ def test_rig_json_matches_reference(case, reference, tmp_path):
     [("paper-plate", 1, []), ("experimental-plate", 2, ["--set", "demo.drive_exciter=2"])],
     ids=["paper-plate", "experimental-plate-drive2"],
 )
-def test_demo_sweep_matches_reference(case, drive, extra, reference, tmp_path):
-    need("demo")
+def test_sweep_matches_reference(case, drive, extra, reference, tmp_path):
+    need("sweep")
     r = reference(case)
     out = tmp_path / "out"
-    p = dwt("demo", case, *extra, "--json", "-o", out, cwd=tmp_path)
+    p = dwt("sweep", case, *extra, "--json", "-o", out, cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     d = one_json(p.stdout)
     assert d["case"] == case
     sweep = d["sweep"]
     assert sweep["drive"] == drive - 1  # 0-based in the JSON
     h = sweep["communication_step_s"]
-    check = d["fig16_check"]
+    check = d["fig16_self_consistency"]
     assert max(check["max_amplitude_error_pct"]) < 1.0
     assert max(check["max_phase_error_deg"]) < 1.0
     for name in d["files"]:

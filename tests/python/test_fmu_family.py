@@ -400,7 +400,7 @@ def test_integer_boolean_and_tunable_variables():
     log.clear()
     with pytest.raises(FMICallException):
         s.fmu.setInteger([vr["noise_model"]], [4])
-    assert any("noise_model" in m and "max" in m for m in log.messages(3)), log.text()
+    assert any("noise_model" in m and "<= 3" in m for m in log.messages(3)), log.text()
     s.fmu.reset()
     s.init()
     h = _info()["step_s"]

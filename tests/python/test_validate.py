@@ -87,7 +87,7 @@ def test_interface_matches_case(case, reference):
     r = reference(case)
     md = fmpy.read_model_description(str(ref.case_fmu(case)))
     j = r.n_exciters
-    names = ["internal_step_s"] + [f"amplifier_voltage[{i}]" for i in range(1, j + 1)]
+    names = ["internal_step_s", "pluck_displacement_m"] + [f"amplifier_voltage[{i}]" for i in range(1, j + 1)]
     names += [f"{kind}[{i}]" for kind in OUTPUT_KINDS for i in range(1, j + 1)]
     names += [f"exciter[{i}].{p}" for i in range(1, j + 1) for p in PARAM_NAMES]
     assert [v.name for v in md.modelVariables] == names
@@ -95,6 +95,8 @@ def test_interface_matches_case(case, reference):
     by = {v.name: v for v in md.modelVariables}
     assert float(by["internal_step_s"].start) == r.internal_step_s
     assert (by["internal_step_s"].causality, by["internal_step_s"].variability) == ("parameter", "fixed")
+    # the case's rig starts at rest (the loop family's rig starts from the loop's pluck)
+    assert float(by["pluck_displacement_m"].start) == 0.0
     for i, e in enumerate(r.exciters, start=1):
         assert by[f"amplifier_voltage[{i}]"].causality == "input"
         assert float(by[f"amplifier_voltage[{i}]"].start) == 0.0
