@@ -18,7 +18,7 @@ use dwt::closed_loop::time_domain::{TimeSettings, Velocity};
 use dwt::closed_loop::SignalPath;
 use dwt::dwt_flutter::study::{monte_carlo, NoiseCell, PAPER_TABLE2};
 use dwt::dwt_flutter::LoopSpec;
-use dwt::pipeline::dwt_loop::{choose_points, loop_setup};
+use dwt::pipeline::dwt_loop::{choose_points, loop_setup_from};
 use serde_json::json;
 use std::path::Path;
 use std::time::Instant;
@@ -95,8 +95,9 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     }
 
     // 2. the DWT's truth: every mode with its GAFs over the loop's k range, and its own reference p-k
+    // (the flutter stage's modes and flutter frequency are handed over: no second FE or flutter run)
     let s = st.run("DWT truth (every mode, the loop's k range)", || {
-        loop_setup(&lc).map_err(|e| anyhow!("{e}"))
+        loop_setup_from(&lc, flut.modal.clone(), ref_freq).map_err(|e| anyhow!("{e}"))
     })?;
     let v_truth = s.truth.reference.velocity_m_s;
 

@@ -37,7 +37,16 @@ const LOOP_FIT_ITERATIONS: usize = 30_000;
 const K_MARGIN: f64 = 1.25;
 
 pub fn loop_setup(lc: &LoadedCase) -> Result<LoopSetup, LoopError> {
-    let modal = crate::pipeline::modal_model(lc)?;
+    loop_setup_from(lc, crate::pipeline::modal_model(lc)?, None)
+}
+
+/// `loop_setup` on a modal model already at hand, with the reference flutter frequency when the flutter
+/// stage already ran (`control.centre_on_flutter` then needs no second flutter run): the demo hands both over.
+pub fn loop_setup_from(
+    lc: &LoadedCase,
+    modal: crate::structure::modal_model::ModalModel,
+    flutter_frequency_hz: Option<f64>,
+) -> Result<LoopSetup, LoopError> {
     let settings = crate::pipeline::flutter_settings(lc)?;
     let aero = crate::pipeline::aero_section(lc)?;
     let case_aero_modes = aero.n_modes.unwrap_or(modal.n_modes()).min(modal.n_modes());
@@ -62,7 +71,7 @@ pub fn loop_setup(lc: &LoadedCase) -> Result<LoopSetup, LoopError> {
         case_aero_modes,
         rfa: aero.rfa.clone(),
         exciter: lc.case.exciter_defaults.params(),
-        control: crate::pipeline::control_spec(lc)?,
+        control: crate::pipeline::control_spec_with(lc, flutter_frequency_hz)?,
         rig_step_s: lc.case.rig.internal_step_s,
         case_k_max: aero.reduced_frequencies.iter().cloned().fold(0.0, f64::max),
     })

@@ -155,6 +155,14 @@ fn design_key(field: &str) -> String {
 /// `control.centre_on_flutter` the default W_P band is centred on the reference flutter
 /// frequency, which runs the flutter stage first.
 pub fn control_spec(lc: &LoadedCase) -> Result<crate::control::ControlSpec, CaseError> {
+    control_spec_with(lc, None)
+}
+
+/// `control_spec` with the reference flutter frequency already known (no second flutter run).
+pub fn control_spec_with(
+    lc: &LoadedCase,
+    flutter_frequency_hz: Option<f64>,
+) -> Result<crate::control::ControlSpec, CaseError> {
     let mut spec = crate::case::control::spec(lc);
     if lc.control_section().centre_on_flutter {
         let key = "control.centre_on_flutter";
@@ -167,6 +175,10 @@ pub fn control_spec(lc: &LoadedCase) -> Result<crate::control::ControlSpec, Case
         }
         if lc.case.flutter.is_none() {
             return Err(lc.invalid(key, true, "needs a [flutter] section to compute the flutter frequency"));
+        }
+        if let Some(f) = flutter_frequency_hz {
+            spec.w_p.centre_hz = Some(f);
+            return Ok(spec);
         }
         let run = flutter(lc, &|_, _, _| {})?;
         let head = &run.report.results[0];
