@@ -487,7 +487,10 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     rep.p("The noise columns follow the branch that flutters without delay (continuation from the reference, mean over the seeds). The last column is the first instability over every branch of the noise-free delayed loop: where its frequency jumps, another branch of the delayed loop goes first (the jump of Fig. 14).".to_string());
     rep.figure("delay.png", "DWT flutter-speed error against the control delay");
     rep.h(2, "Where our numbers differ from the paper's, and why");
-    rep.p("The paper gives neither the plate thickness nor the support's section; ours are chosen so that the reference flutter speed meets its 259 m/s, and the flight density with them. Our aerodynamics are a doublet lattice, the paper's ZONA6. Our shape noise is element-wise relative noise on Φ_j and our truth keeps every structural mode, so our noisy errors and spreads are larger than the paper's (its noise model and truth are not defined).".to_string());
+    rep.p("- **Plate thickness and support.** The paper gives neither the plate thickness nor the support's layout and section. For the paper plate the thickness (33 mm) puts first bending and first torsion inside the 5-20 Hz band of its controller weights, and the support is our reading of its nine root beams (README, \"Choices the paper leaves open\"). Our modes therefore differ from the paper's.".to_string());
+    rep.p("- **Flight density.** With that plate the ISA density at Mach 0.8 would put flutter at 545 m/s. So the case's flight density is chosen to meet the paper's 259 m/s reference, and the DWT errors are measured against it.".to_string());
+    rep.p("- **Aerodynamics.** Ours are a doublet lattice (checked against PanelAero); the paper's are ZONA6.".to_string());
+    rep.p("- **Noise and truth.** Our shape noise is element-wise relative noise on Φ_j, and our truth keeps every structural mode. The paper defines neither its noise model nor its truth. So our noisy errors and spreads are larger than the paper's, and our noise-free errors do not vanish with more points.".to_string());
     rep.h(2, "FMUs");
     rep.p(format!(
         "Written to `fmu/`: {}, `DwtSystem.ssp`, `family.json`, `modal_points.json`. The three-FMU system reproduces DwtLoop when wired in the Gauss-Seidel order of docs/fmu.md.",
