@@ -93,28 +93,37 @@ fn write_bode(dir: &Path, d: &ControllerDesign) -> Result<Vec<String>> {
         rows.into_iter(),
     )?;
     let mut files = vec!["loop_sigma.csv".to_string()];
+    // σ_max is the largest singular value over the exciter channels; the bound is channel 1's
+    // inverse weight scaled by the achieved norm (the curve must stay below it).
     for (name, title, ylabel, sig, bound, wname) in [
-        ("sensitivity.png", "sensitivity S", "σ̄(S)", s, ws, "γ/|W_P|"),
+        (
+            "sensitivity.png",
+            "sensitivity S",
+            "σ_max(S) [N/N]",
+            s,
+            ws,
+            "‖·‖∞ / |W_P| (bound)",
+        ),
         (
             "control_sensitivity.png",
             "control sensitivity KS",
-            "σ̄(KS) [V/N]",
+            "σ_max(KS) [V/N]",
             ks,
             wks,
-            "γ/|W_U|",
+            "‖·‖∞ / |W_U| (bound)",
         ),
         (
             "complementary_sensitivity.png",
             "complementary sensitivity T",
-            "σ̄(T)",
+            "σ_max(T) [N/N]",
             t,
             wt,
-            "γ/|W_G|",
+            "‖·‖∞ / |W_G| (bound)",
         ),
     ] {
         let series = [
             Series {
-                name: ylabel.to_string(),
+                name: ylabel.split(' ').next().unwrap_or(ylabel).to_string(),
                 points: sig,
                 markers: false,
                 colour: Some(0),
@@ -128,7 +137,10 @@ fn write_bode(dir: &Path, d: &ControllerDesign) -> Result<Vec<String>> {
         ];
         lines(
             &dir.join(name),
-            &format!("{}: {title} (‖·‖∞ = {:.4})", d.name, d.hinf_norm),
+            &format!(
+                "{}: {title}; achieved ‖[W_P S; W_U KS; W_G T]‖∞ = {:.4}",
+                d.name, d.hinf_norm
+            ),
             "frequency [Hz]",
             ylabel,
             &series,

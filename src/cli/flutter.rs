@@ -2,7 +2,7 @@
 //! number of `[flutter]`), its V-g / V-f tables (CSV, JSON) and diagrams (PNG).
 
 use super::output::{out_dir, print_json, progress_bar, write_csv, write_json};
-use super::plot::{stacked, Series};
+use super::plot::{panels, Panel, RefLine, Series};
 use super::CaseArgs;
 use anyhow::Result;
 use clap::Args;
@@ -243,18 +243,30 @@ fn write_table(path: &std::path::Path, r: &MethodResult) -> Result<()> {
 
 fn write_diagram(path: &std::path::Path, r: &MethodResult, case: &str) -> Result<()> {
     let [v0, v1] = r.velocity_range_m_s;
-    let in_range = |p: &&dwt::flutter::VgPoint| p.velocity_m_s >= v0 && p.velocity_m_s <= v1;
+    let in_range = |p: &dwt::flutter::VgPoint| p.velocity_m_s >= v0 && p.velocity_m_s <= v1;
+    // Each branch is drawn in its own order of computation: the k method walks down the k list,
+    // and V(k) may turn back, so its points (stored by V) are put back in falling k; p-k and state
+    // space step V. A point left out (outside the V range, |g| > 1, a real root) breaks the line.
+    let ordered = |b: &dwt::flutter::Branch| {
+        let mut pts = b.points.clone();
+        if r.method == Method::K {
+            pts.sort_by(|p, q| q.reduced_frequency.total_cmp(&p.reduced_frequency));
+        }
+        pts
+    };
+    let nan = (f64::NAN, f64::NAN);
     let g: Vec<Series> = r
         .branches
         .iter()
         .map(|b| Series {
-            name: format!("mode {} ({:.2} Hz)", b.mode, b.vacuum_frequency_hz),
-            points: b
-                .points
+            name: format!("mode {} ({:.2} Hz in vacuo)", b.mode, b.vacuum_frequency_hz),
+            points: ordered(b)
                 .iter()
-                .filter(in_range)
-                // |g| <= 1 keeps the crossing readable; diverging and real roots leave the panel
-                .filter_map(|p| p.damping_g.filter(|g| g.abs() <= 1.0).map(|g| (p.velocity_m_s, g)))
+                .map(|p| match p.damping_g {
+                    // |g| <= 1 keeps the crossing readable; diverging and real roots leave the panel
+                    Some(g) if in_range(p) && g.abs() <= 1.0 => (p.velocity_m_s, g),
+                    _ => nan,
+                })
                 .collect(),
             markers: false,
             colour: Some(b.mode - 1),
@@ -264,26 +276,46 @@ fn write_diagram(path: &std::path::Path, r: &MethodResult, case: &str) -> Result
         .branches
         .iter()
         .map(|b| Series {
-            name: format!("mode {}", b.mode),
-            points: b
-                .points
+            name: format!("mode {} ({:.2} Hz in vacuo)", b.mode, b.vacuum_frequency_hz),
+            points: ordered(b)
                 .iter()
-                .filter(in_range)
-                .map(|p| (p.velocity_m_s, p.frequency_hz))
+                .map(|p| {
+                    if in_range(p) {
+                        (p.velocity_m_s, p.frequency_hz)
+                    } else {
+                        nan
+                    }
+                })
                 .collect(),
             markers: false,
             colour: Some(b.mode - 1),
         })
         .collect();
-    let title = format!("{case}: {} at M {}", r.summary(), r.mach);
-    stacked(
-        path,
-        &title,
-        "V [m/s]",
-        ("damping g (|g| <= 1 shown)", &g),
-        ("frequency [Hz]", &f),
-    )
-    .map_err(|e| anyhow::anyhow!("plot {}: {e}", path.display()))
+    let title = format!("{case}: V-g / V-f, {}", r.summary());
+    let g_label = if r.method == Method::K {
+        "required structural damping g [-] (|g| ≤ 1)"
+    } else {
+        "damping g = 2 Re s / Im s [-] (|g| ≤ 1)"
+    };
+    let mut top = Panel::new(&title, "V [m/s]", g_label, &g);
+    let mut bottom = Panel::new("", "V [m/s]", "frequency [Hz]", &f);
+    top.x_range = Some((v0, v1));
+    top.h_lines.push(RefLine {
+        value: 0.0,
+        label: String::new(),
+    });
+    if let Some(fl) = &r.flutter {
+        let line = RefLine {
+            value: fl.velocity_m_s,
+            label: format!(" V_F {:.1} m/s", fl.velocity_m_s),
+        };
+        top.v_lines.push(line.clone());
+        bottom.v_lines.push(RefLine {
+            label: format!(" {:.2} Hz", fl.frequency_hz),
+            ..line
+        });
+    }
+    panels(path, 1150, &[480, 440], &[top, bottom]).map_err(|e| anyhow::anyhow!("plot {}: {e}", path.display()))
 }
 
 fn print_text(case: &str, run: &dwt::pipeline::FlutterRun, dir: &std::path::Path, files: &[String]) {

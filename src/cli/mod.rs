@@ -15,6 +15,7 @@ pub mod placement;
 pub mod plot;
 pub mod rig_report;
 pub mod study;
+pub mod sweep_plot;
 
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
