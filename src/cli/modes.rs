@@ -6,6 +6,7 @@
 use anyhow::{Context, Result};
 use clap::Args;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -124,9 +125,11 @@ pub fn run(args: &ModesArgs) -> Result<()> {
     )?;
     files.push(path.display().to_string());
     if !args.no_plots {
+        // The rig's exciter/sensor points, marked on every shape.
+        let exciter_nodes: Vec<u32> = lc.case.exciters.iter().map(|e| e.node).collect();
         for r in 0..modal.n_modes() {
             let path = dir.join(format!("mode_{:02}.png", r + 1));
-            plot_mode(&path, &modal, fe.as_ref(), r)
+            plot_mode(&path, &modal, fe.as_ref(), r, &exciter_nodes)
                 .map_err(|e| anyhow::anyhow!("plotting {}: {e}", path.display()))?;
             files.push(path.display().to_string());
         }
@@ -159,9 +162,16 @@ fn colour(v: f64) -> RGBColor {
     RGBColor((255.0 * r) as u8, (255.0 * g) as u8, (255.0 * b) as u8)
 }
 
-/// Plan view (x aft to the right, y span up) of tz: shells filled by bilinear sub-cells, beams
-/// and bare nodes as coloured lines and dots.
-fn plot_mode(path: &Path, modal: &ModalModel, fe: Option<&(FeModel, FeModes)>, r: usize) -> Result<(), String> {
+/// Planform as `dwt place` draws it (y span across, x streamwise down) of tz: shells filled by
+/// bilinear sub-cells, beams as black lines, nodes as coloured dots, the exciters ringed and
+/// named, and a colour bar of tz in m per unit modal coordinate.
+fn plot_mode(
+    path: &Path,
+    modal: &ModalModel,
+    fe: Option<&(FeModel, FeModes)>,
+    r: usize,
+    exciters: &[u32],
+) -> Result<(), String> {
     plot::register_font();
     let tz_col = modal.component_index(Component::Tz);
     let mode = &modal.modes[r];
@@ -200,34 +210,81 @@ fn plot_mode(path: &Path, modal: &ModalModel, fe: Option<&(FeModel, FeModes)>, r
         y0 = y0.min(p[1]);
         y1 = y1.max(p[1]);
     }
-    let pad = 0.05 * (x1 - x0).max(y1 - y0).max(1e-9);
+    let pad = 0.06 * (x1 - x0).max(y1 - y0).max(1e-9);
     let (x0, x1, y0, y1) = (x0 - pad, x1 + pad, y0 - pad, y1 + pad);
-    let w = 900u32;
-    let h = ((w as f64) * (y1 - y0) / (x1 - x0)).clamp(300.0, 1400.0) as u32 + 80;
+    let bar_w = 150u32;
+    let w = 1000u32;
+    let h = (((w - bar_w - 90) as f64) * (x1 - x0) / (y1 - y0)).clamp(300.0, 1300.0) as u32 + 110;
     let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
     let e = |e: plotters::drawing::DrawingAreaErrorKind<_>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
     let title = format!(
-        "{} mode {}: {:.3} Hz (tz, peak |tz| = {:.3e} per unit modal coordinate)",
+        "{} mode {}: {:.3} Hz, out-of-plane displacement tz (peak |tz| {} m per unit q)",
         modal.name,
         r + 1,
         mode.frequency_hz,
-        peak
+        if (1e-2..1e3).contains(&peak) {
+            format!("{peak:.4}")
+        } else {
+            format!("{peak:.3e}")
+        }
     );
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 16))
+    let (main, bar) = root
+        .titled(&title, ("sans-serif", 18))
+        .map_err(e)?
+        .split_horizontally(w - bar_w);
+    let mut chart = ChartBuilder::on(&main)
         .margin(10)
-        .x_label_area_size(35)
-        .y_label_area_size(50)
-        .build_cartesian_2d(x0..x1, y0..y1)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(y0..y1, x1..x0)
         .map_err(e)?;
     chart
         .configure_mesh()
-        .x_desc("x [m] (aft)")
-        .y_desc("y [m] (span)")
+        .x_desc("y, spanwise [m]")
+        .y_desc("x, streamwise [m]")
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 15))
         .disable_mesh()
         .draw()
         .map_err(e)?;
+    // Colour bar: tz from −peak to +peak in m per unit modal coordinate.
+    let axis = plot::Axis::new(-peak, peak, false);
+    let mut cb = ChartBuilder::on(&bar)
+        .margin_top(60)
+        .margin_bottom(60)
+        .margin_left(15)
+        .margin_right(75)
+        .y_label_area_size(0)
+        .right_y_label_area_size(10)
+        .build_cartesian_2d(0.0..1.0, plot::TickRange(axis.clone()))
+        .map_err(e)?;
+    let n_bar = 100;
+    cb.draw_series((0..n_bar).map(|i| {
+        let a = -peak + 2.0 * peak * i as f64 / n_bar as f64;
+        let b = -peak + 2.0 * peak * (i + 1) as f64 / n_bar as f64;
+        Rectangle::new([(0.0, a), (1.0, b)], colour(0.5 * (a + b) / peak).filled())
+    }))
+    .map_err(e)?;
+    cb.draw_series(std::iter::once(Rectangle::new(
+        [(0.0, -peak), (1.0, peak)],
+        BLACK.stroke_width(1),
+    )))
+    .map_err(e)?;
+    let font = ("sans-serif", 13).into_font().color(&BLACK);
+    for t in &axis.bold {
+        cb.draw_series(std::iter::once(Text::new(axis.label(*t), (1.08, *t), font.clone())))
+            .map_err(e)?;
+    }
+    let bh = bar.dim_in_pixel().1 as i32;
+    let small = ("sans-serif", 13).into_font().color(&BLACK);
+    for (text, y) in [
+        ("tz [m]".to_string(), 18),
+        ("per unit q".to_string(), 36),
+        (format!("modal mass {} kg", mode.modal_mass_kg), bh - 45),
+    ] {
+        bar.draw(&Text::new(text, (8, y), small.clone())).map_err(e)?;
+    }
     let pos = |id: u32| {
         points
             .iter()
@@ -256,14 +313,14 @@ fn plot_mode(path: &Path, modal: &ModalModel, fe: Option<&(FeModel, FeModes)>, r
                         let c = at(0.5 * (a0 + a1), 0.5 * (b0 + b1)).2;
                         let poly: Vec<(f64, f64)> = [at(a0, b0), at(a1, b0), at(a1, b1), at(a0, b1)]
                             .iter()
-                            .map(|q| (q.0, q.1))
+                            .map(|q| (q.1, q.0))
                             .collect();
                         cells.push((poly, c));
                     }
                 }
             } else {
                 let c = v.iter().sum::<f64>() / 3.0;
-                cells.push((p.iter().map(|q| (q[0], q[1])).collect(), c));
+                cells.push((p.iter().map(|q| (q[1], q[0])).collect(), c));
             }
         }
         chart
@@ -278,7 +335,7 @@ fn plot_mode(path: &Path, modal: &ModalModel, fe: Option<&(FeModel, FeModes)>, r
             let v = 0.5 * (tz_of(b.nodes[0]) + tz_of(b.nodes[1])) / peak;
             chart
                 .draw_series(std::iter::once(PathElement::new(
-                    vec![(a[0], a[1]), (c[0], c[1])],
+                    vec![(a[1], a[0]), (c[1], c[0])],
                     BLACK.stroke_width(3),
                 )))
                 .map_err(e)?;
@@ -289,8 +346,37 @@ fn plot_mode(path: &Path, modal: &ModalModel, fe: Option<&(FeModel, FeModes)>, r
         .draw_series(
             points
                 .iter()
-                .map(|(id, p)| Circle::new((p[0], p[1]), 3, colour(tz_of(*id) / peak).filled().stroke_width(1))),
+                .map(|(id, p)| Circle::new((p[1], p[0]), 3, colour(tz_of(*id) / peak).filled().stroke_width(1))),
         )
         .map_err(e)?;
+    let mid = 0.5 * (y0 + y1);
+    for (i, id) in exciters.iter().enumerate() {
+        if !points.iter().any(|(n, _)| n == id) {
+            continue;
+        }
+        let q = pos(*id);
+        chart
+            .draw_series([
+                Circle::new((q[1], q[0]), 8, BLACK.stroke_width(2)),
+                Circle::new((q[1], q[0]), 2, BLACK.filled()),
+            ])
+            .map_err(e)?;
+        let (hp, dy) = if q[1] > mid {
+            (HPos::Right, -0.025 * (y1 - y0))
+        } else {
+            (HPos::Left, 0.025 * (y1 - y0))
+        };
+        let style = ("sans-serif", 14)
+            .into_font()
+            .color(&BLACK)
+            .pos(Pos::new(hp, VPos::Center));
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("E{} node {id}: tz {:+.2} × peak", i + 1, tz_of(*id) / peak),
+                (q[1] + dy, q[0]),
+                style,
+            )))
+            .map_err(e)?;
+    }
     root.present().map_err(|e| e.to_string())
 }

@@ -219,7 +219,7 @@ impl Axis {
 }
 
 /// A linear plotters coordinate over an [`Axis`] with its own key points.
-struct TickRange(Axis);
+pub struct TickRange(pub Axis);
 
 impl Ranged for TickRange {
     type FormatOption = DefaultFormatting;
