@@ -27,7 +27,7 @@ pub fn free_decays(
     let mut series = Vec::new();
     let mut cols = Vec::new();
     let speeds = speeds.unwrap_or([0.98 * v_f, 1.02 * v_f]);
-    for v in speeds {
+    for (i, v) in speeds.into_iter().enumerate() {
         let f = v / v_f;
         let rec = tl.run(Velocity::Constant(v), n, &ts);
         let j = rec.n_points;
@@ -37,10 +37,10 @@ pub fn free_decays(
             .collect();
         cols.push(pts.clone());
         series.push(Series {
-            name: format!("{v:.1} m/s ({:+.1} % of {v_f:.1})", 100.0 * (f - 1.0)),
+            name: format!("{v:.1} m/s ({:+.1} % of {v_f:.1} m/s)", 100.0 * (f - 1.0)),
             points: pts,
             markers: false,
-            colour: None,
+            colour: Some(if f < 1.0 { 0 } else { 1 } + 2 * i / 2),
         });
     }
     output::write_csv(
@@ -61,8 +61,8 @@ pub fn free_decays(
             speeds[0], speeds[1]
         ),
         "time [s]",
-        ("point 1 [mm]", &[below]),
-        ("point 1 [mm]", &[above]),
+        (&format!("tz at point 1 [mm], {:.1} m/s", speeds[0]), &[below]),
+        (&format!("tz at point 1 [mm], {:.1} m/s", speeds[1]), &[above]),
     )
     .map_err(|e| anyhow!(e))?;
     Ok(vec!["loop_decays.csv".into(), "loop_decays.png".into()])
@@ -79,6 +79,8 @@ pub fn ramp(dir: &Path, r: &RampOnset) -> Result<Vec<String>> {
         &["time_s".into(), "log10_rms_m".into()],
         pts.iter().map(|p| vec![p.0, p.1]),
     )?;
+    // The envelope on a log axis in metres (the CSV keeps log10).
+    let rms: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, 10f64.powf(p.1))).collect();
     lines(
         &dir.join("loop_ramp.png"),
         &format!(
@@ -86,15 +88,15 @@ pub fn ramp(dir: &Path, r: &RampOnset) -> Result<Vec<String>> {
             r.rate_m_s2, r.velocity_m_s, r.time_s
         ),
         "time [s]",
-        "log10 RMS point displacement [log10 m]",
+        "RMS displacement of the points [m]",
         &[Series {
-            name: "envelope".into(),
-            points: pts,
+            name: "RMS envelope".into(),
+            points: rms,
             markers: false,
             colour: None,
         }],
         false,
-        false,
+        true,
     )
     .map_err(|e| anyhow!(e))?;
     Ok(vec!["loop_ramp.csv".into(), "loop_ramp.png".into()])

@@ -3,7 +3,7 @@
 
 use super::dwt_loop::{choose_points, setup, LoopSetup, PlacementKind};
 use super::output::{out_dir, print_json, progress_bar, write_csv, write_json};
-use super::plot::{lines, Series};
+use super::plot::{lines, panels, Panel, Series};
 use super::CaseArgs;
 use anyhow::{anyhow, Result};
 use clap::Args;
@@ -192,39 +192,50 @@ pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
         }),
     )?;
     std::fs::write(dir.join("table2.md"), &md)?;
-    let mut series = Vec::new();
-    for (ci, e) in a.noise_percent.iter().enumerate() {
-        for (pi, (_, name)) in PLACEMENTS.iter().enumerate() {
+    // One panel per placement, one colour per noise level; the paper's Table 2 (its EfI points)
+    // as markers of the same colour in both, so each panel compares with it directly.
+    let panel_series = |name: &str| {
+        let mut series = Vec::new();
+        for (ci, e) in a.noise_percent.iter().enumerate() {
             series.push(Series {
-                name: format!("{name}, {e} % noise"),
+                name: format!("ours, {e} % noise"),
                 points: rows
                     .iter()
-                    .filter(|r| r.placement == *name)
+                    .filter(|r| r.placement == name)
                     .map(|r| (r.nodes.len() as f64, r.cells[ci].mean_abs_error_percent))
                     .collect(),
                 markers: false,
-                colour: Some(ci + 3 * pi),
+                colour: Some(ci),
             });
+            if let Some(k) = [0.0, 5.0, 10.0].iter().position(|p| (p - e).abs() < 1e-9) {
+                series.push(Series {
+                    name: format!("paper Table 2, {e} % noise"),
+                    points: PAPER_TABLE2.iter().map(|p| (p.0 as f64, p.2[k])).collect(),
+                    markers: true,
+                    colour: Some(ci),
+                });
+            }
         }
-        if let Some(k) = [0.0, 5.0, 10.0].iter().position(|p| (p - e).abs() < 1e-9) {
-            series.push(Series {
-                name: format!("paper, {e} % noise"),
-                points: PAPER_TABLE2.iter().map(|p| (p.0 as f64, p.2[k])).collect(),
-                markers: true,
-                colour: Some(ci + 6),
-            });
-        }
-    }
-    lines(
-        &dir.join("table2.png"),
-        &format!("{}: mean |DWT flutter-speed error| over {} seeds", s.name, a.seeds),
-        "points j",
-        "mean |error| [%]",
-        &series,
-        false,
-        false,
-    )
-    .map_err(|e| anyhow!("table2.png: {e}"))?;
+        series
+    };
+    let efi = panel_series("efi");
+    let spill = panel_series("spillover");
+    let title = format!(
+        "{}: mean |DWT flutter-speed error| over {} seeds; top EfI points, bottom spillover-aware points",
+        s.name, a.seeds
+    );
+    let max_err = efi
+        .iter()
+        .chain(&spill)
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::max);
+    let mut top = Panel::new(&title, "points j", "EfI: mean |error| [%]", &efi);
+    let mut bottom = Panel::new("", "points j", "spillover-aware: mean |error| [%]", &spill);
+    // The same error scale in both panels, from 0.
+    top.y_range = Some((0.0, 1.05 * max_err.max(1e-3)));
+    bottom.y_range = top.y_range;
+    panels(&dir.join("table2.png"), 1100, &[450, 400], &[top, bottom]).map_err(|e| anyhow!("table2.png: {e}"))?;
     let elapsed = t0.elapsed().as_secs_f64();
     let out = json!({
         "case": s.name, "reference_speed_m_s": v_ref, "truth_modes": s.truth.n_modes(), "seeds": a.seeds,

@@ -91,7 +91,20 @@ impl Axis {
     }
 
     fn linear(lo: f64, hi: f64) -> Axis {
-        let step = nice_step((hi - lo) / 7.0);
+        Self::linear_with(lo, hi, false)
+    }
+
+    /// `integer`: the data are whole numbers (point counts, seeds): no fractional ticks.
+    fn linear_with(lo: f64, hi: f64, integer: bool) -> Axis {
+        Self::linear_step(lo, hi, nice_step((hi - lo) / 7.0), integer)
+    }
+
+    /// A linear axis with ticks every `step`.
+    pub fn linear_step(lo: f64, hi: f64, step: f64, integer: bool) -> Axis {
+        let mut step = step;
+        if integer {
+            step = step.max(1.0).round();
+        }
         let light_step = step
             / if (step / 10f64.powf(step.log10().floor()) - 2.0).abs() < 1e-9 {
                 4.0
@@ -124,7 +137,7 @@ impl Axis {
                 .collect()
         };
         let decades = multiples(&[1.0]);
-        let mut bold = if decades.len() >= 3 {
+        let bold = if decades.len() >= 4 {
             let every = decades.len().div_ceil(8);
             decades
                 .iter()
@@ -132,11 +145,13 @@ impl Axis {
                 .filter(|v| (v.round() as i64).rem_euclid(every as i64) == 0)
                 .collect()
         } else {
-            multiples(&[1.0, 2.0, 5.0])
+            let b = multiples(&[1.0, 2.0, 5.0]);
+            if b.len() >= 4 {
+                b
+            } else {
+                multiples(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
+            }
         };
-        if bold.len() < 4 {
-            bold = multiples(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
-        }
         let light = if hi - lo <= 9.0 {
             multiples(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
         } else {
@@ -161,10 +176,11 @@ impl Axis {
             .collect();
         let lo = vals.iter().cloned().fold(f64::INFINITY, f64::min);
         let hi = vals.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        Self::padded(lo, hi, log, axis == 0)
+        let integer = !vals.is_empty() && vals.iter().all(|v| v.fract() == 0.0 && v.abs() < 1e9);
+        Self::padded(lo, hi, log, axis == 0, integer)
     }
 
-    fn padded(lo: f64, hi: f64, log: bool, tight: bool) -> Axis {
+    fn padded(lo: f64, hi: f64, log: bool, tight: bool, integer: bool) -> Axis {
         if !lo.is_finite() || !hi.is_finite() {
             return Axis::new(if log { 1e-3 } else { 0.0 }, 1.0, log);
         }
@@ -186,12 +202,12 @@ impl Axis {
                 let d = if l == 0.0 { 1.0 } else { 0.1 * l.abs() };
                 l -= d;
                 h += d;
-            } else if !tight {
+            } else if !tight || integer {
                 let pad = 0.05 * (h - l);
                 l -= pad;
                 h += pad;
             }
-            Self::linear(l, h)
+            Self::linear_with(l, h, integer)
         }
     }
 
@@ -312,6 +328,8 @@ pub struct Panel<'a> {
     /// Reference lines: y = value (e.g. g = 0) and x = value (e.g. the flutter speed).
     pub h_lines: Vec<RefLine>,
     pub v_lines: Vec<RefLine>,
+    /// A fixed linear y tick step (90° for phase) instead of the automatic one.
+    pub y_step: Option<f64>,
 }
 
 impl<'a> Panel<'a> {
@@ -327,6 +345,7 @@ impl<'a> Panel<'a> {
             y_range: None,
             h_lines: Vec::new(),
             v_lines: Vec::new(),
+            y_step: None,
         }
     }
 
@@ -422,9 +441,6 @@ where
     let (w, _) = area.dim_in_pixel();
     let (plot_area, legend_area) = area.split_horizontally(w.saturating_sub(legend_w));
     let mut b = ChartBuilder::on(&plot_area);
-    if !p.title.is_empty() {
-        b.caption(p.title, ("sans-serif", 19));
-    }
     b.margin(10).x_label_area_size(48).y_label_area_size(y_area);
     let (xr, yr) = (TickRange(x.clone()), TickRange(y.clone()));
     let mut chart = b.build_cartesian_2d(xr, yr).map_err(e)?;
@@ -503,7 +519,7 @@ where
         }
     }
     if legend_w > 0 && !legend.is_empty() {
-        let top = if p.title.is_empty() { 25 } else { 50 };
+        let top = 25;
         draw_legend(&legend_area, legend, top)?;
     }
     Ok(())
@@ -527,9 +543,10 @@ pub fn panels(path: &Path, width: u32, heights: &[u32], panels: &[Panel]) -> Plo
     let x = shared_x(panels);
     let ys: Vec<Axis> = panels
         .iter()
-        .map(|p| match p.y_range {
-            Some((a, b)) => Axis::new(a, b, p.log_y),
-            None => Axis::of(&p.series.iter().collect::<Vec<_>>(), 1, p.log_y),
+        .map(|p| match (p.y_range, p.y_step) {
+            (Some((a, b)), Some(st)) if !p.log_y => Axis::linear_step(a, b, st, false),
+            (Some((a, b)), _) => Axis::new(a, b, p.log_y),
+            (None, _) => Axis::of(&p.series.iter().collect::<Vec<_>>(), 1, p.log_y),
         })
         .collect();
     // One legend, right of the first panel: every named series drawn in any panel, once.
@@ -552,6 +569,14 @@ pub fn panels(path: &Path, width: u32, heights: &[u32], panels: &[Panel]) -> Plo
     let mut rest = root.clone();
     for (i, ((p, h), y)) in panels.iter().zip(heights).zip(&ys).enumerate() {
         let (a, b) = rest.split_vertically(*h);
+        // The title spans the whole width (legend strip too), its font shrunk until it fits.
+        let a = if p.title.is_empty() {
+            a
+        } else {
+            let chars = p.title.chars().count().max(1) as f64;
+            let size = (((width as f64 - 30.0) / (0.56 * chars)).floor() as u32).clamp(11, 19);
+            a.titled(p.title, ("sans-serif", size)).map_err(|e| e.to_string())?
+        };
         draw_panel(&a, p, &x, y, y_area, lw, if i == 0 { &legend } else { &[] })?;
         rest = b;
     }
@@ -581,6 +606,7 @@ pub fn bode(path: &Path, title: &str, unit: &str, magnitude: &[Series], phase_de
     let mag_label = format!("|H| [{unit}]");
     let mut ph = Panel::new("", "frequency [Hz]", "phase [deg]", phase_deg).log(true, false);
     ph.y_range = Some((-180.0, 180.0));
+    ph.y_step = Some(90.0);
     panels(
         path,
         1100,
