@@ -160,9 +160,12 @@ fn write_fit_plot(dir: &std::path::Path, gaf: &dwt::aero::GafSet, fit: &dwt::aer
     let name = "rfa_fit.png";
     lines(
         &dir.join(name),
-        &format!("GAFs at M {} over k = 0..{kmax}: points, minimum-state fit", fit.mach),
-        "Re Q",
-        "Im Q",
+        &format!(
+            "GAFs Q_ij(ik) of modes 1-{n} at M {}, k = 0..{kmax}: {} points, minimum-state fit",
+            fit.mach, gaf.method
+        ),
+        "Re Q_ij [m², per unit q∞ and modal coordinate]",
+        "Im Q_ij [m²]",
         &series,
         false,
         false,

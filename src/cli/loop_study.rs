@@ -491,19 +491,35 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
             colour: Some(i),
         })
         .collect();
-    lines(
-        &dir.join("delay_remedies.png"),
-        &format!(
-            "{}: first instability against delay, with a band limit and compensation (floor: unstable at {:.0} m/s)",
-            s.name, v[0]
-        ),
+    // Markers at the delays computed (the lines only join them), and the floor: a loop already
+    // unstable at the lowest speed swept has its first instability at or below it.
+    let mut remedy_series = remedy_series;
+    let marks: Vec<Series> = remedy_series
+        .iter()
+        .map(|r| Series {
+            name: String::new(),
+            points: r.points.clone(),
+            markers: true,
+            colour: r.colour,
+        })
+        .collect();
+    remedy_series.extend(marks);
+    let title = format!(
+        "{}: first instability against delay, with a band limit and compensation",
+        s.name
+    );
+    let mut panel = Panel::new(
+        &title,
         "delay [ms]",
         "error of the first instability [%]",
         &remedy_series,
-        false,
-        false,
-    )
-    .map_err(|e| anyhow!("delay_remedies.png: {e}"))?;
+    );
+    panel.h_lines.push(super::plot::RefLine {
+        value: 100.0 * (v[0] / s.truth.start.velocity_m_s - 1.0),
+        label: format!(" floor: unstable at or below {:.0} m/s, the lowest speed swept", v[0]),
+    });
+    panel.h_lines.push(super::plot::RefLine::default());
+    panels(&dir.join("delay_remedies.png"), 1100, &[620], &[panel]).map_err(|e| anyhow!("delay_remedies.png: {e}"))?;
     write_csv(
         &dir.join("delay.csv"),
         &[

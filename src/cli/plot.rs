@@ -8,6 +8,7 @@
 
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 use std::sync::Once;
 
@@ -472,7 +473,10 @@ where
                     .draw_series(std::iter::once(Text::new(
                         h.label.clone(),
                         (x.lo + 0.01 * (x.hi - x.lo), v),
-                        ("sans-serif", 13).into_font().color(&grey),
+                        ("sans-serif", 13)
+                            .into_font()
+                            .color(&grey)
+                            .pos(Pos::new(HPos::Left, VPos::Bottom)),
                     )))
                     .map_err(e)?;
             }
