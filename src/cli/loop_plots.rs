@@ -40,7 +40,7 @@ pub fn free_decays(
             name: format!("{v:.1} m/s ({:+.1} % of {v_f:.1} m/s)", 100.0 * (f - 1.0)),
             points: pts,
             markers: false,
-            colour: Some(if f < 1.0 { 0 } else { 1 } + 2 * i / 2),
+            colour: Some(i),
         });
     }
     output::write_csv(

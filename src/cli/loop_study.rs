@@ -566,19 +566,30 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
         markers: true,
         colour: Some(7),
     });
-    lines(
-        &dir.join("delay.png"),
-        &format!(
-            "{}: DWT flutter-speed error against loop delay ({j} EfI points, ideal actuation)",
-            s.name
-        ),
+    // Markers at the delays computed; the lines only join them.
+    let marks: Vec<Series> = series
+        .iter()
+        .filter(|r| !r.markers)
+        .map(|r| Series {
+            name: String::new(),
+            points: r.points.clone(),
+            markers: true,
+            colour: r.colour,
+        })
+        .collect();
+    series.extend(marks);
+    let title = format!(
+        "{}: DWT flutter-speed error against loop delay ({j} EfI points, ideal actuation)",
+        s.name
+    );
+    let mut panel = Panel::new(
+        &title,
         "delay [ms]",
-        "mean error [%]",
+        "error against the reference flutter speed [%]",
         &series,
-        false,
-        false,
-    )
-    .map_err(|e| anyhow!("delay.png: {e}"))?;
+    );
+    panel.h_lines.push(super::plot::RefLine::default());
+    panels(&dir.join("delay.png"), 1100, &[620], &[panel]).map_err(|e| anyhow!("delay.png: {e}"))?;
     let elapsed = t0.elapsed().as_secs_f64();
     let out = json!({"case": s.name, "points": pl.node_ids(), "modes": m, "reference_speed_m_s": s.truth.start.velocity_m_s,
         "cells": cells, "sweeps": sweeps, "remedies": remedy_rows, "band_limit_hz": a.band_limit_hz, "elapsed_s": elapsed,

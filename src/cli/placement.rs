@@ -187,7 +187,7 @@ fn planform_png(path: &Path, name: &str, c: &Candidates, p: &Placement) -> Resul
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 14))
-        .position(SeriesLabelPosition::LowerLeft)
+        .position(SeriesLabelPosition::UpperRight)
         .draw()
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| format!("writing {}: {e}", path.display()))
