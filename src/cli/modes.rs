@@ -330,16 +330,17 @@ fn plot_mode(
                     .map(|(poly, c)| Polygon::new(poly, colour(c).filled())),
             )
             .map_err(e)?;
+        // Beams: a dark outline, filled with the colour of their mean tz.
         for b in &model.beams {
             let (a, c) = (pos(b.nodes[0]), pos(b.nodes[1]));
             let v = 0.5 * (tz_of(b.nodes[0]) + tz_of(b.nodes[1])) / peak;
+            let path = vec![(a[1], a[0]), (c[1], c[0])];
             chart
-                .draw_series(std::iter::once(PathElement::new(
-                    vec![(a[1], a[0]), (c[1], c[0])],
-                    BLACK.stroke_width(3),
-                )))
+                .draw_series([
+                    PathElement::new(path.clone(), RGBColor(60, 60, 60).stroke_width(6)),
+                    PathElement::new(path, colour(v).stroke_width(3)),
+                ])
                 .map_err(e)?;
-            let _ = v;
         }
     }
     chart
