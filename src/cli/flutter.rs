@@ -89,7 +89,12 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
             files.push(format!("{stem}.png"));
         }
     }
-    files.extend(write_summary(&dir, &report.results, !args.no_plots)?);
+    files.extend(write_summary(
+        &dir,
+        &report.results,
+        !args.no_plots,
+        &lc.case.case.name,
+    )?);
     let head = &report.results[0];
     let freqs = &report.vacuum_frequencies_hz;
     let mut summary = json!({
@@ -365,7 +370,7 @@ fn print_text(case: &str, run: &dwt::pipeline::FlutterRun, dir: &std::path::Path
 
 /// One row per (Mach, method): the onset table, and with several Mach numbers the flutter speed
 /// over Mach (the paper's Fig. 7 axis).
-fn write_summary(dir: &std::path::Path, results: &[MethodResult], plots: bool) -> Result<Vec<String>> {
+fn write_summary(dir: &std::path::Path, results: &[MethodResult], plots: bool, case: &str) -> Result<Vec<String>> {
     let methods = [Method::Pk, Method::K, Method::StateSpace];
     let header: Vec<String> = [
         "mach",
@@ -411,12 +416,24 @@ fn write_summary(dir: &std::path::Path, results: &[MethodResult], plots: bool) -
             })
             .filter(|s| !s.points.is_empty())
             .collect();
+        // Markers at the Mach numbers solved; the lines only join them.
+        let mut series = series;
+        let marks: Vec<Series> = series
+            .iter()
+            .map(|s| Series {
+                name: String::new(),
+                points: s.points.clone(),
+                markers: true,
+                colour: s.colour,
+            })
+            .collect();
+        series.extend(marks);
         let name = "flutter_vs_mach.png";
         super::plot::lines(
             &dir.join(name),
-            "flutter speed over Mach",
-            "Mach",
-            "V_F [m/s]",
+            &format!("{case}: flutter speed over Mach"),
+            "Mach number",
+            "flutter speed V_F [m/s]",
             &series,
             false,
             false,
