@@ -489,7 +489,10 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     rep.h(2, "Where our numbers differ from the paper's, and why");
     rep.p("- **Plate thickness and support.** The paper gives neither the plate thickness nor the support's layout and section. For the paper plate the thickness (33 mm) puts first bending and first torsion inside the 5-20 Hz band of its controller weights, and the support is our reading of its nine root beams (README, \"Choices the paper leaves open\"). Our modes therefore differ from the paper's.".to_string());
     rep.p("- **Flight density.** With that plate the ISA density at Mach 0.8 would put flutter at 545 m/s. So the case's flight density is chosen to meet the paper's 259 m/s reference, and the DWT errors are measured against it.".to_string());
-    rep.p("- **Aerodynamics.** Ours are a doublet lattice (checked against PanelAero); the paper's are ZONA6.".to_string());
+    rep.p(
+        "- **Aerodynamics.** Ours are a doublet lattice (checked against PanelAero); the paper's are ZONA6."
+            .to_string(),
+    );
     rep.p("- **Noise and truth.** Our shape noise is element-wise relative noise on Φ_j, and our truth keeps every structural mode. The paper defines neither its noise model nor its truth. So our noisy errors and spreads are larger than the paper's, and our noise-free errors do not vanish with more points.".to_string());
     rep.h(2, "FMUs");
     rep.p(format!(

@@ -18,6 +18,7 @@ mod report;
 pub mod rig_report;
 pub mod study;
 pub mod sweep;
+pub mod sweep_plot;
 
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};

@@ -4,7 +4,6 @@
 //! independent check of the rig is tests/python/test_rig_frf.py).
 
 use super::output::{out_dir, print_json, progress_bar, write_csv, write_json};
-use super::plot::{lines, Series};
 use super::rig_report;
 use super::CaseArgs;
 use anyhow::{anyhow, Result};
@@ -94,36 +93,9 @@ pub fn run(args: &CaseArgs) -> Result<()> {
         }),
     )?;
     files.push("sweep_time.csv".into());
-    // The plot shows the sweep and one second of decay, finely enough not to alias the chirp.
-    let n_plot = n.min(((spec.duration_s + 1.0) / h) as usize);
-    let every_plot = (n_plot / 40_000).max(1);
-    let series: Vec<Series> = (0..j)
-        .map(|i| Series {
-            name: format!("exciter_force[{}]", i + 1),
-            points: (0..n_plot)
-                .step_by(every_plot)
-                .map(|k| (k as f64 * h, rec.forces_n[i][k]))
-                .collect(),
-            markers: false,
-            colour: None,
-        })
-        .collect();
-    lines(
-        &dir.join("sweep_forces.png"),
-        &format!(
-            "{}: forces during a {}-{} Hz sweep on amplifier {}",
-            design.name,
-            spec.start_hz,
-            spec.end_hz,
-            spec.drive + 1
-        ),
-        "time [s]",
-        "force on structure [N]",
-        &series,
-        false,
-        false,
-    )
-    .map_err(|e| anyhow!("plot: {e}"))?;
+    // a min/max envelope per pixel column: every peak shown, no false beats from decimation
+    super::sweep_plot::sweep_forces(&dir.join("sweep_forces.png"), &rec, &design, &spec)
+        .map_err(|e| anyhow!("plot: {e}"))?;
     files.push("sweep_forces.png".into());
 
     let check = json!({
