@@ -11,7 +11,7 @@
 
 use super::model::{fmi_error, FmiError, FmuModel, Phase};
 use super::state_bytes::{StateReader, StateWriter};
-use super::variables::{Causality, VarType, Variability, Variable, VariableTable};
+use super::variables::{Causality, Variability, Variable, VariableTable};
 use crate::closed_loop::design::LoopDesign;
 use crate::closed_loop::time_domain::{LoopState, TimeLoop, TimeSettings, Velocity};
 use crate::closed_loop::Actuation;
@@ -79,18 +79,7 @@ fn scale_name(p: ExciterParam) -> &'static str {
 }
 
 fn real_param(name: &str, variability: Variability, unit: &'static str, what: &str, start: f64, min: f64) -> Variable {
-    Variable {
-        name: name.into(),
-        value_reference: 0,
-        var_type: VarType::Real,
-        causality: Causality::Parameter,
-        variability,
-        unit,
-        description: what.into(),
-        start: Some(start),
-        min: Some(min),
-        max: None,
-    }
+    Variable::real_parameter(name, variability, unit, what, start, min)
 }
 
 fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
@@ -141,25 +130,20 @@ fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
             Param::NoiseLevel,
         ),
     ];
-    let mut ints: Vec<(Variable, Param)> = Vec::new();
-    let mut tmp = VariableTable::default();
-    tmp.push_integer_parameter(
-        "noise_model",
-        "which noise noise_level sets: 1 sensor, 2 mode shape, 3 both",
-        1,
-        1,
-        3,
-    );
-    tmp.push_integer_parameter("seed", "seed of the noise draws", 1, 0, i32::MAX);
-    tmp.push_boolean_parameter(
-        "delay_compensation",
-        "extrapolate the measured motion by delay_s (Taylor, from U, U', U'') to compensate the delay",
-        false,
-    );
-    let mut it = tmp.variables.into_iter();
-    ints.push((it.next().expect("noise_model"), Param::NoiseModel));
-    ints.push((it.next().expect("seed"), Param::Seed));
-    params.append(&mut ints);
+    params.push((
+        Variable::integer_parameter(
+            "noise_model",
+            "which noise noise_level sets: 1 sensor, 2 mode shape, 3 both",
+            1,
+            1,
+            3,
+        ),
+        Param::NoiseModel,
+    ));
+    params.push((
+        Variable::integer_parameter("seed", "seed of the noise draws", 1, 0, i32::MAX),
+        Param::Seed,
+    ));
     params.push((
         real_param(
             "disturbance_m",
@@ -171,7 +155,14 @@ fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
         ),
         Param::Disturbance,
     ));
-    params.push((it.next().expect("delay_compensation"), Param::Compensation));
+    params.push((
+        Variable::boolean_parameter(
+            "delay_compensation",
+            "extrapolate the measured motion by delay_s (Taylor, from U, U', U'') to compensate the delay",
+            false,
+        ),
+        Param::Compensation,
+    ));
     params.push((
         real_param(
             "band_limit_hz",
@@ -657,7 +648,9 @@ impl FmuModel for LoopFmu {
             Role::Force(i) => b.tl.last().force_n[i],
             Role::Voltage(i) => b.tl.last().drive[i],
             Role::Estimate(r) => b.tl.last().modal_estimate[r],
-            Role::Velocity | Role::Param(..) => unreachable!("returned above"),
+            Role::Velocity | Role::Param(..) => {
+                return Err(fmi_error("internal: an input or parameter read as an output"))
+            }
         })
     }
 

@@ -82,6 +82,61 @@ pub struct Variable {
 }
 
 impl Variable {
+    /// A fixed Real parameter with an inclusive min (its value reference is set when pushed).
+    pub fn real_parameter(
+        name: &str,
+        variability: Variability,
+        unit: &'static str,
+        description: &str,
+        start: f64,
+        min: f64,
+    ) -> Variable {
+        Variable {
+            name: name.into(),
+            value_reference: 0,
+            var_type: VarType::Real,
+            causality: Causality::Parameter,
+            variability,
+            unit,
+            description: description.into(),
+            start: Some(start),
+            min: Some(min),
+            max: None,
+        }
+    }
+
+    /// A fixed Integer parameter in [min, max].
+    pub fn integer_parameter(name: &str, description: &str, start: i32, min: i32, max: i32) -> Variable {
+        Variable {
+            name: name.into(),
+            value_reference: 0,
+            var_type: VarType::Integer,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: "",
+            description: description.into(),
+            start: Some(start as f64),
+            min: Some(min as f64),
+            max: Some(max as f64),
+        }
+    }
+
+    /// A fixed Boolean parameter (a switch).
+    pub fn boolean_parameter(name: &str, description: &str, start: bool) -> Variable {
+        Variable {
+            name: name.into(),
+            value_reference: 0,
+            var_type: VarType::Boolean,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: "",
+            description: description.into(),
+            start: Some(if start { 1.0 } else { 0.0 }),
+            min: None,
+            max: None,
+        }
+    }
+
     /// Whether `value` may be stored, as a message naming the variable if not.
     pub fn check(&self, value: f64) -> Result<(), String> {
         let name = &self.name;
@@ -136,38 +191,6 @@ impl VariableTable {
         v.value_reference = vr;
         self.variables.push(v);
         vr
-    }
-
-    /// A fixed Integer parameter in [min, max].
-    pub fn push_integer_parameter(&mut self, name: &str, description: &str, start: i32, min: i32, max: i32) -> u32 {
-        self.push_var(Variable {
-            name: name.into(),
-            value_reference: 0,
-            var_type: VarType::Integer,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            unit: "",
-            description: description.into(),
-            start: Some(start as f64),
-            min: Some(min as f64),
-            max: Some(max as f64),
-        })
-    }
-
-    /// A fixed Boolean parameter (a switch).
-    pub fn push_boolean_parameter(&mut self, name: &str, description: &str, start: bool) -> u32 {
-        self.push_var(Variable {
-            name: name.into(),
-            value_reference: 0,
-            var_type: VarType::Boolean,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            unit: "",
-            description: description.into(),
-            start: Some(if start { 1.0 } else { 0.0 }),
-            min: None,
-            max: None,
-        })
     }
 
     pub fn get(&self, vr: u32) -> Option<&Variable> {
