@@ -1,0 +1,297 @@
+//! DwtLoop's variable table and what each value reference means (its role), and the design it is built from.
+
+use crate::closed_loop::design::LoopDesign;
+use crate::exciters::ExciterParam;
+use crate::fmi::variables::{Causality, Variability, Variable, VariableTable};
+use crate::rig::RigDesign;
+use serde::{Deserialize, Serialize};
+
+/// What DwtLoop's resources hold: the designed loop and, for a controlled loop, the rig it was designed
+/// on (rebuilt with the exciter-parameter scales).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoopFmuDesign {
+    pub design: LoopDesign,
+    pub rig: Option<RigDesign>,
+    pub start_velocity_m_s: f64,
+    /// The reference (truth) flutter speed, for the description.
+    pub reference_flutter_speed_m_s: f64,
+}
+
+/// Parameters in table order after flow_velocity (value references 2..).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Param {
+    Density,
+    Delay,
+    NoiseLevel,
+    NoiseModel,
+    Seed,
+    Disturbance,
+    Compensation,
+    BandLimit,
+    DampingWindow,
+    Scale(ExciterParam),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Role {
+    Velocity,
+    Param(usize, Param),
+    /// [U; U̇; Ü] true motion (kind × j + point)
+    Motion(usize),
+    ForceRef(usize),
+    Force(usize),
+    Voltage(usize),
+    Current(usize),
+    Modal(usize),
+    Estimate(usize),
+    GrowthRate,
+    Damping,
+}
+
+pub(super) fn scale_name(p: ExciterParam) -> &'static str {
+    match p {
+        ExciterParam::Mass => "mass",
+        ExciterParam::Damping => "damping",
+        ExciterParam::Stiffness => "stiffness",
+        ExciterParam::ForceConstant => "force_constant",
+        ExciterParam::Resistance => "resistance",
+        ExciterParam::Inductance => "inductance",
+        ExciterParam::AmplifierGain => "amplifier_gain",
+    }
+}
+
+fn real_param(name: &str, variability: Variability, unit: &'static str, what: &str, start: f64, min: f64) -> Variable {
+    Variable::real_parameter(name, variability, unit, what, start, min)
+}
+
+pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
+    let lin = &d.design.linear;
+    let (j, m, n) = (lin.eq.n_points, lin.eq.n_aero_modes, lin.eq.n_truth_modes);
+    let controlled = d.design.controller.is_some();
+    let step = d.design.step_s;
+    let mut t = VariableTable::default();
+    let mut roles = Vec::new();
+    t.push(
+        "flow_velocity",
+        Causality::Input,
+        Variability::Continuous,
+        "m/s",
+        format!(
+            "flow velocity V of the simulated airstream, > 0 (start 0.9 x the reference flutter speed {:.2} m/s)",
+            d.reference_flutter_speed_m_s
+        ),
+        Some(d.start_velocity_m_s),
+        None,
+    );
+    roles.push(Role::Velocity);
+    let mut params: Vec<(Variable, Param)> = vec![
+        (
+            real_param("density", Variability::Tunable, "kg/m3", "air density, >= 0 (tunable)", lin.density_kg_m3, 0.0),
+            Param::Density,
+        ),
+        (
+            real_param(
+                "delay_s",
+                Variability::Fixed,
+                "s",
+                &format!("pure delay between measurement and applied force, a whole number of loop steps of {step} s"),
+                lin.path.delay_s,
+                0.0,
+            ),
+            Param::Delay,
+        ),
+        (
+            real_param(
+                "noise_level",
+                Variability::Fixed,
+                "1",
+                "noise level epsilon: sensor noise sd = epsilon x the sensor's noise-free RMS over noise_reference (a clean run of 1 s at the start velocity); shape error Phi_hat = Phi (1 + epsilon N)",
+                0.0,
+                0.0,
+            ),
+            Param::NoiseLevel,
+        ),
+    ];
+    params.push((
+        Variable::integer_parameter(
+            "noise_model",
+            "which noise noise_level sets: 1 sensor, 2 mode shape, 3 both",
+            1,
+            1,
+            3,
+        ),
+        Param::NoiseModel,
+    ));
+    params.push((
+        Variable::integer_parameter("seed", "seed of the noise draws", 1, 0, i32::MAX),
+        Param::Seed,
+    ));
+    params.push((
+        real_param(
+            "disturbance_m",
+            Variability::Fixed,
+            "m",
+            "the pluck: largest point displacement of the static deflection under equal forces the loop is released from at t = 0",
+            1e-3,
+            0.0,
+        ),
+        Param::Disturbance,
+    ));
+    params.push((
+        Variable::boolean_parameter(
+            "delay_compensation",
+            "extrapolate the measured motion by delay_s (Taylor, from U, U', U'') to compensate the delay",
+            false,
+        ),
+        Param::Compensation,
+    ));
+    params.push((
+        real_param(
+            "band_limit_hz",
+            Variability::Fixed,
+            "Hz",
+            "second-order Butterworth low-pass on the force references (0: off)",
+            lin.path.band_limit_hz.unwrap_or(0.0),
+            0.0,
+        ),
+        Param::BandLimit,
+    ));
+    params.push((
+        real_param(
+            "damping_window_s",
+            Variability::Fixed,
+            "s",
+            "window of the running growth-rate and damping estimate (> 0)",
+            0.1,
+            0.0,
+        ),
+        Param::DampingWindow,
+    ));
+    if controlled && d.rig.is_some() {
+        for p in ExciterParam::ALL {
+            params.push((
+                real_param(
+                    &format!("exciter_scale.{}", scale_name(p)),
+                    Variability::Fixed,
+                    "1",
+                    &format!(
+                        "scale on every exciter's {} (the rig changes, the controller stays designed for the nominal rig), > 0",
+                        p.description()
+                    ),
+                    1.0,
+                    0.0,
+                ),
+                Param::Scale(p),
+            ));
+        }
+    }
+    for (k, (v, p)) in params.into_iter().enumerate() {
+        t.push_var(v);
+        roles.push(Role::Param(k, p));
+    }
+    let pts = &d.design.points;
+    let mut out = |t: &mut VariableTable, name: String, unit: &'static str, what: String, role: Role| {
+        t.push(name, Causality::Output, Variability::Continuous, unit, what, None, None);
+        roles.push(role);
+    };
+    for (kind, (name, unit, what)) in [
+        ("point_displacement", "m", "displacement"),
+        ("point_velocity", "m/s", "velocity"),
+        ("point_acceleration", "m/s2", "acceleration"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        for (i, node) in pts.iter().enumerate() {
+            out(
+                &mut t,
+                format!("{name}[{}]", i + 1),
+                unit,
+                format!("true {what} at point {} (node {node}, z)", i + 1),
+                Role::Motion(kind * j + i),
+            );
+        }
+    }
+    for (i, node) in pts.iter().enumerate() {
+        out(
+            &mut t,
+            format!("force_reference[{}]", i + 1),
+            "N",
+            format!(
+                "force reference at point {} (node {node}; eq 28, after the band limit, before the delay)",
+                i + 1
+            ),
+            Role::ForceRef(i),
+        );
+    }
+    for (i, node) in pts.iter().enumerate() {
+        out(
+            &mut t,
+            format!("exciter_force[{}]", i + 1),
+            "N",
+            format!("force applied to the structure at point {} (node {node})", i + 1),
+            Role::Force(i),
+        );
+    }
+    if controlled {
+        for i in 0..j {
+            out(
+                &mut t,
+                format!("amplifier_voltage[{}]", i + 1),
+                "V",
+                format!("controller voltage to power amplifier {}", i + 1),
+                Role::Voltage(i),
+            );
+        }
+        for i in 0..j {
+            out(
+                &mut t,
+                format!("coil_current[{}]", i + 1),
+                "A",
+                format!("coil current of exciter {}", i + 1),
+                Role::Current(i),
+            );
+        }
+    }
+    for r in 0..n {
+        out(
+            &mut t,
+            format!("modal_coordinate[{}]", r + 1),
+            "",
+            format!(
+                "generalised coordinate of truth mode {} (mass-normalised shapes)",
+                r + 1
+            ),
+            Role::Modal(r),
+        );
+    }
+    for r in 0..m {
+        out(
+            &mut t,
+            format!("modal_estimate[{}]", r + 1),
+            "",
+            format!(
+                "estimated generalised coordinate of aero mode {} (truth mode {}, eq 27)",
+                r + 1,
+                lin.eq.aero_mode_indices.get(r).map_or(r + 1, |k| k + 1)
+            ),
+            Role::Estimate(r),
+        );
+    }
+    out(
+        &mut t,
+        "growth_rate".into(),
+        "1/s",
+        "running growth rate of the point displacements: log-RMS slope over the last two damping windows (0 until two windows have passed)".into(),
+        Role::GrowthRate,
+    );
+    out(
+        &mut t,
+        "damping_ratio_estimate".into(),
+        "1",
+        "running damping ratio -growth_rate / (2 pi f), f from the zero crossings of point 1 in the last window (0 until known)".into(),
+        Role::Damping,
+    );
+    (t, roles)
+}
