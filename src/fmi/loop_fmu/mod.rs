@@ -56,6 +56,10 @@ pub struct LoopFmu {
     v: f64,
     params: Vec<f64>,
     param_kinds: Vec<Param>,
+    /// Where density sits in `params`.
+    density_at: usize,
+    /// A fixed parameter was set since the loop was built (checked against the built values then).
+    fixed_changed: bool,
     built: Option<Built>,
 }
 
@@ -83,6 +87,10 @@ impl LoopFmu {
                 param_kinds.push(*p);
             }
         }
+        let density_at = param_kinds
+            .iter()
+            .position(|p| *p == Param::Density)
+            .ok_or("the loop's variable table has no density")?;
         let mut fmu = LoopFmu {
             v: design.start_velocity_m_s,
             design,
@@ -90,6 +98,8 @@ impl LoopFmu {
             roles,
             params,
             param_kinds,
+            density_at,
+            fixed_changed: false,
             built: None,
         };
         // build once now, so a design that cannot step is refused at instantiation
@@ -116,6 +126,11 @@ impl LoopFmu {
 
     /// The time loop for the current parameters (rebuilt only when a fixed parameter changed).
     fn ensure_built(&mut self) -> Result<(), String> {
+        // the common case, every output read of every step: nothing fixed changed since the build
+        if self.built.is_some() && !self.fixed_changed {
+            return Ok(());
+        }
+        self.fixed_changed = false;
         let fixed_same = |b: &Built| {
             b.params
                 .iter()
@@ -123,7 +138,7 @@ impl LoopFmu {
                 .zip(&self.param_kinds)
                 .all(|((a, c), k)| *k == Param::Density || a.to_bits() == c.to_bits())
         };
-        let density = self.param(Param::Density);
+        let density = self.params[self.density_at];
         if let Some(b) = self.built.as_mut() {
             if fixed_same(b) {
                 b.tl.set_density(density);
@@ -263,10 +278,13 @@ impl FmuModel for LoopFmu {
                 let k = b.q_offset + r;
                 b.plant_state()[k]
             }
-            Role::Current(i) => match b.current_rows.clone() {
-                Some(c) => (c.row(i) * b.plant_state())[0],
-                None => 0.0,
-            },
+            Role::Current(i) => {
+                b.plant_state();
+                match (&b.current_rows, &b.state) {
+                    (Some(c), Some(x)) => c.row(i).iter().zip(x.iter()).map(|(a, b)| a * b).sum(),
+                    _ => 0.0,
+                }
+            }
             Role::Motion(k) => b.tl.last().sensors_clean[k],
             Role::ForceRef(i) => b.tl.last().force_ref_n[i],
             Role::Force(i) => b.tl.last().force_n[i],
@@ -303,6 +321,9 @@ impl FmuModel for LoopFmu {
                     )));
                 }
                 self.params[k] = value;
+                if p != Param::Density {
+                    self.fixed_changed = true;
+                }
                 if p == Param::Density {
                     if let Some(b) = self.built.as_mut() {
                         b.tl.set_density(value);
@@ -398,6 +419,7 @@ impl FmuModel for LoopFmu {
         let old = (self.v, self.params.clone());
         self.v = v;
         self.params = params;
+        self.fixed_changed = true;
         let result = (|| -> Result<(), FmiError> {
             self.ensure_built().map_err(fmi_error)?;
             let b = self.built.as_mut().expect("built");
