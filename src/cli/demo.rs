@@ -188,10 +188,14 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     let (family, packaged) = st.run("FMU family (DwtLoop, DwtRig, DwtAero, DwtController, SSP)", || {
         let fam =
             dwt::pipeline::fmu_family::family_from(&s, &spec, &aero, &rig, &cdesign).map_err(|e| anyhow!("{e}"))?;
-        let so = dwt::fmu_package::find_cdylib().ok_or_else(|| {
-            anyhow!("libdwt.so not found beside the dwt executable; build it with `cargo build --release`")
-        })?;
-        let p = dwt::fmu_package::package_family(&fam, &so, &fmu_dir)?;
+        // without the shared library the FMUs cannot be zipped; the rest of the report stands
+        let p = match dwt::fmu_package::find_cdylib() {
+            Some(so) => Some(dwt::fmu_package::package_family(&fam, &so, &fmu_dir)?),
+            None => {
+                eprintln!("dwt: warning: libdwt.so not found beside the dwt executable: FMUs not built (run `cargo build --release`, then `dwt fmu`)");
+                None
+            }
+        };
         Ok((fam, p))
     })?;
     let info = &family.info;
@@ -495,10 +499,21 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     );
     rep.p("- **Noise and truth.** Our shape noise is element-wise relative noise on Φ_j, and our truth keeps every structural mode. The paper defines neither its noise model nor its truth. So our noisy errors and spreads are larger than the paper's, and our noise-free errors do not vanish with more points.".to_string());
     rep.h(2, "FMUs");
-    rep.p(format!(
-        "Written to `fmu/`: {}, `DwtSystem.ssp`, `family.json`, `modal_points.json`. The three-FMU system reproduces DwtLoop when wired in the Gauss-Seidel order of docs/fmu.md.",
-        packaged.fmus.iter().map(|p| format!("`{}`", Path::new(&p.fmu_path).file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default())).collect::<Vec<_>>().join(", ")
-    ));
+    match &packaged {
+        Some(packaged) => rep.p(format!(
+            "Written to `fmu/`: {}, `DwtSystem.ssp`, `family.json`, `modal_points.json`. The three-FMU system reproduces DwtLoop when wired in the Gauss-Seidel order of docs/fmu.md.",
+            packaged
+                .fmus
+                .iter()
+                .map(|p| format!(
+                    "`{}`",
+                    Path::new(&p.fmu_path).file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default()
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+        None => rep.p("**Not built:** `libdwt.so` was not found beside the `dwt` executable. Run `cargo build --release`, then `dwt fmu` with this case.".to_string()),
+    }
     rep.code(&[
         format!(
             "fmpy simulate {}/DwtLoop.fmu                      # decays: starts at {:.1} m/s",
