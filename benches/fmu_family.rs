@@ -101,20 +101,24 @@ fn family(c: &mut Criterion) {
         })
     });
     g.finish();
-    // the real-time factor of DwtLoop, measured the same way over 10 s of simulated time from the pluck
-    let mut lp = model(&f.looped);
-    let t0 = std::time::Instant::now();
-    for _ in 0..10_000 {
-        lp.do_step(comm).unwrap();
-        lp.get_values(&outs, &mut y).unwrap();
+    // the real-time factor of DwtLoop, measured the same way: best of 5 runs of 2 s from the pluck (a single
+    // run on this VM varies by tens of percent; criterion's median above is the other robust figure)
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let mut lp = model(&f.looped);
+        let t0 = std::time::Instant::now();
+        for _ in 0..2000 {
+            lp.do_step(comm).unwrap();
+            lp.get_values(&outs, &mut y).unwrap();
+        }
+        best = best.min(t0.elapsed().as_secs_f64() / 2.0);
     }
-    let per_s = t0.elapsed().as_secs_f64() / 10.0;
     println!(
-        "DwtLoop: 1 s of simulated time ({} loop steps, {} outputs read per 1 ms) in {:.1} ms: {:.0}x faster than real time",
+        "DwtLoop: 1 s of simulated time ({} loop steps, {} outputs read per 1 ms) in {:.2} ms (best of 5): {:.0}x faster than real time",
         (1.0 / step).round(),
         outs.len(),
-        per_s * 1e3,
-        1.0 / per_s
+        best * 1e3,
+        1.0 / best
     );
 }
 
