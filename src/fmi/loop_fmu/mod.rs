@@ -451,7 +451,7 @@ impl LoopFmu {
                 let st = read_loop_state(r)?;
                 let j = self.design.design.points.len();
                 let mon = r.f64s(Monitor::len(j), "damping monitor")?;
-                if mon[0] < 1.0 || mon[1] >= mon[0] {
+                if mon.iter().any(|v| !v.is_finite()) || mon[0] < 1.0 || mon[1] >= mon[0] {
                     return Err(fmi_error("FMU state holds an invalid damping window"));
                 }
                 Some((st, Monitor::from_slice(&mon, j)))
