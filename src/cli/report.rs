@@ -73,7 +73,7 @@ impl Report {
     /// HTML with every figure read from `dir` and embedded.
     pub fn html(&self, dir: &Path, title: &str) -> Result<String> {
         let esc = |t: &str| t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
-        // `code` spans and **bold** of the markdown text, the only inline markup the report uses
+        // `code` spans, **bold** and *italics* of the markdown text, the only inline markup the report uses
         let inline = |t: &str| {
             let mut out = String::new();
             for (k, part) in esc(t).split('`').enumerate() {
@@ -83,6 +83,15 @@ impl Report {
                     for (b, piece) in part.split("**").enumerate() {
                         if b % 2 == 1 {
                             out += &format!("<b>{piece}</b>");
+                        } else if piece.matches('*').count() % 2 == 0 {
+                            // *italics* (a title), only where the stars pair up
+                            for (i, t) in piece.split('*').enumerate() {
+                                if i % 2 == 1 {
+                                    out += &format!("<i>{t}</i>");
+                                } else {
+                                    out += t;
+                                }
+                            }
                         } else {
                             out += piece;
                         }
