@@ -379,8 +379,11 @@ class RigReference:
 # six-argument callback reads the "%s" argument our FMU always sends. (fmpy's own addLoggerProxy
 # stores one logger in a static of its helper library, shared by every instance in the process,
 # which is why it is not used here: each LogCapture must see only its own instance's messages.)
+# The sixth argument is a raw pointer, read only when the format is "%s": an FMU that logs a plain
+# message (pythonfmu does) passes no sixth argument, and converting that garbage to a string at entry
+# would crash the host.
 _LOGGER6 = ctypes.CFUNCTYPE(
-    None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p
+    None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_void_p
 )
 
 
@@ -410,7 +413,7 @@ class LogCapture:
 
         def log(env, instance, status, category, fmt, arg):
             fmt_s = (fmt or b"").decode("utf-8", "replace")
-            msg = (arg or b"").decode("utf-8", "replace") if fmt_s == "%s" else fmt_s
+            msg = ctypes.string_at(arg).decode("utf-8", "replace") if fmt_s == "%s" and arg else fmt_s
             self.records.append(
                 LogRecord((instance or b"").decode(), status, (category or b"").decode(), fmt_s, msg)
             )
