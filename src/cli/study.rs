@@ -140,6 +140,8 @@ fn run_tracking(args: &CaseArgs) -> Result<()> {
             colour: Some(j),
         });
     }
+    // the reference on top (drawn last): it lies under the tracked force and would be hidden otherwise
+    series.rotate_left(1);
     lines(
         &dir.join("tracking.png"),
         &format!(
