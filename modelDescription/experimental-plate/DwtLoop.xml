@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DwtLoop" guid="{cdad2e41-ff53-cd57-12aa-5443e21ea290}" description="DWT loop 'experimental-plate': 8 truth modes, 2 points [44, 48], aero model in 2 modes, H-infinity controlled exciter actuation at 0.0001 s; flow velocity in, point motions, forces and damping estimate out" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DwtLoop" guid="{d11f1690-21cf-5c34-422a-bb00b131942a}" description="DWT loop 'experimental-plate': 8 truth modes, 2 points [44, 48], aero model in 2 modes, H-infinity controlled exciter actuation at 0.0001 s; flow velocity in, point motions, forces and damping estimate out" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DwtLoop" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s">
@@ -73,28 +73,28 @@
       <Real unit="Hz" start="0" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="damping_window_s" valueReference="10" description="window of the running growth-rate and damping estimate (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.1" min="0"/>
+      <Real unit="s" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.mass" valueReference="11" description="scale on every exciter's moving coil and rod mass m (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1" min="0"/>
+      <Real unit="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.damping" valueReference="12" description="scale on every exciter's suspension damping c (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1" min="0"/>
+      <Real unit="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.stiffness" valueReference="13" description="scale on every exciter's suspension stiffness k (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1" min="0"/>
+      <Real unit="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.force_constant" valueReference="14" description="scale on every exciter's force constant K_f (= back-EMF constant) (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1" min="0"/>
+      <Real unit="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.resistance" valueReference="15" description="scale on every exciter's coil resistance R (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1" min="0"/>
+      <Real unit="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.inductance" valueReference="16" description="scale on every exciter's coil inductance L (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1" min="0"/>
+      <Real unit="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.amplifier_gain" valueReference="17" description="scale on every exciter's power amplifier voltage gain G_V (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1" min="0"/>
+      <Real unit="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="point_displacement[1]" valueReference="18" description="true displacement at point 1 (node 44, z)" causality="output" variability="continuous">
       <Real unit="m"/>

@@ -4,9 +4,9 @@
 //! directly on every input (feed-through); the lag states advance exactly over any communication step
 //! with the inputs held, so any step size is accepted.
 
-use super::model::{fmi_error, FmiError, FmuModel, Phase};
+use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
 use super::state_bytes::{StateReader, StateWriter};
-use super::variables::{Causality, Variability, VariableTable};
+use super::variables::{Causality, Variability, Variable, VariableTable};
 use crate::closed_loop::aero_step::AeroStep;
 use crate::closed_loop::LoopAero;
 use crate::equivalence::Equivalence;
@@ -56,14 +56,14 @@ fn variables(d: &AeroFmuDesign) -> (VariableTable, Vec<Role>) {
     let (j, m) = (d.eq.n_points, d.eq.n_aero_modes);
     let mut t = VariableTable::default();
     let mut roles = Vec::new();
-    t.push(
-        "flow_velocity",
-        Causality::Input,
-        Variability::Continuous,
-        "m/s",
-        "flow velocity V of the simulated airstream, > 0 (a master may ramp it)",
-        Some(d.start_velocity_m_s),
-        None,
+    t.push_var(
+        Variable::real_input(
+            "flow_velocity",
+            "m/s",
+            "flow velocity V of the simulated airstream, > 0 (a master may ramp it)",
+            d.start_velocity_m_s,
+        )
+        .positive(),
     );
     roles.push(Role::Velocity);
     t.push(
@@ -150,11 +150,7 @@ impl AeroFmu {
     }
 
     fn role(&self, vr: u32) -> Result<Role, FmiError> {
-        (vr as usize)
-            .checked_sub(1)
-            .and_then(|i| self.roles.get(i))
-            .copied()
-            .ok_or_else(|| fmi_error(format!("unknown value reference {vr}")))
+        role_at(&self.roles, vr, "DwtAero")
     }
 
     fn refresh(&mut self) {
@@ -188,14 +184,8 @@ impl FmuModel for AeroFmu {
 
     fn set_value(&mut self, vr: u32, value: f64, _phase: Phase) -> Result<(), FmiError> {
         match self.role(vr)? {
-            Role::Velocity => {
-                if value <= 0.0 {
-                    return Err(fmi_error(format!(
-                        "flow_velocity = {value}: must be > 0 (the reduced frequency k = ω b / V)"
-                    )));
-                }
-                self.v = value;
-            }
+            // > 0 by the table (the shared layer refuses the rest)
+            Role::Velocity => self.v = value,
             Role::Density => self.step.density_kg_m3 = value,
             Role::Sensor(k) => self.y[k] = value,
             Role::ForceRef(_) | Role::Estimate(_) => {

@@ -3,7 +3,7 @@
 //! u = C x + D (f_ref − f); with D ≠ 0 the voltages depend directly on both inputs. Communication
 //! steps are whole multiples of the sample time; the error is held over a step.
 
-use super::model::{fmi_error, FmiError, FmuModel, Phase};
+use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
 use super::state_bytes::{StateReader, StateWriter};
 use super::variables::{Causality, Variability, VariableTable};
 use crate::closed_loop::stepper::LtiStepper;
@@ -107,11 +107,7 @@ impl ControllerFmu {
     }
 
     fn role(&self, vr: u32) -> Result<Role, FmiError> {
-        (vr as usize)
-            .checked_sub(1)
-            .and_then(|i| self.roles.get(i))
-            .copied()
-            .ok_or_else(|| fmi_error(format!("unknown value reference {vr}")))
+        role_at(&self.roles, vr, "DwtController")
     }
 
     fn refresh(&mut self) {

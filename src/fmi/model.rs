@@ -15,6 +15,20 @@ pub fn fmi_error(msg: impl Into<String>) -> FmiError {
     FmiError(msg.into())
 }
 
+/// The role of value reference `vr` in a model's table of roles (value references are 1-based positions).
+pub fn role_at<R: Copy>(roles: &[R], vr: u32, model: &str) -> Result<R, FmiError> {
+    (vr as usize)
+        .checked_sub(1)
+        .and_then(|i| roles.get(i))
+        .copied()
+        .ok_or_else(|| {
+            fmi_error(format!(
+                "unknown value reference {vr} ({model} has 1..={})",
+                roles.len()
+            ))
+        })
+}
+
 /// In which phase a value is being set: fixed parameters may change only before initialization ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Phase {

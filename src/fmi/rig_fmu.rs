@@ -2,7 +2,7 @@
 //! voltages, outputs point motions, exciter forces and coil currents; the internal step and
 //! every exciter parameter are fixed parameters that may be set before initialization ends.
 
-use super::model::{fmi_error, FmiError, FmuModel, Phase};
+use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
 use super::state_bytes::{StateReader, StateWriter};
 use super::variables::{Causality, Variability, VariableTable};
 use crate::exciters::ExciterParam;
@@ -164,13 +164,7 @@ impl RigFmu {
     }
 
     fn role(&self, vr: u32) -> Result<Role, FmiError> {
-        match (vr as usize).checked_sub(1).and_then(|i| self.roles.get(i)) {
-            Some(r) => Ok(*r),
-            None => Err(fmi_error(format!(
-                "unknown value reference {vr} (DwtRig has 1..={} for this design)",
-                self.table.len()
-            ))),
-        }
+        role_at(&self.roles, vr, "DwtRig")
     }
 
     /// Name of a known value reference (for messages only).

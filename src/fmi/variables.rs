@@ -79,6 +79,10 @@ pub struct Variable {
     /// Inclusive bounds as the XML states them; the shared layer refuses values outside.
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// Strictly > 0, which the XML's inclusive `min` cannot say (the description says "> 0"); the
+    /// shared layer refuses 0 and below.
+    #[serde(skip)]
+    pub positive: bool,
 }
 
 impl Variable {
@@ -102,7 +106,32 @@ impl Variable {
             start: Some(start),
             min: Some(min),
             max: None,
+            positive: false,
         }
+    }
+
+    /// A continuous Real input held over a communication step.
+    pub fn real_input(name: &str, unit: &'static str, description: &str, start: f64) -> Variable {
+        Variable {
+            name: name.into(),
+            value_reference: 0,
+            var_type: VarType::Real,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            unit,
+            description: description.into(),
+            start: Some(start),
+            min: None,
+            max: None,
+            positive: false,
+        }
+    }
+
+    /// The same variable, strictly > 0 (no XML min; the description must say "> 0").
+    pub fn positive(mut self) -> Variable {
+        self.positive = true;
+        self.min = None;
+        self
     }
 
     /// A fixed Integer parameter in [min, max].
@@ -118,6 +147,7 @@ impl Variable {
             start: Some(start as f64),
             min: Some(min as f64),
             max: Some(max as f64),
+            positive: false,
         }
     }
 
@@ -134,6 +164,7 @@ impl Variable {
             start: Some(if start { 1.0 } else { 0.0 }),
             min: None,
             max: None,
+            positive: false,
         }
     }
 
@@ -142,6 +173,9 @@ impl Variable {
         let name = &self.name;
         if !value.is_finite() {
             return Err(format!("{name} = {value}: values must be finite"));
+        }
+        if self.positive && value <= 0.0 {
+            return Err(format!("{name} = {value}: must be > 0"));
         }
         if let Some(lo) = self.min.filter(|lo| value < *lo) {
             return Err(format!("{name} = {value}: must be >= {lo} (the declared min)"));
@@ -182,6 +216,7 @@ impl VariableTable {
             start,
             min,
             max: None,
+            positive: false,
         })
     }
 

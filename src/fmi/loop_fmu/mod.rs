@@ -15,7 +15,7 @@ mod variables;
 
 pub use variables::LoopFmuDesign;
 
-use super::model::{fmi_error, FmiError, FmuModel, Phase};
+use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
 use super::state_bytes::{StateReader, StateWriter};
 use super::variables::VariableTable;
 use crate::closed_loop::time_domain::{LoopState, TimeLoop, TimeSettings, Velocity};
@@ -108,11 +108,7 @@ impl LoopFmu {
     }
 
     fn role(&self, vr: u32) -> Result<Role, FmiError> {
-        (vr as usize)
-            .checked_sub(1)
-            .and_then(|i| self.roles.get(i))
-            .copied()
-            .ok_or_else(|| fmi_error(format!("unknown value reference {vr}")))
+        role_at(&self.roles, vr, "DwtLoop")
     }
 
     fn param(&self, p: Param) -> f64 {
@@ -298,12 +294,8 @@ impl FmuModel for LoopFmu {
 
     fn set_value(&mut self, vr: u32, value: f64, _phase: Phase) -> Result<(), FmiError> {
         match self.role(vr)? {
+            // > 0 by the table (the shared layer refuses the rest)
             Role::Velocity => {
-                if value <= 0.0 {
-                    return Err(fmi_error(format!(
-                        "flow_velocity = {value}: must be > 0 (the reduced frequency k = ω b / V)"
-                    )));
-                }
                 self.v = value;
                 if let Some(b) = self.built.as_mut() {
                     b.prepared = false;
@@ -311,15 +303,6 @@ impl FmuModel for LoopFmu {
                 Ok(())
             }
             Role::Param(k, p) => {
-                if p == Param::DampingWindow && value <= 0.0 {
-                    return Err(fmi_error(format!("damping_window_s = {value}: must be > 0")));
-                }
-                if matches!(p, Param::Scale(_)) && value <= 0.0 {
-                    return Err(fmi_error(format!(
-                        "{} = {value}: a scale must be > 0",
-                        self.table.variables[vr as usize - 1].name
-                    )));
-                }
                 self.params[k] = value;
                 if p != Param::Density {
                     self.fixed_changed = true;

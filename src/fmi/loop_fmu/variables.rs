@@ -61,10 +61,6 @@ pub(super) fn scale_name(p: ExciterParam) -> &'static str {
     }
 }
 
-fn real_param(name: &str, variability: Variability, unit: &'static str, what: &str, start: f64, min: f64) -> Variable {
-    Variable::real_parameter(name, variability, unit, what, start, min)
-}
-
 pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
     let lin = &d.design.linear;
     let (j, m, n) = (lin.eq.n_points, lin.eq.n_aero_modes, lin.eq.n_truth_modes);
@@ -72,26 +68,26 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
     let step = d.design.step_s;
     let mut t = VariableTable::default();
     let mut roles = Vec::new();
-    t.push(
-        "flow_velocity",
-        Causality::Input,
-        Variability::Continuous,
-        "m/s",
-        format!(
-            "flow velocity V of the simulated airstream, > 0 (start 0.9 x the reference flutter speed {:.2} m/s)",
-            d.reference_flutter_speed_m_s
-        ),
-        Some(d.start_velocity_m_s),
-        None,
+    t.push_var(
+        Variable::real_input(
+            "flow_velocity",
+            "m/s",
+            &format!(
+                "flow velocity V of the simulated airstream, > 0 (start 0.9 x the reference flutter speed {:.2} m/s)",
+                d.reference_flutter_speed_m_s
+            ),
+            d.start_velocity_m_s,
+        )
+        .positive(),
     );
     roles.push(Role::Velocity);
     let mut params: Vec<(Variable, Param)> = vec![
         (
-            real_param("density", Variability::Tunable, "kg/m3", "air density, >= 0 (tunable)", lin.density_kg_m3, 0.0),
+            Variable::real_parameter("density", Variability::Tunable, "kg/m3", "air density, >= 0 (tunable)", lin.density_kg_m3, 0.0),
             Param::Density,
         ),
         (
-            real_param(
+            Variable::real_parameter(
                 "delay_s",
                 Variability::Fixed,
                 "s",
@@ -102,7 +98,7 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
             Param::Delay,
         ),
         (
-            real_param(
+            Variable::real_parameter(
                 "noise_level",
                 Variability::Fixed,
                 "1",
@@ -128,7 +124,7 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
         Param::Seed,
     ));
     params.push((
-        real_param(
+        Variable::real_parameter(
             "disturbance_m",
             Variability::Fixed,
             "m",
@@ -147,7 +143,7 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
         Param::Compensation,
     ));
     params.push((
-        real_param(
+        Variable::real_parameter(
             "band_limit_hz",
             Variability::Fixed,
             "Hz",
@@ -158,20 +154,21 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
         Param::BandLimit,
     ));
     params.push((
-        real_param(
+        Variable::real_parameter(
             "damping_window_s",
             Variability::Fixed,
             "s",
             "window of the running growth-rate and damping estimate (> 0)",
             0.1,
             0.0,
-        ),
+        )
+        .positive(),
         Param::DampingWindow,
     ));
     if controlled && d.rig.is_some() {
         for p in ExciterParam::ALL {
             params.push((
-                real_param(
+                Variable::real_parameter(
                     &format!("exciter_scale.{}", scale_name(p)),
                     Variability::Fixed,
                     "1",
@@ -181,7 +178,8 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
                     ),
                     1.0,
                     0.0,
-                ),
+                )
+                .positive(),
                 Param::Scale(p),
             ));
         }
