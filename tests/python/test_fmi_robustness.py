@@ -25,6 +25,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2CoSimulation, fmi2LastSuccessfulTime, fmi2ModelExchange
 
 import dwt_reference as ref
+from fmi_state_machine import walk
 from dwt_reference import LogCapture, RigInstance
 
 CASE = "paper-plate"
@@ -711,85 +712,23 @@ def test_every_logged_category_is_declared(rig, extracted):
 
 # ---- random call sequences against an independent model of the state machine ----------------
 
-# The documented table (README, FMUs): in which states each call is legal, and where it leads.
-LIVE = {"instantiated", "init", "stepComplete", "terminated", "error"}
-LEGAL = {
-    "setupExperiment": {"instantiated"},
-    "enterInit": {"instantiated"},
-    "exitInit": {"init"},
-    "doStep": {"stepComplete"},
-    "terminate": {"stepComplete"},
-    "reset": LIVE,
-    "getReal": {"init", "stepComplete", "terminated", "error"},
-    "setInput": {"instantiated", "init", "stepComplete"},
-    "getFMUstate": {"instantiated", "init", "stepComplete", "terminated"},
-    "setFMUstate": LIVE,
-}
-WEIGHT = {"doStep": 8.0, "getReal": 2.0, "setInput": 2.0, "reset": 0.3, "setFMUstate": 0.5}
-NEXT = {"enterInit": "init", "exitInit": "stepComplete", "terminate": "terminated", "reset": "instantiated"}
-
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_random_call_sequences_follow_the_documented_state_machine(seed, rig):
     rng = np.random.default_rng(seed)
     log = LogCapture()
     inst = rig(CASE, name=f"R{seed}", log=log)
-    state, t, stored = "instantiated", 0.0, None  # stored: (handle, state, time)
-    calls = list(LEGAL)
-    counts = {}  # legal calls made, by kind
-    for n in range(600):
-        # Mostly legal calls (to get deep into the machine), one in five drawn from all.
-        pool = calls if rng.random() < 0.2 else [c for c in calls if state in LEGAL[c]]
-        w = np.array([WEIGHT.get(c, 1.0) for c in pool])
-        call = pool[rng.choice(len(pool), p=w / w.sum())]
-        if call == "setFMUstate" and stored is None:
-            continue
-        legal = state in LEGAL[call]
-        log.clear()
-        try:
-            if call == "setupExperiment":
-                inst.fmu.setupExperiment(startTime=0.0)
-            elif call == "enterInit":
-                inst.fmu.enterInitializationMode()
-            elif call == "exitInit":
-                inst.fmu.exitInitializationMode()
-            elif call == "doStep":
-                inst.fmu.doStep(t, H)
-            elif call == "terminate":
-                inst.fmu.terminate()
-            elif call == "reset":
-                inst.fmu.reset()
-            elif call == "getReal":
-                inst.get("point_velocity[1]")
-            elif call == "setInput":
-                inst.set(**{V1: float(rng.uniform(-1, 1))})
-            elif call == "getFMUstate":
-                handle = inst.fmu.getFMUstate()
-            elif call == "setFMUstate":
-                inst.fmu.setFMUstate(stored[0])
-            status = 0
-        except FMICallException as e:
-            status = e.status
-        where = f"call {n}: {call} in {state}"
-        assert status == (0 if legal else 3), f"{where}: status {status}\n{log.text()}"
-        if not legal:
-            errors = [r for r in log.records if r.status >= 3]
-            assert len(errors) == 1 and "Illegal call sequence" in errors[0].message, f"{where}\n{log.text()}"
-            state = "error"
-            continue
-        if call in NEXT:
-            state = NEXT[call]
-        if call == "reset":
-            t = 0.0
-        elif call == "doStep":
-            t += H
-        elif call == "getFMUstate":
-            if stored is not None:
-                inst.fmu.freeFMUstate(stored[0])
-            stored = (handle, state, t)
-        elif call == "setFMUstate":
-            _, state, t = stored
-        counts[call] = counts.get(call, 0) + 1
+    actions = {
+        "getReal": lambda: inst.get("point_velocity[1]"),
+        "setInput": lambda: inst.set(**{V1: float(rng.uniform(-1, 1))}),
+    }
+
+    def refusal(where, log):
+        # an illegal call is refused with one logged message naming the sequence error
+        errors = [r for r in log.records if r.status >= 3]
+        assert len(errors) == 1 and "Illegal call sequence" in errors[0].message, f"{where}\n{log.text()}"
+
+    counts = walk(inst.fmu, log, rng, 600, H, actions, refusal)
     # The walk went through the interesting paths, not only through Error and reset.
     assert counts.get("doStep", 0) >= 20 and counts.get("terminate", 0) >= 3, counts
 

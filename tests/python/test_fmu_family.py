@@ -30,6 +30,7 @@ from fmpy.fmi2 import FMU2Slave
 import dwt_reference as ref
 from conftest import report
 from dwt_reference import LogCapture
+from fmi_state_machine import walk
 from fmu_family import FAMILY_CASES, family_dir, family_fmu, family_info
 
 NAMES = ["DwtLoop", "DwtRig", "DwtAero", "DwtController"]
@@ -200,24 +201,6 @@ def test_declared_dependencies_match_probing(name):
 
 # ---- random call sequences ----------------------------------------------------------------------------
 
-LIVE = {"instantiated", "init", "stepComplete", "terminated", "error"}
-LEGAL = {
-    "setupExperiment": {"instantiated"},
-    "enterInit": {"instantiated"},
-    "exitInit": {"init"},
-    "doStep": {"stepComplete"},
-    "badStep": set(),  # a negative step: an error in any state
-    "terminate": {"stepComplete"},
-    "reset": LIVE,
-    "getReal": {"init", "stepComplete", "terminated", "error"},
-    "setInput": {"instantiated", "init", "stepComplete"},
-    "setNaN": set(),  # never legal: a NaN input is an error in any state
-    "getFMUstate": {"instantiated", "init", "stepComplete", "terminated"},
-    "setFMUstate": LIVE,
-}
-WEIGHT = {"doStep": 8.0, "getReal": 2.0, "setInput": 2.0, "reset": 0.3, "setFMUstate": 0.5, "setNaN": 0.2, "badStep": 0.2}
-NEXT = {"enterInit": "init", "exitInit": "stepComplete", "terminate": "terminated", "reset": "instantiated"}
-
 
 @pytest.mark.parametrize("name", NAMES)
 def test_random_call_sequences_follow_the_state_machine(name):
@@ -228,64 +211,16 @@ def test_random_call_sequences_follow_the_state_machine(name):
     an_input = s.inputs()[-1]
     lo, hi = (100.0, 300.0) if an_input == "flow_velocity" else (-1e-3, 1e-3)
     an_output = s.outputs()[0]
-    state, t, stored = "instantiated", 0.0, None
-    calls = list(LEGAL)
-    counts = {}
-    for n in range(1000):
-        pool = calls if rng.random() < 0.2 else [c for c in calls if state in LEGAL[c]]
-        w = np.array([WEIGHT.get(c, 1.0) for c in pool])
-        call = pool[rng.choice(len(pool), p=w / w.sum())]
-        if call == "setFMUstate" and stored is None:
-            continue
-        legal = state in LEGAL[call]
-        log.clear()
-        try:
-            if call == "setupExperiment":
-                s.fmu.setupExperiment(startTime=0.0)
-            elif call == "enterInit":
-                s.fmu.enterInitializationMode()
-            elif call == "exitInit":
-                s.fmu.exitInitializationMode()
-            elif call == "doStep":
-                s.fmu.doStep(t, h)
-            elif call == "badStep":
-                s.fmu.doStep(t, -h)
-            elif call == "terminate":
-                s.fmu.terminate()
-            elif call == "reset":
-                s.fmu.reset()
-            elif call == "getReal":
-                s.get(an_output)
-            elif call == "setInput":
-                s.set(**{an_input: float(rng.uniform(lo, hi))})
-            elif call == "setNaN":
-                s.set(**{an_input: float("nan")})
-            elif call == "getFMUstate":
-                handle = s.fmu.getFMUstate()
-            elif call == "setFMUstate":
-                s.fmu.setFMUstate(stored[0])
-            status = 0
-        except FMICallException as e:
-            status = e.status
-        where = f"{name} call {n}: {call} in {state}"
-        assert status == (0 if legal else 3), f"{where}: status {status}\n{log.text()}"
-        if not legal:
-            assert any(r.status >= 3 for r in log.records), f"{where}: no error logged"
-            state = "error"
-            continue
-        if call in NEXT:
-            state = NEXT[call]
-        if call == "reset":
-            t = 0.0
-        elif call == "doStep":
-            t += h
-        elif call == "getFMUstate":
-            if stored is not None:
-                s.fmu.freeFMUstate(stored[0])
-            stored = (handle, state, t)
-        elif call == "setFMUstate":
-            _, state, t = stored
-        counts[call] = counts.get(call, 0) + 1
+    actions = {
+        "getReal": lambda: s.get(an_output),
+        "setInput": lambda: s.set(**{an_input: float(rng.uniform(lo, hi))}),
+        "setNaN": lambda: s.set(**{an_input: float("nan")}),
+    }
+
+    def refusal(where, log):
+        assert any(r.status >= 3 for r in log.records), f"{name} {where}: no error logged"
+
+    counts = walk(s.fmu, log, rng, 1000, h, actions, refusal, with_failing=True)
     assert counts.get("doStep", 0) >= 20 and counts.get("terminate", 0) >= 2, counts
     s.fmu.freeInstance()
 
@@ -304,41 +239,38 @@ def _drive(s: Slave, k: int) -> dict:
     return vals
 
 
+def _run(s: Slave, h: float, k0: int, k1: int, outs: list[str] | None = None) -> np.ndarray:
+    """Steps k0..k1 with the deterministic drive, recording `outs` after each step when given."""
+    rec = []
+    for k in range(k0, k1):
+        s.set(**_drive(s, k))
+        s.step(h)
+        if outs:
+            rec.append(s.get(*outs))
+    return np.array(rec)
+
+
 @pytest.mark.parametrize("name", NAMES)
 def test_fmu_state_round_trips_bit_for_bit(name):
     h = _info()["step_s"]
     start = {"noise_level": 0.05, "noise_model": 3, "seed": 7} if name == "DwtLoop" else {}
     s = Slave(name, instance=f"S-{name}").init(**start)
     outs = s.outputs()
-    for k in range(200):
-        s.set(**_drive(s, k))
-        s.step(h)
+    _run(s, h, 0, 200)
     state = s.fmu.getFMUstate()
     blob = s.fmu.serializeFMUstate(state)
-    ref_run = []
-    for k in range(200, 400):
-        s.set(**_drive(s, k))
-        s.step(h)
-        ref_run.append(s.get(*outs))
+    ref_run = _run(s, h, 200, 400, outs)
     # back to the snapshot in the same instance
     s.fmu.setFMUstate(state)
     s.t = 200 * h
-    again = []
-    for k in range(200, 400):
-        s.set(**_drive(s, k))
-        s.step(h)
-        again.append(s.get(*outs))
-    assert np.array_equal(np.array(again), np.array(ref_run)), f"{name}: setFMUstate does not reproduce"
+    again = _run(s, h, 200, 400, outs)
+    assert np.array_equal(again, ref_run), f"{name}: setFMUstate does not reproduce"
     # and in a fresh instance through the serialized bytes
     o = Slave(name, instance=f"S2-{name}").init(**start)
     o.fmu.setFMUstate(o.fmu.deSerializeFMUstate(blob))
     o.t = 200 * h
-    other = []
-    for k in range(200, 400):
-        o.set(**_drive(o, k))
-        o.step(h)
-        other.append(o.get(*outs))
-    assert np.array_equal(np.array(other), np.array(ref_run)), f"{name}: deserialized state does not reproduce"
+    other = _run(o, h, 200, 400, outs)
+    assert np.array_equal(other, ref_run), f"{name}: deserialized state does not reproduce"
     report(f"{name}: FMU state {len(blob)} bytes, restores 200 steps of {len(outs)} outputs bit for bit")
     s.free()
     o.free()
