@@ -212,6 +212,15 @@ class Master:
         def inputs(k: int):  # values of FMU k's linked inputs from the history (hist[-1] = latest)
             return [hist[-1 - d][a][s] for a, s, d in dst[k][1]]
 
+        def read_in_order():  # the outputs of t_k, each "early" FMU given its inputs first
+            cur = [None] * nf
+            hist.append(cur)
+            for k in range(nf):
+                if k in early:
+                    set_[k](dst[k][0], inputs(k))
+                cur[k] = get[k](out_vrs[k])
+            return cur
+
         y = np.empty((n, len(rec)))
         try:
             if scheme == "gauss-seidel":
@@ -219,12 +228,7 @@ class Master:
                     t = i * h
                     if ramp:
                         set_[vk](v_vr, [v_of(t)])
-                    cur = [None] * nf
-                    hist.append(cur)
-                    for k in range(nf):
-                        if k in early:
-                            set_[k](dst[k][0], inputs(k))
-                        cur[k] = get[k](out_vrs[k])
+                    cur = read_in_order()
                     for k in late:
                         set_[k](dst[k][0], inputs(k))
                     y[i] = [cur[k][s] for k, s in rec]
@@ -232,12 +236,7 @@ class Master:
                         step[k](t, h)
             elif scheme in ("jacobi", "sequential"):
                 if jacobi_start == "propagate":  # one Gauss-Seidel pass at t = 0
-                    cur = [None] * nf
-                    hist.append(cur)
-                    for k in range(nf):
-                        if k in early:
-                            set_[k](dst[k][0], inputs(k))
-                        cur[k] = get[k](out_vrs[k])
+                    cur = read_in_order()
                 else:
                     hist.append([[0.0] * len(o) for o in outs])
                     cur = [get[k](out_vrs[k]) for k in range(nf)]

@@ -493,17 +493,7 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
         .collect();
     // Markers at the delays computed (the lines only join them), and the floor: a loop already
     // unstable at the lowest speed swept has its first instability at or below it.
-    let mut remedy_series = remedy_series;
-    let marks: Vec<Series> = remedy_series
-        .iter()
-        .map(|r| Series {
-            name: String::new(),
-            points: r.points.clone(),
-            markers: true,
-            colour: r.colour,
-        })
-        .collect();
-    remedy_series.extend(marks);
+    let remedy_series = super::plot::with_point_markers(remedy_series);
     let title = format!(
         "{}: first instability against delay, with a band limit and compensation",
         s.name
@@ -567,17 +557,7 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
         colour: Some(7),
     });
     // Markers at the delays computed; the lines only join them.
-    let marks: Vec<Series> = series
-        .iter()
-        .filter(|r| !r.markers)
-        .map(|r| Series {
-            name: String::new(),
-            points: r.points.clone(),
-            markers: true,
-            colour: r.colour,
-        })
-        .collect();
-    series.extend(marks);
+    let series = super::plot::with_point_markers(series);
     let title = format!(
         "{}: DWT flutter-speed error against loop delay ({j} EfI points, ideal actuation)",
         s.name

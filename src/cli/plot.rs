@@ -31,6 +31,23 @@ pub struct Series {
     pub colour: Option<usize>,
 }
 
+/// The line series, and a marker at each of their points (where the values were computed; the lines only
+/// join them). The markers carry no legend entry.
+pub fn with_point_markers(mut series: Vec<Series>) -> Vec<Series> {
+    let marks: Vec<Series> = series
+        .iter()
+        .filter(|r| !r.markers)
+        .map(|r| Series {
+            name: String::new(),
+            points: r.points.clone(),
+            markers: true,
+            colour: r.colour,
+        })
+        .collect();
+    series.extend(marks);
+    series
+}
+
 pub fn colour(i: usize) -> RGBColor {
     const C: [RGBColor; 10] = [
         RGBColor(31, 119, 180),

@@ -6,7 +6,7 @@
 
 use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
 use super::state_bytes::{StateReader, StateWriter};
-use super::variables::{Causality, Variability, Variable, VariableTable};
+use super::variables::{Causality, Variability, Variable, VariableTable, POINT_MOTIONS};
 use crate::closed_loop::aero_step::AeroStep;
 use crate::closed_loop::LoopAero;
 use crate::equivalence::Equivalence;
@@ -35,12 +35,6 @@ enum Role {
     ForceRef(usize),
     Estimate(usize),
 }
-
-const SENSORS: [(&str, &str, &str); 3] = [
-    ("point_displacement", "m", "displacement"),
-    ("point_velocity", "m/s", "velocity"),
-    ("point_acceleration", "m/s2", "acceleration"),
-];
 
 pub struct AeroFmu {
     design: AeroFmuDesign,
@@ -76,7 +70,7 @@ fn variables(d: &AeroFmuDesign) -> (VariableTable, Vec<Role>) {
         Some(0.0),
     );
     roles.push(Role::Density);
-    for (kind, (name, unit, what)) in SENSORS.iter().enumerate() {
+    for (kind, (name, unit, what)) in POINT_MOTIONS.iter().enumerate() {
         for (i, node) in d.points.iter().enumerate() {
             t.push(
                 format!("{name}[{}]", i + 1),

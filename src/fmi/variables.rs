@@ -4,6 +4,13 @@
 
 use serde::Serialize;
 
+/// The point motions every FMU of the loop exchanges ([U; U̇; Ü] at each point): name stem, unit, what.
+pub const POINT_MOTIONS: [(&str, &str, &str); 3] = [
+    ("point_displacement", "m", "displacement"),
+    ("point_velocity", "m/s", "velocity"),
+    ("point_acceleration", "m/s2", "acceleration"),
+];
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "camelCase")]
 pub enum Causality {

@@ -2,7 +2,7 @@
 
 use crate::closed_loop::design::LoopDesign;
 use crate::exciters::ExciterParam;
-use crate::fmi::variables::{Causality, Variability, Variable, VariableTable};
+use crate::fmi::variables::{Causality, Variability, Variable, VariableTable, POINT_MOTIONS};
 use crate::rig::RigDesign;
 use serde::{Deserialize, Serialize};
 
@@ -193,14 +193,7 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
         t.push(name, Causality::Output, Variability::Continuous, unit, what, None, None);
         roles.push(role);
     };
-    for (kind, (name, unit, what)) in [
-        ("point_displacement", "m", "displacement"),
-        ("point_velocity", "m/s", "velocity"),
-        ("point_acceleration", "m/s2", "acceleration"),
-    ]
-    .into_iter()
-    .enumerate()
-    {
+    for (kind, (name, unit, what)) in POINT_MOTIONS.into_iter().enumerate() {
         for (i, node) in pts.iter().enumerate() {
             out(
                 &mut t,
