@@ -60,33 +60,43 @@ pub fn package(resources: &FmuResources, cdylib: &Path, out_dir: &Path) -> Resul
     let so = std::fs::read(cdylib).map_err(io("read the shared library", cdylib))?;
     std::fs::create_dir_all(out_dir).map_err(io("create", out_dir))?;
     let fmu_path = out_dir.join(format!("{id}.fmu"));
-    let file = std::fs::File::create(&fmu_path).map_err(io("create", &fmu_path))?;
-    let zerr = |source| PackageError::Zip {
-        path: fmu_path.display().to_string(),
-        source,
-    };
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let resources_json = resources.to_json();
-    let entries: [(String, &[u8]); 3] = [
-        ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/linux64/{id}.so"), &so),
-        (
-            format!("resources/{}", crate::fmi::resources::RESOURCE_FILE),
-            resources_json.as_bytes(),
-        ),
-    ];
-    for (name, bytes) in entries.iter() {
-        zip.start_file(name.as_str(), opts).map_err(zerr)?;
-        zip.write_all(bytes).map_err(io("write into", &fmu_path))?;
-    }
-    zip.finish().map_err(zerr)?;
+    let deflated = zip::CompressionMethod::Deflated;
+    write_zip(
+        &fmu_path,
+        &[
+            ("modelDescription.xml".into(), xml.as_bytes(), deflated),
+            (format!("binaries/linux64/{id}.so"), &so, deflated),
+            (
+                format!("resources/{}", crate::fmi::resources::RESOURCE_FILE),
+                resources_json.as_bytes(),
+                deflated,
+            ),
+        ],
+    )?;
     Ok(Packaged {
         fmu_path: fmu_path.display().to_string(),
         model_identifier: id.clone(),
         guid: interface.guid,
         n_variables: interface.variables.len(),
     })
+}
+
+/// Write a zip of (name, bytes, compression) entries.
+fn write_zip(path: &Path, entries: &[(String, &[u8], zip::CompressionMethod)]) -> Result<(), PackageError> {
+    let file = std::fs::File::create(path).map_err(io("create", path))?;
+    let zerr = |source| PackageError::Zip {
+        path: path.display().to_string(),
+        source,
+    };
+    let mut zip = zip::ZipWriter::new(file);
+    for (name, bytes, method) in entries {
+        let opts = zip::write::SimpleFileOptions::default().compression_method(*method);
+        zip.start_file(name.as_str(), opts).map_err(zerr)?;
+        zip.write_all(bytes).map_err(io("write into", path))?;
+    }
+    zip.finish().map_err(zerr)?;
+    Ok(())
 }
 
 /// The model description text of a resources set (what `modelDescription/<id>.xml` holds).
@@ -113,24 +123,21 @@ pub fn package_family(family: &FmuFamily, cdylib: &Path, out_dir: &Path) -> Resu
     let parts = ["DwtRig", "DwtAero", "DwtController"];
     let ssd = ssp::system_structure("DwtSystem", &parts, &family.info.connections);
     let ssp_path = out_dir.join("DwtSystem.ssp");
-    let file = std::fs::File::create(&ssp_path).map_err(io("create", &ssp_path))?;
-    let zerr = |source| PackageError::Zip {
-        path: ssp_path.display().to_string(),
-        source,
-    };
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    zip.start_file("SystemStructure.ssd", opts).map_err(zerr)?;
-    zip.write_all(ssd.as_bytes()).map_err(io("write into", &ssp_path))?;
+    let mut fmu_bytes = Vec::new();
     for id in parts {
         let fmu = out_dir.join(format!("{id}.fmu"));
-        let bytes = std::fs::read(&fmu).map_err(io("read", &fmu))?;
-        // already compressed: stored as is
-        let stored = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
-        zip.start_file(format!("resources/{id}.fmu"), stored).map_err(zerr)?;
-        zip.write_all(&bytes).map_err(io("write into", &ssp_path))?;
+        fmu_bytes.push((id, std::fs::read(&fmu).map_err(io("read", &fmu))?));
     }
-    zip.finish().map_err(zerr)?;
+    let mut entries = vec![(
+        "SystemStructure.ssd".to_string(),
+        ssd.as_bytes(),
+        zip::CompressionMethod::Deflated,
+    )];
+    // the FMUs are zips already: stored as they are
+    for (id, bytes) in &fmu_bytes {
+        entries.push((format!("resources/{id}.fmu"), bytes, zip::CompressionMethod::Stored));
+    }
+    write_zip(&ssp_path, &entries)?;
     let write_json = |name: &str, text: String| -> Result<String, PackageError> {
         let p = out_dir.join(name);
         std::fs::write(&p, text).map_err(io("write", &p))?;
