@@ -481,3 +481,59 @@ fn a_closed_stdout_ends_quietly() {
     assert!(!err.contains("panicked") && !err.contains("backtrace"), "{err}");
     assert!(out.status.success(), "{:?}: {err}", out.status);
 }
+
+/// The one warning line `dwt check` prints for an override (issue 22: these passed silently).
+fn check_warning(set: &str) -> String {
+    let out = dwt(&["check", "paper-plate", "--set", set]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    let warnings: Vec<&str> = err.lines().filter(|l| l.starts_with("dwt: warning:")).collect();
+    assert_eq!(warnings.len(), 1, "{err}");
+    warnings[0].to_string()
+}
+
+#[test]
+fn a_10_m_plate_and_an_aluminium_of_1225_kg_m3_warn() {
+    let w = check_warning("fe.trapezoid_plates.1.span_m=10");
+    assert!(
+        w.contains("fe.trapezoid_plates[1].span_m = 10") && w.contains("outside 1e-2..5e0 m"),
+        "{w}"
+    );
+    // Aluminium alloys are 2.6-2.9 t/m³; 1225 is the air's 1.225 typed in the wrong unit.
+    let w = check_warning("fe.materials.1.density_kg_m3=1225");
+    assert!(w.contains("density_kg_m3 = 1225") && w.contains("\"aluminium\""), "{w}");
+    // An unnamed material keeps the wide solid range: 1225 kg/m³ (a polymer) is fine there.
+    let out = dwt(&[
+        "check",
+        "paper-plate",
+        "--set",
+        "fe.materials.1.name=polymer",
+        "--set",
+        "fe.materials.1.density_kg_m3=1225",
+    ]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
+}
+
+#[test]
+fn check_refuses_loop_nodes_the_loop_would_refuse() {
+    let out = dwt(&["check", "paper-plate", "--set", "loop.nodes=[92,5000]"]);
+    common::assert_one_line_error(&out, &["loop.nodes[2] = 5000", "no such node"]);
+    // node 4 is the clamped support mount: tz does not move there
+    let out = dwt(&["check", "paper-plate", "--set", "loop.nodes=[4,92]"]);
+    common::assert_one_line_error(&out, &["loop.nodes[1] = 4", "does not move out of plane"]);
+}
+
+#[test]
+fn a_1000_m_plate_is_not_blamed_on_rust_debug_text() {
+    let out = dwt(&["check", "paper-plate", "--set", "fe.trapezoid_plates.1.span_m=1000"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("span_m = 1000") && err.contains("check dimensions and units"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("fe.constraints = :") && !err.contains("Err(") && !err.contains("{ "),
+        "{err}"
+    );
+}

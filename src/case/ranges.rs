@@ -25,6 +25,21 @@ const THICKNESS_M: (f64, f64) = (1e-5, 1.0);
 const YOUNGS_MODULUS_PA: (f64, f64) = (1e6, 1.2e12);
 /// Density (kg/m³) of a massive material: foam to osmium (0 is allowed: a massless model part).
 const DENSITY_KG_M3: (f64, f64) = (1.0, 2.3e4);
+/// Plate dimension (m) of a ground-test article: a coupon to a large lab specimen (the paper's plate is
+/// 2.54 m; a full-size wing is modelled by beam lines, not one plate mesh).
+const PLATE_SIZE_M: (f64, f64) = (1e-2, 5.0);
+/// Densities of the materials a plate is usually named after (kg/m³), and the relative band around
+/// them that alloys cover: a named material far outside its band is a typo or a wrong unit (1225 for
+/// aluminium is the air's 1.225 in g/L, or a factor of 2.2 off).
+const NAMED_DENSITIES: &[(&str, f64)] = &[
+    ("alumin", 2700.0),
+    ("steel", 7850.0),
+    ("titan", 4500.0),
+    ("magnes", 1780.0),
+    ("copper", 8940.0),
+    ("brass", 8500.0),
+];
+const NAMED_DENSITY_BAND: f64 = 0.15;
 /// Modal damping ratio of a built-up structure.
 const DAMPING_RATIO: (f64, f64) = (0.0, 0.2);
 
@@ -114,13 +129,47 @@ fn fe_warnings(c: &super::Case, warn: &mut impl FnMut(String, f64, (f64, f64), &
             "a Young's modulus",
         );
         if m.density_kg_m3 != 0.0 {
-            warn(
-                format!("{key}.density_kg_m3"),
-                m.density_kg_m3,
-                DENSITY_KG_M3,
-                "kg/m3",
-                "a solid's density",
-            );
+            let name = m.name.to_lowercase();
+            match NAMED_DENSITIES.iter().find(|(stem, _)| name.contains(stem)) {
+                Some(&(_, rho)) => warn(
+                    format!("{key}.density_kg_m3"),
+                    m.density_kg_m3,
+                    (
+                        (rho * (1.0 - NAMED_DENSITY_BAND)).round(),
+                        (rho * (1.0 + NAMED_DENSITY_BAND)).round(),
+                    ),
+                    "kg/m3",
+                    &format!("a material named \"{}\" (about {rho} kg/m3)", m.name),
+                ),
+                None => warn(
+                    format!("{key}.density_kg_m3"),
+                    m.density_kg_m3,
+                    DENSITY_KG_M3,
+                    "kg/m3",
+                    "a solid's density",
+                ),
+            }
+        }
+    }
+    let sizes = fe.trapezoid_plates.iter().enumerate().flat_map(|(i, p)| {
+        let key = format!("fe.trapezoid_plates[{}]", i + 1);
+        [
+            (format!("{key}.root_chord_m"), p.root_chord_m),
+            (format!("{key}.tip_chord_m"), p.tip_chord_m),
+            (format!("{key}.span_m"), p.span_m),
+        ]
+    });
+    let sizes = sizes.chain(fe.rectangular_plates.iter().enumerate().flat_map(|(i, p)| {
+        let key = format!("fe.rectangular_plates[{}]", i + 1);
+        [
+            (format!("{key}.length_x_m"), p.length_x_m),
+            (format!("{key}.width_y_m"), p.width_y_m),
+        ]
+    }));
+    for (key, v) in sizes {
+        // a zero tip chord (a delta) is a valid shape, not a size
+        if v > 0.0 {
+            warn(key, v, PLATE_SIZE_M, "m", "a plate of a ground-test article");
         }
     }
     let plates = fe

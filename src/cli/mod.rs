@@ -221,6 +221,22 @@ pub fn cases(json: bool) -> Result<()> {
     Ok(())
 }
 
+/// The `[loop]` nodes must be points a loop can use (nodes of the structure that move out of plane), as
+/// `dwt loop` will require: a check that passes must not be followed by a loop that refuses them.
+fn check_loop_nodes(lc: &dwt::case::LoadedCase) -> Result<()> {
+    let Some(nodes) = &lc.case.dwt_loop.nodes else {
+        return Ok(());
+    };
+    let model = dwt::pipeline::modal_model(lc)?;
+    if let Err(dwt::placement::PlacementError::Invalid { field, value, reason }) =
+        dwt::placement::Candidates::out_of_plane(&model, Some(nodes))
+    {
+        let key = field.replacen("points", "loop.nodes", 1);
+        return Err(lc.invalid(&key, value, reason).into());
+    }
+    Ok(())
+}
+
 pub fn check(args: &CaseArgs) -> Result<()> {
     let lc = args.load()?;
     // Only a case with exciters has a rig to check; modes, aero and flutter need none.
@@ -230,6 +246,7 @@ pub fn check(args: &CaseArgs) -> Result<()> {
         let design = dwt::pipeline::rig_design(&lc)?;
         (design.n_modes(), design.n_exciters())
     };
+    check_loop_nodes(&lc)?;
     if args.json {
         output::print_json(&serde_json::json!({
             "case": lc.case,

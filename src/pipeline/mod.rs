@@ -85,7 +85,14 @@ pub fn fe_analysis(lc: &LoadedCase, n_modes: Option<usize>) -> Result<FeAnalysis
     let n = n_modes.or(lc.case.structure.n_modes).unwrap_or(12);
     let to_case = |e: FeError| match e {
         FeError::Invalid { field, value, reason } => lc.invalid(&field, value, reason),
-        FeError::Singular { .. } => lc.invalid("fe.constraints", "", e.to_string()),
+        FeError::Singular { .. } => {
+            let n = lc.case.fe.as_ref().map_or(0, |fe| fe.constraints.len());
+            lc.invalid(
+                "fe.constraints",
+                format!("{n} [[fe.constraints]] tables"),
+                e.to_string(),
+            )
+        }
         other => lc.invalid("fe", "", other.to_string()),
     };
     let fc = section

@@ -105,7 +105,7 @@ pub fn modal_analysis(model: &FeModel, settings: &ModalSettings) -> Result<FeMod
             if !settings.rigid_body_modes {
                 return Err(FeError::Singular {
                     reason: format!(
-                        "mode {} has omega^2 = {:.3e} rad^2/s^2, a zero-energy (rigid-body or mechanism) mode; {} DOFs constrained",
+                        "mode {} has omega^2 = {:.3e} rad^2/s^2, a zero-energy (rigid-body or mechanism) mode, or a structure so large or soft that its first mode is at round-off (check dimensions and units); {} DOFs constrained",
                         r + 1,
                         w2,
                         asm.dof_map.n_constrained()

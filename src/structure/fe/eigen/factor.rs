@@ -29,8 +29,8 @@ impl SparseCholesky {
             what: "sparse Cholesky (symbolic)".into(),
             message: format!("{e:?}"),
         })?;
-        let llt = Llt::try_new_with_symbolic(symbolic, mat, Side::Lower).map_err(|e| FeError::Singular {
-            reason: format!("the Cholesky factor of K - shift*M has a non-positive pivot ({e:?})"),
+        let llt = Llt::try_new_with_symbolic(symbolic, mat, Side::Lower).map_err(|_| FeError::Singular {
+            reason: "the Cholesky factor of K - shift*M has a non-positive pivot".into(),
         })?;
         Ok(SparseCholesky { llt, n: a.n })
     }
