@@ -4,7 +4,7 @@
 
 use super::truth::Truth;
 use crate::aero::C64;
-use crate::equivalence::{noise::perturbed_shapes, Equivalence, EquivalenceError};
+use crate::equivalence::{noise::perturbed_shapes_at, Equivalence, EquivalenceError};
 use crate::placement::Candidates;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -103,7 +103,7 @@ pub fn equivalence(truth: &Truth, c: &Candidates, spec: &LoopSpec) -> Result<Equ
     }
     let hat = phi_j.select_columns(&idx);
     let hat = if spec.shape_noise > 0.0 {
-        perturbed_shapes(&hat, spec.shape_noise, spec.seed)
+        perturbed_shapes_at(&hat, &spec.points, spec.shape_noise, spec.seed)
     } else {
         hat
     };

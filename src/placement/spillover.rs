@@ -14,7 +14,7 @@ use super::candidates::Candidates;
 use super::error::{invalid, PlacementError};
 use super::selection::{build, Placement, PlacementMethod};
 use crate::dwt_flutter::{FlutterPoint, NeutralPointSolver};
-use crate::equivalence::{noise::perturbed_shapes, Equivalence};
+use crate::equivalence::{noise::perturbed_shapes_at, Equivalence};
 use serde::{Deserialize, Serialize};
 
 /// The truth's flutter and how to solve a loop's: what the search scores against.
@@ -76,10 +76,11 @@ fn score(
         return None;
     }
     let nominal = target.relative_error(&eq, 0.0)?;
+    let node_ids: Vec<u32> = rows.iter().map(|&r| c.node_ids[r]).collect();
     let mut total = nominal.abs().min(FAILED);
     for seed in 0..s.seeds as u64 {
         // a noisy loop without a neutral point near the reference counts as the worst error
-        let e = Equivalence::new(&phi_j, &perturbed_shapes(&hat, s.noise_relative, seed))
+        let e = Equivalence::new(&phi_j, &perturbed_shapes_at(&hat, &node_ids, s.noise_relative, seed))
             .ok()
             .and_then(|e| target.relative_error(&e, 0.0));
         total += e.map_or(FAILED, |v| v.abs().min(FAILED));

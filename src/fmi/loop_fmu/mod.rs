@@ -20,7 +20,7 @@ use super::state_bytes::{StateReader, StateWriter};
 use super::variables::VariableTable;
 use crate::closed_loop::time_domain::{LoopState, TimeLoop, TimeSettings, Velocity};
 use crate::closed_loop::Actuation;
-use crate::equivalence::noise::perturbed_shapes;
+use crate::equivalence::noise::perturbed_shapes_at;
 use crate::equivalence::Equivalence;
 use crate::exciters::ExciterParam;
 use crate::rig::discrete::whole_steps;
@@ -165,7 +165,8 @@ impl LoopFmu {
         let seed = self.param(Param::Seed) as u64;
         if level > 0.0 && model & 2 != 0 {
             let eq = &lin.eq;
-            let hat = perturbed_shapes(&eq.phi_j.select_columns(&eq.aero_mode_indices), level, seed);
+            let columns = eq.phi_j.select_columns(&eq.aero_mode_indices);
+            let hat = perturbed_shapes_at(&columns, &self.design.design.points, level, seed);
             let mut noisy = Equivalence::new(&eq.phi_j, &hat).map_err(|e| format!("noise_level = {level}: {e}"))?;
             noisy.aero_mode_indices = eq.aero_mode_indices.clone();
             lin.eq = noisy;
