@@ -1,7 +1,6 @@
 """A small FMI 2.0 co-simulation master for the DWT FMU family (fmpy's FMU2Slave underneath).
 
-It runs DwtRig + DwtAero + DwtController wired as family.json's `connections` say, in the contract's
-Gauss-Seidel order (docs: /work/notes/fmu_contract.md, "How DwtLoop is wired"), with an optional
+It runs DwtRig + DwtAero + DwtController wired as family.json's `connections` say, with an optional
 whole-step delay on the aero -> controller connection; or DwtLoop alone through the same API, for
 comparison. Run it as
 
@@ -14,12 +13,22 @@ where DIR holds the FMUs and family.json (`dwt fmu CASE -o DIR`). From Python:
     r = m.run(velocity=240.0, stop=2.0, delay_steps=10, outputs=["point_displacement[1]"])
     r.t, r["point_displacement[1]"]                  # numpy arrays, one sample per communication point
 
-Each FMU is extracted once per Master; every run() instantiates fresh instances and frees them. The
-loop reads outputs at t_k before stepping, so row k of a result is the value at t_k = k h. Besides the
-contract's scheme, run(scheme=...) reproduces two other importers exactly, to compare them honestly:
-"jacobi" (fmpy's simulate_ssp and fmu-manipulation-toolbox's default container: all FMUs step with the
-inputs of the previous exchange, outputs are read only after doStep) and "sequential" (the container's
--sequential mode: each FMU in turn sets its inputs, steps, then gives its outputs).
+Each FMU is extracted once per Master; every run() instantiates fresh instances and frees them.
+
+The master follows FMI 2.0 §4.2.4: on each instance it reads outputs only after exitInitializationMode
+or after a doStep, never after setting an input without a doStep between. The default scheme is Jacobi:
+at every t_k read all outputs, set all inputs from them (and flow_velocity), step all. DwtAero and
+DwtController publish at the end of a step what they computed from its inputs (a one-step
+computational latency, as the DWT's real-time computer) and DwtRig has no feed-through, so this scheme
+reproduces DwtLoop, which runs the same timing by default, to round-off; so do fmpy's simulate_ssp and
+fmu-manipulation-toolbox's parallel container, which step the same way. Row k of a result is the value
+at t_k = k h, read before the step from t_k. run(scheme="sequential") is the container's -sequential
+mode (each FMU in turn sets its inputs, steps, gives its outputs), which is conforming too but is a
+different loop (the aero and the controller see the rig's motion of the end of the step).
+
+An earlier version read DwtAero's and DwtController's outputs right after setting their inputs at the
+same t_k (a Gauss-Seidel pass without doStep), which FMI 2.0 does not allow; it is gone. DwtLoop's
+`computational_latency = false` still runs that zero-latency timing inside one FMU.
 """
 
 from __future__ import annotations
@@ -38,7 +47,7 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-LOOP3 = ["DwtRig", "DwtAero", "DwtController"]  # the contract's Gauss-Seidel order
+LOOP3 = ["DwtRig", "DwtAero", "DwtController"]  # the order the sequential scheme steps them in
 
 
 def contract_connections(j: int) -> list[list[str]]:
@@ -152,17 +161,21 @@ class Master:
 
     def run(self, velocity: float | Callable[[float], float], stop: float, outputs: list[str],
             delay_steps: int = 0, start: dict | None = None, h: float | None = None,
-            scheme: str = "gauss-seidel", jacobi_start: str = "propagate") -> Result:
+            scheme: str = "jacobi", jacobi_start: str = "propagate") -> Result:
         """Run from 0 to `stop` at communication step h (default family.json's step_s) and return the
         named outputs at t_k = k h, k < stop / h.
 
-        velocity: m/s, or a function of t (set at every t_k before the step). delay_steps: the controller
-        gets force_reference of that many steps ago (zeros before); for DwtLoop, its delay_s = delay_steps x
-        step_s. start: {"DwtLoop": {"delay_s": 1e-3}}.
-        scheme: "gauss-seidel" (the contract), "jacobi" or "sequential" (see the module docstring);
-        jacobi_start: "propagate" (the container: inputs of the first step from one Gauss-Seidel pass at
-        t = 0) or "zeros" (fmpy's simulate_ssp: every connected input is 0 in the first step).
+        velocity: m/s, or a function of t (set at every t_k, with the other inputs, before the step).
+        delay_steps: the controller gets force_reference of that many exchanges ago (zeros before); for
+        DwtLoop, its delay_s = delay_steps x step_s. start: {"DwtLoop": {"delay_s": 1e-3}}.
+        scheme: "jacobi" or "sequential" (see the module docstring). jacobi_start: "propagate" (the inputs
+        of the first step are the outputs read after initialization, as the container does) or "zeros"
+        (every connected input is 0 in the first step, as fmpy's simulate_ssp does).
         """
+        if scheme not in ("jacobi", "sequential"):
+            raise ValueError(f"unknown scheme {scheme!r} (jacobi or sequential)")
+        if jacobi_start not in ("propagate", "zeros"):
+            raise ValueError(f"unknown jacobi_start {jacobi_start!r} (propagate or zeros)")
         h = h or self.step
         n = int(round(stop / h))
         units = self.units
@@ -191,6 +204,7 @@ class Master:
             dst.append((u.vrs([m[3] for m in mine]), [(a, s, d) for a, s, d, _ in mine]))
         out_vrs = [u.vrs(o) for u, o in zip(units, outs)]
         hist_len = max([d for _, srcs in dst for _, _, d in srcs], default=0) + 1
+        # the exchanged outputs, hist[-1] the latest (zeros before the start)
         hist = deque([[[0.0] * len(o) for o in outs] for _ in range(hist_len)], maxlen=hist_len)
         vk = self.index[self.velocity_unit]
         v_vr = units[vk].vrs(["flow_velocity"])
@@ -201,68 +215,39 @@ class Master:
         get = [f.getReal for f in fmus]
         set_ = [f.setReal for f in fmus]
         step = [f.doStep for f in fmus]
-
-        # Gauss-Seidel: an FMU whose inputs all come from FMUs before it gets them before its outputs are
-        # read ("early"); the others get them after every output of t_k is read (DwtRig, which has no
-        # feed-through, from DwtController)
-        early = {k for k in range(nf) if dst[k][0] and all(a < k for a, _, _ in dst[k][1])}
-        late = [k for k in range(nf) if dst[k][0] and k not in early]
         ramp = callable(velocity)
 
-        def inputs(k: int):  # values of FMU k's linked inputs from the history (hist[-1] = latest)
+        def inputs(k: int):  # values of FMU k's linked inputs from the history
             return [hist[-1 - d][a][s] for a, s, d in dst[k][1]]
-
-        def read_in_order():  # the outputs of t_k, each "early" FMU given its inputs first
-            cur = [None] * nf
-            hist.append(cur)
-            for k in range(nf):
-                if k in early:
-                    set_[k](dst[k][0], inputs(k))
-                cur[k] = get[k](out_vrs[k])
-            return cur
 
         y = np.empty((n, len(rec)))
         try:
-            if scheme == "gauss-seidel":
-                for i in range(n):
-                    t = i * h
-                    if ramp:
-                        set_[vk](v_vr, [v_of(t)])
-                    cur = read_in_order()
-                    for k in late:
-                        set_[k](dst[k][0], inputs(k))
-                    y[i] = [cur[k][s] for k, s in rec]
+            cur = [get[k](out_vrs[k]) for k in range(nf)]  # after initialization: allowed
+            hist.append(cur if jacobi_start == "propagate" else [[0.0] * len(o) for o in outs])
+            for i in range(n):
+                t = i * h
+                y[i] = [cur[k][s] for k, s in rec]
+                if i == n - 1:
+                    break
+                if ramp:
+                    set_[vk](v_vr, [v_of(t)])
+                if scheme == "jacobi":  # set all, step all, then read all: no get after a set
+                    for k in range(nf):
+                        if dst[k][0]:
+                            set_[k](dst[k][0], inputs(k))
                     for k in range(nf):
                         step[k](t, h)
-            elif scheme in ("jacobi", "sequential"):
-                if jacobi_start == "propagate":  # one Gauss-Seidel pass at t = 0
-                    cur = read_in_order()
-                else:
-                    hist.append([[0.0] * len(o) for o in outs])
                     cur = [get[k](out_vrs[k]) for k in range(nf)]
-                y[0] = [cur[k][s] for k, s in rec]
-                for i in range(n - 1):
-                    t = i * h
-                    if ramp:
-                        set_[vk](v_vr, [v_of(t)])
-                    if scheme == "jacobi":
-                        for k in range(nf):
-                            if dst[k][0]:
-                                set_[k](dst[k][0], inputs(k))
-                        for k in range(nf):
-                            step[k](t, h)
-                        hist.append([get[k](out_vrs[k]) for k in range(nf)])
-                    else:  # sequential: FMU k sees what FMUs before it gave in this very step
-                        new = [list(c) for c in hist[-1]]
-                        hist.append(new)
-                        for k in range(nf):
-                            if dst[k][0]:
-                                set_[k](dst[k][0], inputs(k))
-                            step[k](t, h)
-                            new[k] = get[k](out_vrs[k])
-                    y[i + 1] = [hist[-1][k][s] for k, s in rec]
-            else:
-                raise ValueError(f"unknown scheme {scheme!r}")
+                    hist.append(cur)
+                else:  # sequential: FMU k sees what FMUs before it gave in this very step
+                    new = [list(c) for c in hist[-1]]
+                    hist.append(new)
+                    for k in range(nf):
+                        if dst[k][0]:
+                            set_[k](dst[k][0], inputs(k))
+                        step[k](t, h)
+                        new[k] = get[k](out_vrs[k])
+                    cur = new
         finally:
             for f in fmus:
                 for end in (f.terminate, f.freeInstance):
@@ -293,7 +278,7 @@ def main(argv=None):
     p.add_argument("--delay-steps", type=int, default=0,
                    help="whole-step delay aero -> controller (with --loop: DwtLoop's delay_s)")
     p.add_argument("--stop", type=float, default=2.0)
-    p.add_argument("--scheme", default="gauss-seidel", choices=["gauss-seidel", "jacobi", "sequential"])
+    p.add_argument("--scheme", default="jacobi", choices=["jacobi", "sequential"])
     p.add_argument("--loop", action="store_true", help="run DwtLoop alone (the delay goes to its delay_s)")
     p.add_argument("--outputs", nargs="*", help="outputs to record (default: displacements, forces, voltages)")
     p.add_argument("--out", default="run.csv")

@@ -239,6 +239,7 @@ pub fn spec(lc: &LoadedCase) -> ControlSpec {
         method: c.discretisation,
         prewarp_hz: c.prewarp_hz,
         sampled_norm_tol: c.sampled_norm_tol,
+        latency_samples: 0,
     }
 }
 

@@ -190,6 +190,12 @@ pub fn fmu(args: &FmuArgs) -> Result<()> {
             f(i.controlled_loop_flutter_speed_m_s)
         );
         println!(
+            "computational latency {} ms (DwtAero, DwtController, DwtLoop): without it ideal {}, controlled {}",
+            i.latency_s * 1e3,
+            f(i.ideal_loop_flutter_speed_zero_latency_m_s),
+            f(i.controlled_loop_flutter_speed_zero_latency_m_s)
+        );
+        println!(
             "run it: fmpy simulate {}/DwtLoop.fmu --start-values flow_velocity {:.1} --show-plot",
             dir.display(),
             i.start_velocity_m_s

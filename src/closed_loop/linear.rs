@@ -5,8 +5,8 @@
 //!
 //! Every block is an `lti::StateSpace`; the loop is their `append`, closed by one wiring matrix. Its
 //! eigenvalues at each V give the loop's stability; the lowest V where the spectral abscissa crosses zero is
-//! the loop's flutter (or divergence) speed. The delay is a Padé approximant here (exact shift register in
-//! the time-domain loop).
+//! the loop's flutter (or divergence) speed. The delay and the computer's latency are Padé approximants
+//! here (exact shift registers in the time-domain loop).
 
 use super::aero::LoopAero;
 use super::blocks;
@@ -36,6 +36,13 @@ pub struct SignalPath {
     pub band_limit_hz: Option<f64>,
     /// Extrapolate the measured motion this far ahead (s) to compensate the delay (0: off).
     pub compensation_s: f64,
+    /// Computational latency (s): the loop's computer publishes at the end of each frame what it computed
+    /// from the samples at its start, so the force references reach the force path, and the controller's
+    /// voltages the amplifiers, this much late (0: zero latency; the FMU family: one loop step). Here a
+    /// pure delay on the aero path (added to `delay_s`) and one on the controller's output (Padé, as the
+    /// delay); the time-domain loop shifts whole samples.
+    #[serde(default)]
+    pub latency_s: f64,
 }
 
 impl SignalPath {
@@ -45,7 +52,13 @@ impl SignalPath {
             pade_order: 6,
             band_limit_hz: None,
             compensation_s: 0.0,
+            latency_s: 0.0,
         }
+    }
+
+    /// The same path with a computational latency of `latency_s`.
+    pub fn with_latency(self, latency_s: f64) -> SignalPath {
+        SignalPath { latency_s, ..self }
     }
 }
 
@@ -89,7 +102,8 @@ impl LinearLoop {
         if let Some(fc) = self.path.band_limit_hz {
             forcing = forcing.then(&blocks::band_limit(fc, j)?);
         }
-        let forcing = forcing.then(&pade(self.path.delay_s, self.path.pade_order, j)?);
+        let lat = self.path.latency_s;
+        let forcing = forcing.then(&pade(self.path.delay_s + lat, self.path.pade_order, j)?);
         // forcing: [U; U̇; Ü] (3j) → delayed force reference (j)
         match &self.actuation {
             Actuation::Ideal { structure } => {
@@ -102,7 +116,8 @@ impl LinearLoop {
             }
             Actuation::Controlled { rig, controller } => {
                 // inputs [V (j), motion (3j), e (j)], outputs [rig y (5j), f_ref delayed (j), V_K (j)]
-                let sys = rig.append(&forcing).append(controller);
+                let controller = controller.then(&pade(lat, self.path.pade_order, j)?);
+                let sys = rig.append(&forcing).append(&controller);
                 let w = Wiring::new(5 * j, 7 * j)
                     .connect(0, 6 * j, j, 1.0) // amplifier voltages from the controller
                     .connect(j, 0, 3 * j, 1.0) // sensors at the points

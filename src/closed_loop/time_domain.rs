@@ -8,6 +8,14 @@
 //! The structure (or rig) is discretised exactly (ZOH); the aero lags exactly for the held q̂̇ at the
 //! current V (V may change every step: a ramp). The acceleration sampled at t_k sees the input held over
 //! the previous step (the sensor cannot see the force being computed from it).
+//!
+//! Timing (`SignalPath::latency_s`): with zero latency the sample at t_k drives the plant over
+//! [t_k, t_k+1) (the computer is infinitely fast). With a one-sample latency the computer publishes at
+//! t_k+1 what it computed from the samples at t_k: the force references one sample late, and the
+//! controller's voltages one sample after the error they come from, as DwtAero and DwtController do in
+//! any master that reads outputs only after doStep. The computer is armed at the release: its first
+//! frame, [t_0, t_1), computes from zero inputs (so a master that never passes the outputs at t_0, as
+//! fmpy's SSP runner, and one that does, give the same run), and it acts on the samples from t_1 on.
 
 use super::aero_step::AeroStep;
 use super::linear::{Actuation, LinearLoop};
@@ -99,6 +107,8 @@ pub struct TimeLoop {
     comp: Option<Vec<f64>>,
     band: Option<Vec<ControllerRuntime>>,
     delay_samples: usize,
+    /// One-sample computational latency (see the module docs).
+    latency: bool,
     /// Estimator, minimum-state aero and force mapping, with the lag states.
     aero: AeroStep,
     /// The released static deflection at unit disturbance (physical state, largest point displacement 1).
@@ -188,8 +198,20 @@ impl TimeLoop {
             }
             None => None,
         };
+        let latency = match path.latency_s / step_s {
+            l if l == 0.0 => false,
+            l if (l - 1.0).abs() <= 1e-9 => true,
+            _ => {
+                return Err(super::invalid(
+                    "loop.latency_s",
+                    path.latency_s,
+                    format!("the time-domain loop models a latency of 0 or one step ({step_s} s)"),
+                ))
+            }
+        };
         let aero = AeroStep::new(&lin.aero, &lin.eq, lin.density_kg_m3);
-        let work = Work::new(j, delay_samples as usize, plant.n_outputs(), 1);
+        let line = delay_samples as usize + latency as usize;
+        let work = Work::new(j, line, plant.n_outputs(), aero.n_modes(), 1);
         Ok(TimeLoop {
             j,
             step_s,
@@ -200,6 +222,7 @@ impl TimeLoop {
                 .then(|| super::blocks::extrapolation(path.compensation_s, j).as_slice().to_vec()),
             band,
             delay_samples: delay_samples as usize,
+            latency,
             aero,
             w: work,
             pluck,
@@ -208,6 +231,16 @@ impl TimeLoop {
 
     pub fn step_s(&self) -> f64 {
         self.step_s
+    }
+
+    /// Whether the computer publishes one sample late (the FMU family's timing).
+    pub fn has_latency(&self) -> bool {
+        self.latency
+    }
+
+    /// Length of the shift register: the delay and the latency, in samples.
+    fn line(&self) -> usize {
+        self.delay_samples + self.latency as usize
     }
 
     pub fn n_points(&self) -> usize {
@@ -288,7 +321,7 @@ impl TimeLoop {
                 *s += yi * yi;
             }
             rec.displacement_m.extend_from_slice(&w.y[..j]);
-            rec.force_ref_n.extend_from_slice(&w.fb);
+            rec.force_ref_n.extend_from_slice(&w.f_pub);
             rec.force_n.extend_from_slice(&w.f_applied);
         }
         rec.sensor_rms = sq.iter().map(|s| (s / n_samples.max(1) as f64).sqrt()).collect();
@@ -308,7 +341,13 @@ impl TimeLoop {
             b.iter_mut().for_each(|r| r.reset());
         }
         self.aero.reset();
-        self.w = Work::new(self.j, self.delay_samples, self.plant.n_outputs(), settings.seed);
+        self.w = Work::new(
+            self.j,
+            self.line(),
+            self.plant.n_outputs(),
+            self.aero.n_modes(),
+            settings.seed,
+        );
     }
 
     /// One loop sample at flow velocity `v` (the sensors at t_k, the force held over [t_k, t_k+1)); with
@@ -340,7 +379,10 @@ impl TimeLoop {
                 *yi += s * nz;
             }
         }
+        // the computer's inputs: zero in its first frame when it publishes late (armed at the release)
+        let idle = self.latency && w.sample == 0;
         match &self.comp {
+            _ if idle => w.yc.iter_mut().for_each(|x| *x = 0.0),
             Some(c) => matvec(&mut w.yc, c, &w.y[..3 * j]),
             None => w.yc.copy_from_slice(&w.y[..3 * j]),
         }
@@ -356,20 +398,34 @@ impl TimeLoop {
         } else {
             w.fb.copy_from_slice(fref);
         }
-        // delay line: what was written delay_samples ago (now, without delay)
-        let delayed: &[f64] = if self.delay_samples == 0 {
-            &w.fb
-        } else {
-            let read = (w.head + 1) % (self.delay_samples + 1);
-            &w.ring[read * j..(read + 1) * j]
+        // shift register: what was written `ago` samples before this one (0: this sample's reference)
+        let line = self.delay_samples + self.latency as usize;
+        let ago = |w: &Work, m: usize| -> std::ops::Range<usize> {
+            let slot = (w.head + line + 1 - m) % (line + 1);
+            slot * j..(slot + 1) * j
         };
+        // what the computer publishes now (the latency) and what reaches the force path (and the delay)
+        if self.latency {
+            let r = ago(w, 1);
+            w.f_pub.copy_from_slice(&w.ring[r]);
+        } else {
+            w.f_pub.copy_from_slice(&w.fb);
+        }
+        let delayed: &[f64] = if line == 0 { &w.fb } else { &w.ring[ago(w, line)] };
         if self.controlled {
-            for ((e, r), f) in w.e.iter_mut().zip(delayed).zip(&w.y[3 * j..4 * j]) {
-                *e = r - f;
+            let measured = &w.y[3 * j..4 * j];
+            for ((e, r), f) in w.e.iter_mut().zip(delayed).zip(measured) {
+                *e = if idle { 0.0 } else { r - f };
             }
             let ctl = self.controller.as_mut().expect("controlled loop has a controller");
-            ctl.output(&w.e, &mut w.u);
-            w.f_applied.copy_from_slice(&w.y[3 * j..4 * j]);
+            if self.latency {
+                // the voltage computed now goes out at t_k+1; the one computed at t_k−1 drives this step
+                ctl.output(&w.e, &mut w.u_next);
+                w.u.copy_from_slice(&w.u_latched);
+            } else {
+                ctl.output(&w.e, &mut w.u);
+            }
+            w.f_applied.copy_from_slice(measured);
         } else {
             w.u.copy_from_slice(delayed);
             w.f_applied.copy_from_slice(&w.u);
@@ -388,7 +444,7 @@ impl TimeLoop {
                 filter.advance(&[*fr]);
             }
         }
-        let slots = self.delay_samples + 1;
+        let slots = self.delay_samples + self.latency as usize + 1;
         let head = w.head;
         w.ring[head * j..(head + 1) * j].copy_from_slice(&w.fb);
         w.head = (head + 1) % slots;
@@ -397,20 +453,25 @@ impl TimeLoop {
         }
         self.plant.advance(&w.u);
         w.u_prev.copy_from_slice(&w.u);
+        if self.latency {
+            w.u_latched.copy_from_slice(&w.u_next);
+            w.qh_pub.copy_from_slice(&self.aero.qh);
+        }
         w.sample += 1;
     }
 
     /// The last sample: point displacements as measured (j), the clean sensors [U; U̇; Ü] (3j), the force
-    /// references after the band limit (j), the forces on the structure (j) and the loop's drive (forces or
-    /// amplifier voltages, j).
+    /// references the computer publishes (after the band limit, before the delay: with latency, those of
+    /// the sample before), the forces on the structure (j) and the loop's drive (forces or amplifier
+    /// voltages, j).
     pub fn last(&self) -> SampleView<'_> {
         let j = self.j;
         SampleView {
             displacement_m: &self.w.y[..j],
             sensors: &self.w.y[..3 * j],
             sensors_clean: &self.w.y_clean,
-            modal_estimate: &self.aero.qh,
-            force_ref_n: &self.w.fb,
+            modal_estimate: if self.latency { &self.w.qh_pub } else { &self.aero.qh },
+            force_ref_n: &self.w.f_pub,
             force_n: &self.w.f_applied,
             drive: &self.w.u,
         }
@@ -431,6 +492,11 @@ impl TimeLoop {
             ring: self.w.ring.clone(),
             head: self.w.head,
             u_prev: self.w.u_prev.clone(),
+            latched: if self.latency {
+                [self.w.u_latched.as_slice(), &self.w.qh_pub].concat()
+            } else {
+                vec![]
+            },
             rng_seed: self.w.rng.get_seed(),
             rng_word_pos: self.w.rng.get_word_pos(),
             pending_noise: (self.w.noise_for == Some(self.w.sample)).then(|| self.w.noise.clone()),
@@ -449,8 +515,9 @@ impl TimeLoop {
             || !band_ok
             || st.lags.len() != self.aero.n_lags()
             || st.ring.len() != self.w.ring.len()
-            || st.head > self.delay_samples
+            || st.head > self.line()
             || st.u_prev.len() != self.j
+            || st.latched.len() != if self.latency { self.j + self.aero.n_modes() } else { 0 }
             || st.pending_noise.as_ref().is_some_and(|n| n.len() != 3 * self.j)
         {
             return Err(super::invalid(
@@ -473,6 +540,11 @@ impl TimeLoop {
         self.w.ring.copy_from_slice(&st.ring);
         self.w.head = st.head;
         self.w.u_prev.copy_from_slice(&st.u_prev);
+        if self.latency {
+            let (u, q) = st.latched.split_at(self.j);
+            self.w.u_latched.copy_from_slice(u);
+            self.w.qh_pub.copy_from_slice(q);
+        }
         self.w.rng = ChaCha8Rng::from_seed(st.rng_seed);
         self.w.rng.set_word_pos(st.rng_word_pos);
         match &st.pending_noise {
@@ -511,6 +583,10 @@ pub struct LoopState {
     pub ring: Vec<f64>,
     pub head: usize,
     pub u_prev: Vec<f64>,
+    /// With latency: the voltages computed at the last sample (j, they drive the next step) and the
+    /// estimate q̂ published with them (m); empty without.
+    #[serde(default)]
+    pub latched: Vec<f64>,
     pub rng_seed: [u8; 32],
     pub rng_word_pos: u128,
     /// The noise already drawn for the current sample (a state saved between prepare and commit).
@@ -533,6 +609,13 @@ struct Work {
     e: Vec<f64>,
     u: Vec<f64>,
     u_prev: Vec<f64>,
+    /// With latency: the voltages computed at this sample (published at the next), the ones computed at
+    /// the last sample (the drive now), and the estimate published now.
+    u_next: Vec<f64>,
+    u_latched: Vec<f64>,
+    qh_pub: Vec<f64>,
+    /// The force references the computer publishes at this sample.
+    f_pub: Vec<f64>,
     f_applied: Vec<f64>,
     /// The noise of sample `noise_for` (drawn once per sample).
     noise: Vec<f64>,
@@ -541,7 +624,7 @@ struct Work {
 }
 
 impl Work {
-    fn new(j: usize, delay_samples: usize, n_plant_outputs: usize, seed: u64) -> Work {
+    fn new(j: usize, line: usize, n_plant_outputs: usize, m: usize, seed: u64) -> Work {
         Work {
             sample: 0,
             y: vec![0.0; n_plant_outputs],
@@ -549,11 +632,15 @@ impl Work {
             yc: vec![0.0; 3 * j],
             v: f64::NAN,
             fb: vec![0.0; j],
-            ring: vec![0.0; j * (delay_samples + 1)],
+            ring: vec![0.0; j * (line + 1)],
             head: 0,
             e: vec![0.0; j],
             u: vec![0.0; j],
             u_prev: vec![0.0; j],
+            u_next: vec![0.0; j],
+            u_latched: vec![0.0; j],
+            qh_pub: vec![0.0; m],
+            f_pub: vec![0.0; j],
             f_applied: vec![0.0; j],
             noise: vec![0.0; 3 * j],
             noise_for: None,

@@ -33,6 +33,12 @@ pub struct ControlSpec {
     pub prewarp_hz: Option<f64>,
     /// The sampled loop's weighted norm must be within this (relative) of the continuous one.
     pub sampled_norm_tol: f64,
+    /// Whole samples between the controller reading its error and its voltage reaching the amplifier:
+    /// 0 (it computes and writes within the sample) or 1 (a real-time computer that writes at the end
+    /// of the frame what it read at its start: the FMU family's timing). The sampled-loop checks below
+    /// close the loop through that delay, so the accepted controller is the one for the loop that runs.
+    #[serde(default)]
+    pub latency_samples: usize,
 }
 
 impl Default for ControlSpec {
@@ -47,6 +53,7 @@ impl Default for ControlSpec {
             method: Method::Tustin,
             prewarp_hz: None,
             sampled_norm_tol: 0.05,
+            latency_samples: 0,
         }
     }
 }
@@ -118,6 +125,9 @@ pub struct ControllerDesign {
     pub closed_loop_abscissa: f64,
     /// Spectral radius of the sampled loop (discrete controller on the ZOH rig); < 1 is stable.
     pub discrete_loop_spectral_radius: f64,
+    /// The controller latency (whole samples) the sampled-loop checks closed the loop through.
+    #[serde(default)]
+    pub latency_samples: usize,
     pub gamma_steps: Vec<GammaStep>,
     /// Whole design (bound, γ-iteration, back-off, discretisation, sampled-loop check).
     pub synthesis_time_s: f64,
@@ -209,17 +219,31 @@ pub fn augmented(g: &StateSpace, w: &ChannelSystems) -> Result<AugmentedPlant, D
     .map_err(DesignError::Rig)
 }
 
-/// Spectral radius of the sampled loop: ZOH rig at the controller step, closed by u = K_d (−f).
-pub fn discrete_loop_radius(g: &StateSpace, k: &DiscreteController) -> Result<f64, DesignError> {
+/// Spectral radius of the sampled loop: ZOH rig at the controller step, closed by u = K_d (−f), with
+/// the voltage reaching the rig `latency` samples after the controller computed it (0 or 1).
+pub fn discrete_loop_radius(g: &StateSpace, k: &DiscreteController, latency: usize) -> Result<f64, DesignError> {
+    if latency > 1 {
+        return Err(DesignError::Sampled(format!(
+            "control latency of {latency} samples: only 0 or 1 is modelled"
+        )));
+    }
     let gd = crate::rig::discrete::zoh(&g.a, &g.b, &g.c, k.step_s).map_err(|e| DesignError::Rig(e.to_string()))?;
-    let (n, nk) = (gd.ad.nrows(), k.ss.n_states());
-    // e = −C x (reference zero), u = C_K ξ + D_K e.
-    let mut a = DMatrix::zeros(n + nk, n + nk);
-    a.view_mut((0, 0), (n, n))
-        .copy_from(&(&gd.ad - &gd.bd * &k.ss.d * &gd.c));
-    a.view_mut((0, n), (n, nk)).copy_from(&(&gd.bd * &k.ss.c));
+    let (n, nk, j) = (gd.ad.nrows(), k.ss.n_states(), k.ss.n_outputs());
+    let nl = latency * j;
+    // e = −C x (reference zero), u = C_K ξ + D_K e; with latency the rig is held at w, and w ← u.
+    let mut a = DMatrix::zeros(n + nk + nl, n + nk + nl);
     a.view_mut((n, 0), (nk, n)).copy_from(&(-(&k.ss.b * &gd.c)));
     a.view_mut((n, n), (nk, nk)).copy_from(&k.ss.a);
+    if latency == 0 {
+        a.view_mut((0, 0), (n, n))
+            .copy_from(&(&gd.ad - &gd.bd * &k.ss.d * &gd.c));
+        a.view_mut((0, n), (n, nk)).copy_from(&(&gd.bd * &k.ss.c));
+    } else {
+        a.view_mut((0, 0), (n, n)).copy_from(&gd.ad);
+        a.view_mut((0, n + nk), (n, j)).copy_from(&gd.bd);
+        a.view_mut((n + nk, 0), (j, n)).copy_from(&(-(&k.ss.d * &gd.c)));
+        a.view_mut((n + nk, n), (j, nk)).copy_from(&k.ss.c);
+    }
     Ok(crate::linalg::eigenvalues(&a, "sampled closed loop")?
         .iter()
         .map(|z| z.norm())
@@ -256,9 +280,9 @@ pub fn design(rig: &RigDesign, spec: &ControlSpec) -> Result<ControllerDesign, D
     let mut backoff = BACKOFF.iter();
     let (discrete, radius, sampled) = loop {
         let discrete = discretise::discretise(&sol.controller, spec.sample_time_s, spec.method, prewarp)?;
-        let radius = discrete_loop_radius(&g, &discrete)?;
+        let radius = discrete_loop_radius(&g, &discrete, spec.latency_samples)?;
         let sampled = if radius < 1.0 {
-            Some(super::sampled::weighted_norm(&g, &w, &discrete).map_err(DesignError::Sampled)?)
+            Some(super::sampled::weighted_norm(&g, &w, &discrete, spec.latency_samples).map_err(DesignError::Sampled)?)
         } else {
             None
         };
@@ -317,6 +341,7 @@ pub fn design(rig: &RigDesign, spec: &ControlSpec) -> Result<ControllerDesign, D
         augmented_states: aug.p.n_states(),
         closed_loop_abscissa: sol.closed_loop_abscissa,
         discrete_loop_spectral_radius: radius,
+        latency_samples: spec.latency_samples,
         gamma_steps: steps,
         synthesis_time_s,
         gamma_iteration_time_s,

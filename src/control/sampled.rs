@@ -16,6 +16,7 @@ struct Loop {
     w: [Vec<FrequencyEvaluator>; 3],
     step_s: f64,
     p: usize,
+    latency: i32,
 }
 
 impl Loop {
@@ -26,6 +27,8 @@ impl Loop {
         let (Some(g), Some(k)) = (self.g.eval(z), self.k.eval(z)) else {
             return f64::INFINITY;
         };
+        // the voltage reaches the rig `latency` samples late: G_d z^−L (|z^−L| = 1, so K S keeps its norm)
+        let g = g * z.powi(-self.latency);
         let p = self.p;
         let Some(sens) = (DMatrix::identity(p, p) + &g * &k).try_inverse() else {
             return f64::INFINITY;
@@ -49,9 +52,15 @@ impl Loop {
     }
 }
 
-/// The sampled loop's weighted norm and where it peaks (rad/s). The loop must be stable
-/// (check its spectral radius first): the sweep measures, it does not prove stability.
-pub fn weighted_norm(g: &StateSpace, w: &ChannelSystems, k: &DiscreteController) -> Result<NormResult, String> {
+/// The sampled loop's weighted norm and where it peaks (rad/s), with the controller's voltage reaching
+/// the rig `latency` samples after it is computed. The loop must be stable (check its spectral radius
+/// first): the sweep measures, it does not prove stability.
+pub fn weighted_norm(
+    g: &StateSpace,
+    w: &ChannelSystems,
+    k: &DiscreteController,
+    latency: usize,
+) -> Result<NormResult, String> {
     let gd = crate::rig::discrete::zoh(&g.a, &g.b, &g.c, k.step_s).map_err(|e| e.to_string())?;
     let gd = StateSpace {
         a: gd.ad,
@@ -69,6 +78,7 @@ pub fn weighted_norm(g: &StateSpace, w: &ChannelSystems, k: &DiscreteController)
         ],
         step_s: k.step_s,
         p: g.n_outputs(),
+        latency: latency as i32,
     };
     let nyq = std::f64::consts::PI / k.step_s;
     // Log grid, 60 points per decade from 1e-3 Hz to Nyquist, plus the angle of every discrete

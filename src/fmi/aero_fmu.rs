@@ -1,8 +1,15 @@
 //! DwtAero: the loop's aerodynamic path alone. Inputs the point displacements, velocities and
 //! accelerations and the flow velocity; outputs the force references f_ref = P f̄(q̂, V) through the
-//! estimator (eq 27), the minimum-state aero and the force mapping (eq 28). The references depend
-//! directly on every input (feed-through); the lag states advance exactly over any communication step
-//! with the inputs held, so any step size is accepted.
+//! estimator (eq 27), the minimum-state aero and the force mapping (eq 28).
+//!
+//! It runs as the DWT's real-time computer does, with a one-step computational latency: doStep computes
+//! f_ref and q̂ from the inputs set before it and the lag states at the start of the step, advances the
+//! lags exactly over the step with the inputs held (any step size), and publishes f_ref and q̂ at its
+//! end. So no output depends directly on an input, and a master that reads outputs only after doStep
+//! (FMI 2.0 §4.2.4) runs it as DwtLoop does. The outputs are 0 until the first step ends, and the first
+//! step after initialization computes from zero inputs (the computer is armed at the release, as in
+//! `closed_loop::time_domain`), so masters that pass the outputs at the start time and masters that
+//! start every connection at 0 give the same run.
 
 use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
 use super::state_bytes::{StateReader, StateWriter};
@@ -43,7 +50,12 @@ pub struct AeroFmu {
     step: AeroStep,
     v: f64,
     y: Vec<f64>,
-    stale: bool,
+    /// What the last step published: force references (j) and the estimate q̂ (m).
+    f_pub: Vec<f64>,
+    qh_pub: Vec<f64>,
+    /// A step has been taken since initialization (the first one computes from zero inputs).
+    armed: bool,
+    zeros: Vec<f64>,
 }
 
 fn variables(d: &AeroFmuDesign) -> (VariableTable, Vec<Role>) {
@@ -132,26 +144,23 @@ impl AeroFmu {
         }
         let (table, roles) = variables(&design);
         let step = AeroStep::new(&design.aero, &design.eq, design.density_kg_m3);
+        let (j, m) = (design.eq.n_points, design.eq.n_aero_modes);
         Ok(AeroFmu {
             v: design.start_velocity_m_s,
-            y: vec![0.0; 3 * design.eq.n_points],
+            y: vec![0.0; 3 * j],
+            f_pub: vec![0.0; j],
+            qh_pub: vec![0.0; m],
+            armed: false,
+            zeros: vec![0.0; 3 * j],
             design,
             table,
             roles,
             step,
-            stale: true,
         })
     }
 
     fn role(&self, vr: u32) -> Result<Role, FmiError> {
         role_at(&self.roles, vr, "DwtAero")
-    }
-
-    fn refresh(&mut self) {
-        if self.stale {
-            self.step.forces(&self.y, self.v);
-            self.stale = false;
-        }
     }
 }
 
@@ -165,14 +174,8 @@ impl FmuModel for AeroFmu {
             Role::Velocity => self.v,
             Role::Density => self.step.density_kg_m3,
             Role::Sensor(k) => self.y[k],
-            Role::ForceRef(i) => {
-                self.refresh();
-                self.step.fref[i]
-            }
-            Role::Estimate(r) => {
-                self.refresh();
-                self.step.qh[r]
-            }
+            Role::ForceRef(i) => self.f_pub[i],
+            Role::Estimate(r) => self.qh_pub[r],
         })
     }
 
@@ -188,7 +191,6 @@ impl FmuModel for AeroFmu {
                 )))
             }
         }
-        self.stale = true;
         Ok(())
     }
 
@@ -197,9 +199,12 @@ impl FmuModel for AeroFmu {
     }
 
     fn do_step(&mut self, step_s: f64) -> Result<(), FmiError> {
-        self.refresh();
+        let y = if self.armed { &self.y } else { &self.zeros };
+        self.step.forces(y, self.v);
         self.step.advance(self.v, step_s);
-        self.stale = true;
+        self.f_pub.copy_from_slice(&self.step.fref);
+        self.qh_pub.copy_from_slice(&self.step.qh);
+        self.armed = true;
         Ok(())
     }
 
@@ -208,26 +213,15 @@ impl FmuModel for AeroFmu {
         self.step.density_kg_m3 = self.design.density_kg_m3;
         self.v = self.design.start_velocity_m_s;
         self.y.iter_mut().for_each(|v| *v = 0.0);
-        self.stale = true;
+        self.f_pub.iter_mut().for_each(|v| *v = 0.0);
+        self.qh_pub.iter_mut().for_each(|v| *v = 0.0);
+        self.armed = false;
         Ok(())
     }
 
-    /// f_ref depends on V and on each sensor that reaches it; q̂ on the displacements only (eq 27).
+    /// None: the outputs are what the last step published (the one-step latency).
     fn output_dependencies(&self) -> Vec<Vec<u32>> {
-        let j = self.design.eq.n_points;
-        let sensor_vr = |k: usize| k as u32 + 3; // 1 = flow_velocity, 2 = density, then 3j sensors
-        let through = self.step.feeds_through();
-        let est = &self.design.eq.estimator;
-        let mut out = Vec::new();
-        for _ in 0..j {
-            let mut deps = vec![1];
-            deps.extend((0..3 * j).filter(|k| through[*k]).map(sensor_vr));
-            out.push(deps);
-        }
-        for r in 0..self.design.eq.n_aero_modes {
-            out.push((0..j).filter(|p| est[(r, *p)] != 0.0).map(sensor_vr).collect());
-        }
-        out
+        vec![vec![]; self.design.eq.n_points + self.design.eq.n_aero_modes]
     }
 
     fn save_state(&self, w: &mut StateWriter) {
@@ -235,6 +229,9 @@ impl FmuModel for AeroFmu {
         w.f64(self.v);
         w.f64s(&self.y);
         w.f64s(&self.step.xa);
+        w.f64s(&self.f_pub);
+        w.f64s(&self.qh_pub);
+        w.u32(self.armed as u32);
     }
 
     fn check_state(&self, r: &mut StateReader) -> Result<(), FmiError> {
@@ -242,32 +239,59 @@ impl FmuModel for AeroFmu {
     }
 
     fn load_state(&mut self, r: &mut StateReader) -> Result<(), FmiError> {
-        let (rho, v, y, xa) = self.parse(r)?;
-        self.step.density_kg_m3 = rho;
-        self.v = v;
-        self.y = y;
-        self.step.xa = xa;
-        self.stale = true;
+        let p = self.parse(r)?;
+        self.step.density_kg_m3 = p.rho;
+        self.v = p.v;
+        self.y = p.y;
+        self.step.xa = p.xa;
+        self.f_pub = p.f_pub;
+        self.qh_pub = p.qh_pub;
+        self.armed = p.armed;
         Ok(())
     }
 }
 
+/// What a DwtAero FMU state holds.
+struct Saved {
+    rho: f64,
+    v: f64,
+    y: Vec<f64>,
+    xa: Vec<f64>,
+    f_pub: Vec<f64>,
+    qh_pub: Vec<f64>,
+    armed: bool,
+}
+
 impl AeroFmu {
-    #[allow(clippy::type_complexity)]
-    fn parse(&self, r: &mut StateReader) -> Result<(f64, f64, Vec<f64>, Vec<f64>), FmiError> {
+    fn parse(&self, r: &mut StateReader) -> Result<Saved, FmiError> {
         let rho = r.f64("density")?;
         let v = r.f64("flow_velocity")?;
         let y = r.f64s(self.y.len(), "sensor inputs")?;
         let xa = r.f64s(self.step.n_lags(), "lag states")?;
+        let f_pub = r.f64s(self.f_pub.len(), "published force references")?;
+        let qh_pub = r.f64s(self.qh_pub.len(), "published estimate")?;
+        let armed = match r.u32("armed")? {
+            0 => false,
+            1 => true,
+            k => return Err(fmi_error(format!("FMU state: armed flag {k}"))),
+        };
         r.finish()?;
         if !(rho.is_finite() && rho >= 0.0 && v.is_finite() && v > 0.0) {
             return Err(fmi_error(format!(
                 "FMU state holds density = {rho}, flow_velocity = {v} (need >= 0 and > 0)"
             )));
         }
-        if y.iter().chain(&xa).any(|x| !x.is_finite()) {
-            return Err(fmi_error("FMU state holds non-finite inputs or lag states"));
+        if y.iter().chain(&xa).chain(&f_pub).chain(&qh_pub).any(|x| !x.is_finite()) {
+            return Err(fmi_error("FMU state holds non-finite inputs, lag states or outputs"));
         }
-        Ok((rho, v, y, xa))
+        Ok(Saved {
+            rho,
+            v,
+            y,
+            xa,
+            f_pub,
+            qh_pub,
+            armed,
+        })
     }
 }

@@ -1,7 +1,14 @@
 //! DwtController: the discrete H∞ force controller alone (eq 18, discretised at its own sample time).
 //! Inputs the force references and the measured exciter forces, outputs the amplifier voltages
-//! u = C x + D (f_ref − f); with D ≠ 0 the voltages depend directly on both inputs. Communication
-//! steps are whole multiples of the sample time; the error is held over a step.
+//! u = C x + D (f_ref − f). Communication steps are whole multiples of the sample time; the error is
+//! held over a step.
+//!
+//! It runs as the DWT's real-time computer does, with a one-sample computational latency: doStep
+//! computes u at each controller sample of the step from the error set before it and publishes, at the
+//! end of the step, the u of its last sample. So the voltages do not depend directly on the inputs
+//! (D ≠ 0 acts one step later), and the controller was designed for that loop (the sampled rig with the
+//! one-sample delay, `control::design`). The voltages are 0 until the first step ends, and the first
+//! step after initialization computes from a zero error (armed at the release, as DwtAero).
 
 use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
 use super::state_bytes::{StateReader, StateWriter};
@@ -26,8 +33,10 @@ pub struct ControllerFmu {
     f_meas: Vec<f64>,
     e: Vec<f64>,
     u: Vec<f64>,
-    /// The inputs changed since `u` was computed.
-    stale: bool,
+    /// The voltages the last step published.
+    u_pub: Vec<f64>,
+    /// A step has been taken since initialization (the first one computes from a zero error).
+    armed: bool,
 }
 
 fn variables(j: usize) -> (VariableTable, Vec<Role>) {
@@ -98,7 +107,8 @@ impl ControllerFmu {
             f_meas: vec![0.0; j],
             e: vec![0.0; j],
             u: vec![0.0; j],
-            stale: true,
+            u_pub: vec![0.0; j],
+            armed: false,
         })
     }
 
@@ -108,16 +118,6 @@ impl ControllerFmu {
 
     fn role(&self, vr: u32) -> Result<Role, FmiError> {
         role_at(&self.roles, vr, "DwtController")
-    }
-
-    fn refresh(&mut self) {
-        if self.stale {
-            for ((e, r), f) in self.e.iter_mut().zip(&self.f_ref).zip(&self.f_meas) {
-                *e = r - f;
-            }
-            self.stepper.output(&self.e, &mut self.u);
-            self.stale = false;
-        }
     }
 }
 
@@ -130,10 +130,7 @@ impl FmuModel for ControllerFmu {
         Ok(match self.role(vr)? {
             Role::ForceRef(i) => self.f_ref[i],
             Role::Measured(i) => self.f_meas[i],
-            Role::Voltage(i) => {
-                self.refresh();
-                self.u[i]
-            }
+            Role::Voltage(i) => self.u_pub[i],
         })
     }
 
@@ -148,7 +145,6 @@ impl FmuModel for ControllerFmu {
                 )))
             }
         }
-        self.stale = true;
         Ok(())
     }
 
@@ -163,11 +159,15 @@ impl FmuModel for ControllerFmu {
                 "communication step {step_s} s is not a whole multiple of the controller's sample time {dt} s"
             ))
         })?;
-        self.refresh();
+        for ((e, r), f) in self.e.iter_mut().zip(&self.f_ref).zip(&self.f_meas) {
+            *e = if self.armed { r - f } else { 0.0 };
+        }
         for _ in 0..n {
+            self.stepper.output(&self.e, &mut self.u);
             self.stepper.advance(&self.e);
         }
-        self.stale = true;
+        self.u_pub.copy_from_slice(&self.u);
+        self.armed = true;
         Ok(())
     }
 
@@ -176,33 +176,22 @@ impl FmuModel for ControllerFmu {
         self.stepper.reset(&zero);
         self.f_ref.iter_mut().for_each(|v| *v = 0.0);
         self.f_meas.iter_mut().for_each(|v| *v = 0.0);
-        self.stale = true;
+        self.u_pub.iter_mut().for_each(|v| *v = 0.0);
+        self.armed = false;
         Ok(())
     }
 
-    /// u_i depends on e_p wherever D_ip ≠ 0, so on both f_ref[p] and f[p].
+    /// None: the voltages are what the last step published (the one-sample latency).
     fn output_dependencies(&self) -> Vec<Vec<u32>> {
-        let j = self.f_ref.len();
-        let d = &self.design.ss.d;
-        (0..j)
-            .map(|i| {
-                let mut deps: Vec<u32> = Vec::new();
-                for p in 0..j {
-                    if d[(i, p)] != 0.0 {
-                        deps.push(p as u32 + 1);
-                        deps.push((j + p) as u32 + 1);
-                    }
-                }
-                deps.sort_unstable();
-                deps
-            })
-            .collect()
+        vec![vec![]; self.f_ref.len()]
     }
 
     fn save_state(&self, w: &mut StateWriter) {
         w.f64s(&self.stepper.internal_state());
         w.f64s(&self.f_ref);
         w.f64s(&self.f_meas);
+        w.f64s(&self.u_pub);
+        w.u32(self.armed as u32);
     }
 
     fn check_state(&self, r: &mut StateReader) -> Result<(), FmiError> {
@@ -210,26 +199,40 @@ impl FmuModel for ControllerFmu {
     }
 
     fn load_state(&mut self, r: &mut StateReader) -> Result<(), FmiError> {
-        let (x, f_ref, f_meas) = self.parse(r)?;
+        let (x, f_ref, f_meas, u_pub, armed) = self.parse(r)?;
         self.stepper.set_internal_state(&x);
         self.f_ref = f_ref;
         self.f_meas = f_meas;
-        self.stale = true;
+        self.u_pub = u_pub;
+        self.armed = armed;
         Ok(())
     }
 }
 
 impl ControllerFmu {
     #[allow(clippy::type_complexity)]
-    fn parse(&self, r: &mut StateReader) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), FmiError> {
+    fn parse(&self, r: &mut StateReader) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, bool), FmiError> {
         let j = self.f_ref.len();
         let x = r.f64s(self.stepper.n_states(), "controller states")?;
         let f_ref = r.f64s(j, "force references")?;
         let f_meas = r.f64s(j, "measured forces")?;
+        let u_pub = r.f64s(j, "published voltages")?;
+        let armed = match r.u32("armed")? {
+            0 => false,
+            1 => true,
+            k => return Err(fmi_error(format!("FMU state: armed flag {k}"))),
+        };
         r.finish()?;
-        if x.iter().chain(&f_ref).chain(&f_meas).any(|v| !v.is_finite()) {
-            return Err(fmi_error("FMU state holds non-finite controller states or inputs"));
+        if x.iter()
+            .chain(&f_ref)
+            .chain(&f_meas)
+            .chain(&u_pub)
+            .any(|v| !v.is_finite())
+        {
+            return Err(fmi_error(
+                "FMU state holds non-finite controller states, inputs or outputs",
+            ));
         }
-        Ok((x, f_ref, f_meas))
+        Ok((x, f_ref, f_meas, u_pub, armed))
     }
 }

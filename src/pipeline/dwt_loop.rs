@@ -146,10 +146,23 @@ impl LoopSetup {
         &self,
         spec: &crate::dwt_flutter::LoopSpec,
     ) -> Result<(crate::rig::RigDesign, crate::control::ControllerDesign), LoopError> {
+        self.loop_controller_with_latency(spec, 0)
+    }
+
+    /// The same, designed for a loop whose voltages reach the amplifiers `latency_samples` controller
+    /// samples after the error they come from (`ControlSpec::latency_samples`).
+    pub fn loop_controller_with_latency(
+        &self,
+        spec: &crate::dwt_flutter::LoopSpec,
+        latency_samples: usize,
+    ) -> Result<(crate::rig::RigDesign, crate::control::ControllerDesign), LoopError> {
         let rig =
             crate::closed_loop::loop_rig(&self.truth, spec, std::slice::from_ref(&self.exciter), self.rig_step_s)?;
-        let design =
-            crate::control::design::design(&rig, &self.control).map_err(|e| LoopError::Control(e.to_string()))?;
+        let control = crate::control::ControlSpec {
+            latency_samples,
+            ..self.control.clone()
+        };
+        let design = crate::control::design::design(&rig, &control).map_err(|e| LoopError::Control(e.to_string()))?;
         Ok((rig, design))
     }
 }

@@ -28,6 +28,10 @@ pub const MODAL_POINTS_FORMAT: &str = "dwt-modal-points/1";
 const SCAN_POINTS: usize = 80;
 /// Delays of family.json's delay study (s): whole loop steps at 10 kHz.
 const DELAY_STUDY_S: [f64; 4] = [0.0, 0.5e-3, 1e-3, 2e-3];
+/// The family's computational latency in loop steps: DwtAero and DwtController publish at the end of
+/// the step what they computed from its inputs, so any FMI 2.0 master reproduces DwtLoop (which runs
+/// the same timing by default), and the controller is designed for the loop with that delay.
+pub const LATENCY_SAMPLES: usize = 1;
 
 /// One connection of the three-FMU system: (from FMU, output, to FMU, input).
 pub type Connection = (String, String, String, String);
@@ -57,6 +61,12 @@ pub struct FamilyInfo {
     pub ideal_loop_flutter_frequency_hz: Option<f64>,
     pub controlled_loop_flutter_speed_m_s: Option<f64>,
     pub controlled_loop_flutter_frequency_hz: Option<f64>,
+    /// The computational latency the speeds above include (s: one loop step).
+    pub latency_s: f64,
+    /// The same linear loops (same controller) without the latency: what the latency costs.
+    pub ideal_loop_flutter_speed_zero_latency_m_s: Option<f64>,
+    pub controlled_loop_flutter_speed_zero_latency_m_s: Option<f64>,
+    /// Flutter speeds with a master's delay on the aero -> controller connection, on top of the latency.
     pub delay_study: Vec<DelayPoint>,
     pub connections: Vec<Connection>,
 }
@@ -154,12 +164,13 @@ pub fn family_of(s: &LoopSetup) -> Result<FmuFamily, LoopError> {
         aero_mode_list: sec.aero_mode_list.clone(),
     };
     let aero = s.loop_aero_in(&spec.aero_mode_indices())?;
-    let (rig, cdesign) = s.loop_controller(&spec)?;
+    let (rig, cdesign) = s.loop_controller_with_latency(&spec, LATENCY_SAMPLES)?;
     family_from(s, &spec, &aero, &rig, &cdesign)
 }
 
 /// The family of a loop whose points, aero model and controller are already designed (the demo hands its
-/// own over, so nothing is designed twice).
+/// own over, so nothing is designed twice; a controller designed without the family's latency is
+/// designed again with it).
 pub fn family_from(
     s: &LoopSetup,
     spec: &LoopSpec,
@@ -172,18 +183,34 @@ pub fn family_from(
         shape_noise: 0.0,
         ..spec.clone()
     };
-    let path = SignalPath::delay(0.0);
+    let redesigned;
+    let cdesign = if cdesign.latency_samples == LATENCY_SAMPLES {
+        cdesign
+    } else {
+        redesigned = s.loop_controller_with_latency(&spec, LATENCY_SAMPLES)?.1;
+        &redesigned
+    };
+    let step_s = cdesign.discrete.step_s;
+    let latency_s = LATENCY_SAMPLES as f64 * step_s;
+    let path = SignalPath::delay(0.0).with_latency(latency_s);
     let lin = closed_loop::controlled(&s.truth, &s.candidates, &spec, aero, path, rig, &cdesign.controller)?;
     let ideal = closed_loop::ideal(&s.truth, &s.candidates, &spec, aero, path)?;
     let v = &s.truth.settings.velocities_m_s;
     let (v_lo, v_hi) = (v[0], v[v.len() - 1]);
     let onset = |l: &closed_loop::LinearLoop| l.onset(v_lo, v_hi, SCAN_POINTS).map_err(LoopError::Numerical);
+    let without_latency = |l: &closed_loop::LinearLoop| {
+        let mut l = l.clone();
+        l.path.latency_s = 0.0;
+        onset(&l)
+    };
     let ideal_onset = onset(&ideal)?;
     let controlled_onset = onset(&lin)?;
+    let ideal_zero_latency = without_latency(&ideal)?;
+    let controlled_zero_latency = without_latency(&lin)?;
     let mut delay_study = Vec::new();
     for d in DELAY_STUDY_S {
         let mut l = lin.clone();
-        l.path = SignalPath::delay(d);
+        l.path = SignalPath::delay(d).with_latency(latency_s);
         let o = if d == 0.0 { controlled_onset } else { onset(&l)? };
         delay_study.push(DelayPoint {
             delay_s: d,
@@ -191,7 +218,6 @@ pub fn family_from(
             frequency_hz: o.map(|o| o.frequency_hz),
         });
     }
-    let step_s = cdesign.discrete.step_s;
     let v_ref = s.truth.reference.velocity_m_s;
     let start_v = 0.9 * v_ref;
     let points = spec.points.clone();
@@ -256,6 +282,9 @@ pub fn family_from(
         ideal_loop_flutter_frequency_hz: ideal_onset.map(|o| o.frequency_hz),
         controlled_loop_flutter_speed_m_s: controlled_onset.map(|o| o.velocity_m_s),
         controlled_loop_flutter_frequency_hz: controlled_onset.map(|o| o.frequency_hz),
+        latency_s,
+        ideal_loop_flutter_speed_zero_latency_m_s: ideal_zero_latency.map(|o| o.velocity_m_s),
+        controlled_loop_flutter_speed_zero_latency_m_s: controlled_zero_latency.map(|o| o.velocity_m_s),
         delay_study,
         connections: connections(points.len()),
     };

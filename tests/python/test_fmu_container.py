@@ -1,19 +1,19 @@
-"""DwtRig + DwtAero + DwtController in an fmu-manipulation-toolbox 2.0 container (issue 12), built in the
-test with `fmucontainer` from a JSON description with family.json's links (no delay), run with fmpy, and
-compared with the Python master.
+"""DwtRig + DwtAero + DwtController in an fmu-manipulation-toolbox 2.0 container (issues 12, 20), built
+in the test with `fmucontainer` from a JSON description with family.json's links (no delay), run with
+fmpy, and compared with DwtLoop and with the Python master.
 
 How the container steps (fmu_manipulation_toolbox container.c, and measured here): it never reads an
-output between setting an input and stepping, so it cannot run the contract's Gauss-Seidel order.
+output between setting an input and stepping.
 - default ("parallel") mode: every FMU gets its inputs from the container's copies, all step, then all
-  outputs are copied: a Jacobi scheme. DwtRig has no feed-through, so its outputs reach DwtAero without
-  lag, but force_reference reaches the controller one step late and amplifier_voltage the rig one more
-  step late (exciter_force: one step). The links add these whole-step lags, nothing else.
+  outputs are copied: a Jacobi scheme. DwtRig has no feed-through, and DwtAero and DwtController publish
+  at the end of a step (a one-step latency), so this is DwtLoop's own timing: it must reproduce DwtLoop
+  to round-off, on both cases.
 - "sequential" mode: each FMU in turn sets its inputs, steps, gives its outputs; the aero and the
-  controller then step with the inputs of the end of the step.
-- initialisation: the FMUs leave initialisation in link order (the loop is cut before DwtRig) and
-  their outputs are propagated, so the first step starts from one Gauss-Seidel pass at t = 0.
-The master reproduces both schemes exactly (scheme="jacobi"/"sequential", jacobi_start="propagate"), so
-the container must match it to round-off; we also report how far it is from the contract's order.
+  controller then step with the rig's outputs of the end of the step. That is another loop, which the
+  master's scheme="sequential" reproduces exactly.
+- initialisation: the FMUs leave initialisation in link order and their outputs are propagated, so the
+  first step gets the outputs at t = 0 (fmpy's SSP runner gives zeros; DwtAero and DwtController ignore
+  their first step's inputs, so both give the same run).
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ import pytest
 
 import dwt_reference as ref
 from conftest import report
-from fmu_family import family_dir, family_info
+from fmu_family import FAMILY_CASES, family_dir, family_info
 
 sys.path.insert(0, str(ref.REPO_ROOT / "examples" / "python"))
 from dwt_master import LOOP3, Master, Unit, rel_rms_error  # noqa: E402
@@ -40,10 +40,10 @@ OUTPUTS = {"point_displacement": "DwtRig", "force_reference": "DwtAero",
            "amplifier_voltage": "DwtController", "exciter_force": "DwtRig"}
 
 
-def build_container(tmp: Path, fam: dict, sequential: bool) -> Path:
+def build_container(tmp: Path, case: str, fam: dict, sequential: bool) -> Path:
     """fmucontainer -container desc.json -fmu-directory tmp: the container of the three FMUs."""
     for name in LOOP3:
-        shutil.copy(family_dir(CASE) / f"{name}.fmu", tmp / f"{name}.fmu")
+        shutil.copy(family_dir(case) / f"{name}.fmu", tmp / f"{name}.fmu")
     j = len(fam["points"])
     desc = {
         "name": "DwtContainer.fmu", "step_size": fam["step_s"], "mt": False, "sequential": sequential,
@@ -85,29 +85,42 @@ def by_kind(err: dict) -> str:
     return ", ".join(f"{k} {max(e for n, e in err.items() if n.startswith(k + '[')):.1e}" for k in kinds)
 
 
-@pytest.fixture(scope="module")
-def fam():
-    return family_info(CASE)
-
-
-@pytest.mark.parametrize("mode", ["parallel", "sequential"])
-def test_container_matches_master(fam, tmp_path, mode):
+def container_run(case: str, tmp: Path, sequential: bool):
+    fam = family_info(case)
     h = fam["step_s"]
     n = int(round(STOP_S / h))
     v = 0.95 * fam["controlled_loop_flutter_speed_m_s"]
     j = len(fam["points"])
     outs = [f"{k}[{i}]" for k in OUTPUTS for i in range(1, j + 1)]
-    (tmp_path / "build").mkdir()
-    fmu = build_container(tmp_path / "build", fam, sequential=(mode == "sequential"))
-    y = run_container(fmu, tmp_path / "unzip", v, h, n, outs)
+    (tmp / "build").mkdir()
+    fmu = build_container(tmp / "build", case, fam, sequential=sequential)
+    return fam, v, outs, run_container(fmu, tmp / "unzip", v, h, n, outs)
+
+
+@pytest.mark.parametrize("case", FAMILY_CASES)
+def test_parallel_container_reproduces_dwtloop(case, tmp_path):
+    fam, v, outs, y = container_run(case, tmp_path, sequential=False)
+    with Master(family_dir(case), loop=True, unzip_root=tmp_path / "loop") as m:
+        loop = m.run(v, STOP_S, outs)
+    late = loop.kind("point_displacement")[-int(0.2 / fam["step_s"]):]
+    assert np.sqrt(np.mean(late**2)) > 1e-9, f"{case}: DwtLoop's response died out"
+    err = {o: rel_rms_error(y[:, k], loop[o]) for k, o in enumerate(outs)}
+    report(f"{case}: container (parallel) at {v:.2f} m/s, h = {fam['step_s']}, {STOP_S} s vs DwtLoop: worst RMS "
+           "error " + by_kind(err))
+    bad = {o: e for o, e in err.items() if not e < 1e-9}
+    assert not bad, f"{case}: the parallel container differs from DwtLoop by more than 1e-9 RMS: {bad}"
+
+
+def test_sequential_container_matches_master(tmp_path):
+    fam, v, outs, y = container_run(CASE, tmp_path, sequential=True)
     with Master(family_dir(CASE), unzip_root=tmp_path / "master") as m:
-        same = m.run(v, STOP_S, outs, scheme="jacobi" if mode == "parallel" else "sequential",
-                     jacobi_start="propagate")
-        gs = m.run(v, STOP_S, outs)
+        same = m.run(v, STOP_S, outs, scheme="sequential")
+    with Master(family_dir(CASE), loop=True, unzip_root=tmp_path / "loop") as m:
+        loop = m.run(v, STOP_S, outs)
     err = {o: rel_rms_error(y[:, k], same[o]) for k, o in enumerate(outs)}
-    err_gs = {o: rel_rms_error(y[:, k], gs[o]) for k, o in enumerate(outs)}
+    err_loop = {o: rel_rms_error(y[:, k], loop[o]) for k, o in enumerate(outs)}
     w = max(err.items(), key=lambda x: x[1])
-    report(f"container ({mode}) at {v:.2f} m/s, h = {h}: worst RMS error vs master in the same scheme "
-           f"{w[1]:.2e} ({w[0]}); vs master in the contract's Gauss-Seidel order: " + by_kind(err_gs))
-    # The same scheme on the same FMUs: round-off only. 1e-6 is far below 1 % and far above round-off.
-    assert w[1] < 1e-6, f"container ({mode}) differs from the master in its own scheme by {w[1]:.2e} RMS ({w[0]})"
+    report(f"container (sequential) at {v:.2f} m/s: worst RMS error vs master in the same scheme {w[1]:.2e} "
+           f"({w[0]}); vs DwtLoop (another loop): " + by_kind(err_loop))
+    # The same scheme on the same FMUs: round-off only.
+    assert w[1] < 1e-9, f"container (sequential) differs from the master in its own scheme by {w[1]:.2e} RMS ({w[0]})"

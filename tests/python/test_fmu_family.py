@@ -318,7 +318,8 @@ def test_integer_boolean_and_tunable_variables():
     s.fmu.enterInitializationMode()
     vr = s.vr
     assert s.fmu.getInteger([vr["noise_model"], vr["seed"]]) == [1, 1]
-    assert s.fmu.getBoolean([vr["delay_compensation"]]) == [False]
+    # the one-step computational latency is on by default (the split family's timing)
+    assert s.fmu.getBoolean([vr["delay_compensation"], vr["computational_latency"]]) == [False, True]
     s.fmu.setInteger([vr["seed"]], [42])
     s.fmu.setBoolean([vr["delay_compensation"]], [True])
     assert s.fmu.getInteger([vr["seed"]]) == [42] and s.fmu.getBoolean([vr["delay_compensation"]]) == [True]

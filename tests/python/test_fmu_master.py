@@ -1,13 +1,18 @@
-"""DwtRig + DwtAero + DwtController wired by examples/python/dwt_master.py against DwtLoop (issue 12).
+"""DwtRig + DwtAero + DwtController wired by examples/python/dwt_master.py against DwtLoop (issues 12, 20).
 
-a. At h = step_s and below flutter, the three FMUs in the contract's Gauss-Seidel order reproduce
-   DwtLoop's outputs (the contract says they are equal at every t_k; we allow 1 % RMS). Both cases.
+a. At h = step_s and below flutter, the three FMUs in the master's Jacobi scheme (FMI 2.0: outputs read
+   only after doStep) reproduce DwtLoop's outputs to 1e-9 RMS: DwtAero and DwtController publish one
+   step late, as DwtLoop's computer does by default. Both cases. The master never reads an output after
+   setting an input without a doStep between (FMI 2.0 §4.2.4), recorded on every FMU2Slave call.
 b. The flutter speed, found from each system's own point displacements (zero of the growth rate of the
    log-RMS envelope), moves with a 1 ms aero -> controller delay as DwtLoop's does with delay_s, and
    as family.json's delay_study (eigenvalues, Pade delay) predicts. Both cases, ~15 s of CPU.
-c. A velocity ramp put on DwtLoop's flow_velocity input by the master shows its onset (the minimum of
-   the displacement envelope) where `dwt loop --method time --ramp-rate` finds it, and near the
-   eigenvalue speed within the bias a ramp implies. paper-plate (the case `dwt loop` runs here).
+c. The one-step latency moves DwtLoop's flutter speed (computational_latency true / false) as the
+   eigenvalue loop predicts (family.json, with and without the latency). Both cases.
+d. A velocity ramp put on DwtLoop's flow_velocity input by the master shows its onset (the minimum of
+   the displacement envelope) near the eigenvalue speed within the bias a ramp implies, and where
+   `dwt loop --method time --ramp-rate` (zero latency, its own controller) finds it within what the
+   latency moves. paper-plate (the case `dwt loop` runs here).
 """
 
 from __future__ import annotations
@@ -25,6 +30,7 @@ from conftest import report
 from fmu_family import FAMILY_CASES, family_dir, family_info
 
 sys.path.insert(0, str(ref.REPO_ROOT / "examples" / "python"))
+import dwt_master  # noqa: E402
 from dwt_master import Master, rel_rms_error  # noqa: E402
 
 CASE = "paper-plate"
@@ -70,10 +76,68 @@ def test_three_fmus_reproduce_dwtloop(case, tmp_path):
     errs = {n: rel_rms_error(r3[n], r1[n]) for n in outs}
     for k in KINDS:
         worst = max((e, n) for n, e in errs.items() if n.startswith(k + "["))
-        report(f"{case}: master vs DwtLoop at {v:.2f} m/s, {RUN_S} s, h = {fam['step_s']}: {k} worst RMS "
+        report(f"{case}: master (Jacobi) vs DwtLoop at {v:.2f} m/s, {RUN_S} s, h = {fam['step_s']}: {k} worst RMS "
                f"error {worst[0]:.2e} ({worst[1]})")
-    bad = {n: e for n, e in errs.items() if not e < 0.01}
-    assert not bad, f"three FMUs differ from DwtLoop by more than 1 % RMS: {bad}"
+    bad = {n: e for n, e in errs.items() if not e < 1e-9}
+    assert not bad, f"three FMUs differ from DwtLoop by more than 1e-9 RMS: {bad}"
+
+
+def get_after_set(calls: list[tuple[str, str]]) -> list[str]:
+    """Every get of an instance that follows a set of the same instance with no doStep between, once
+    the instance has left initialization (FMI 2.0 §4.2.4 allows the get only after a doStep)."""
+    pending, stepping, bad = {}, set(), []
+    for i, (inst, call) in enumerate(calls):
+        if call == "exitInitializationMode":
+            stepping.add(inst)
+            pending[inst] = None
+        elif inst not in stepping:
+            continue
+        elif call.startswith("set"):
+            pending[inst] = pending[inst] or f"{call} (call {i})"
+        elif call == "doStep":
+            pending[inst] = None
+        elif call.startswith("get") and pending.get(inst):
+            bad.append(f"{inst}: {call} (call {i}) after {pending[inst]} without doStep")
+    return bad
+
+
+def test_the_checker_sees_a_get_after_set():
+    ok = [("a", "exitInitializationMode"), ("a", "getReal"), ("a", "setReal"), ("a", "doStep"), ("a", "getReal")]
+    assert get_after_set(ok) == []
+    bad = ok[:3] + [("b", "doStep"), ("a", "getReal")]  # another instance's step does not count
+    assert len(get_after_set(bad)) == 1
+
+
+@pytest.mark.parametrize("loop,scheme,ramp", [(False, "jacobi", False), (False, "jacobi", True),
+                                              (False, "sequential", False), (True, "jacobi", True)])
+def test_master_never_gets_after_set(loop, scheme, ramp, tmp_path, monkeypatch):
+    calls = []
+
+    recorded = ["exitInitializationMode", "doStep", "getReal", "getInteger", "getBoolean", "getString",
+                "setReal", "setInteger", "setBoolean", "setString"]
+
+    base = dwt_master.FMU2Slave
+
+    def recording(name):
+        def call(self, *a, **k):
+            calls.append((self.instanceName, name))
+            return getattr(base, name)(self, *a, **k)
+        return call
+
+    # fmpy picks the FMI version of its C functions from the class name: it must start with FMU2
+    Recording = type("FMU2Recording", (base,), {n: recording(n) for n in recorded})
+    monkeypatch.setattr(dwt_master, "FMU2Slave", Recording)
+    fam = family_info(CASE)
+    v0 = 0.9 * fam["controlled_loop_flutter_speed_m_s"]
+    with Master(family_dir(CASE), loop=loop, unzip_root=tmp_path) as m:
+        m.run((lambda t: v0 + t) if ramp else v0, 50 * fam["step_s"], ["point_displacement[1]"],
+              delay_steps=2, scheme=scheme)
+    steps = sum(c == "doStep" for _, c in calls)
+    gets = sum(c.startswith("get") for _, c in calls)
+    report(f"master loop={loop} {scheme} ramp={ramp}: {len(calls)} FMI calls ({steps} doStep, {gets} get), "
+           f"{len(get_after_set(calls))} gets after a set")
+    assert steps >= 49 and gets >= 49, f"the recording missed the run: {steps} doStep, {gets} get"
+    assert get_after_set(calls) == []
 
 
 # ---- b. the flutter speed and the delay ------------------------------------------------------------
@@ -187,7 +251,32 @@ def flutter_speeds_with_delay(case, fam, loop3, loop1):
             f"delay_study predicts {shift_eig:+.3f} m/s (allowed: same sign, within 30 %)")
 
 
-# ---- c. a velocity ramp through DwtLoop's input --------------------------------------------------------
+# ---- c. what the latency costs ----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("case", FAMILY_CASES)
+def test_latency_moves_the_flutter_speed_as_the_eigenvalues_predict(case, tmp_path):
+    fam = family_info(case)
+    f = fam["controlled_loop_flutter_frequency_hz"]
+    disp = names(len(fam["points"]), ["point_displacement"])
+    eig = {True: fam["controlled_loop_flutter_speed_m_s"], False: fam["controlled_loop_flutter_speed_zero_latency_m_s"]}
+    speeds = {}
+    with Master(family_dir(case), loop=True, unzip_root=tmp_path) as loop1:
+        for lat in (True, False):
+            def rate(v, lat=lat):
+                return growth_rate(loop1.run(v, RUN_S, disp, start={"DwtLoop": {"computational_latency": lat}}), f)
+            speeds[lat], tried = zero_of(rate, eig[lat])
+            report(f"{case}: DwtLoop flutter speed, computational_latency={lat}: {speeds[lat]:.3f} m/s from "
+                   f"{len(tried)} runs of {RUN_S} s (eigen {eig[lat]:.3f} m/s)")
+    shift, shift_eig = speeds[True] - speeds[False], eig[True] - eig[False]
+    report(f"{case}: the {fam['latency_s'] * 1e3:g} ms latency moves the controlled flutter speed by {shift:+.3f} m/s "
+           f"(DwtLoop) and {shift_eig:+.3f} m/s (eigenvalues)")
+    # the two answers bracket the same small shift; the time loop's own resolution is ~0.05 m/s
+    assert abs(shift - shift_eig) < 0.3 * abs(shift_eig) + 0.05, (
+        f"the latency moves DwtLoop's flutter speed by {shift:+.3f} m/s, the eigenvalue loop predicts {shift_eig:+.3f}")
+
+
+# ---- d. a velocity ramp through DwtLoop's input --------------------------------------------------------
 
 
 def ramp_onset(r, window_s: float) -> float:

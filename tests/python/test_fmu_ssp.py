@@ -4,16 +4,16 @@
 - it wires exactly family.json's connections, every component input is connected (fmpy silently
   re-uses the previous connection's source for an unconnected input: SSP_NOTES.md) and each connector's
   kind is its FMU variable's causality;
-- fmpy.ssp.simulation.simulate_ssp runs it at step_s below flutter and matches the Python master.
+- fmpy.ssp.simulation.simulate_ssp runs it at step_s below flutter and reproduces DwtLoop (issue 20).
 
 What simulate_ssp does (fmpy/ssp/simulation.py, see SSP_NOTES.md): the step is only its step_size
 argument (default stop_time / 100; nothing in the .ssd is read for it); the start values only come from
 its parameter_set argument (ParameterBindings in the .ssd are parsed and ignored); every connector starts
-at 0.0; and it is a Jacobi scheme (all components step with the previous exchange's values, outputs are
-read after doStep), so each feed-through FMU (aero, controller) adds a step of lag compared with the
-contract's Gauss-Seidel order. It has no connection delays. We therefore compare it with the master run
-in the very same scheme (scheme="jacobi", jacobi_start="zeros"), and report how far that is from the
-contract's Gauss-Seidel run.
+at 0.0 (the FMUs' outputs after initialization are never passed on); and it is a Jacobi scheme (all
+components step with the previous exchange's values, outputs are read after doStep, never after a set).
+It has no connection delays. DwtAero and DwtController publish at the end of a step (a one-step latency)
+and ignore the inputs of their first step, and DwtLoop runs that timing by default, so this conforming
+master must give DwtLoop's run to round-off.
 """
 
 from __future__ import annotations
@@ -112,7 +112,7 @@ def test_ssd_wiring(ssp, fam, tmp_path):
                     "(an unconnected one silently takes the previous input's source)")
 
 
-def test_simulate_ssp_matches_master(ssp, fam, tmp_path):
+def test_simulate_ssp_reproduces_dwtloop(ssp, fam, tmp_path):
     from fmpy.ssp.simulation import simulate_ssp
     from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
 
@@ -138,18 +138,15 @@ def test_simulate_ssp_matches_master(ssp, fam, tmp_path):
     n = int(round(STOP_S / h))
     assert len(res) in (n, n + 1), f"simulate_ssp made {len(res)} steps of {h} s to {STOP_S} s"
     assert abs(res["time"][1] - res["time"][0] - h) < 1e-12, "simulate_ssp did not use step_size"
-    with Master(ssp.parent, unzip_root=tmp_path) as m:
-        jac = m.run(v, STOP_S, list(cols), scheme="jacobi", jacobi_start="zeros")
-        gs = m.run(v, STOP_S, list(cols))
-    err_j, err_gs = {}, {}
-    for name, col in cols.items():
-        ssp_at = res[col][: n - 1]  # at t_1 .. t_{n-1}
-        err_j[name] = rel_rms_error(ssp_at, jac[name][1:])
-        err_gs[name] = rel_rms_error(ssp_at, gs[name][1:])
-    wj = max(err_j.items(), key=lambda x: x[1])
-    report(f"{ssp.parent.name}: simulate_ssp at {v:.2f} m/s, h = {h}: worst RMS error vs master (Jacobi, as fmpy) "
-           f"{wj[1]:.2e} ({wj[0]}); vs master (contract Gauss-Seidel): " + by_kind(err_gs))
-    assert wj[1] < 0.01, f"simulate_ssp differs from the master in fmpy's own scheme by {wj[1]:.2e} RMS ({wj[0]})"
+    with Master(ssp.parent, loop=True, unzip_root=tmp_path) as m:
+        loop = m.run(v, STOP_S, list(cols))
+    late = loop.kind("point_displacement")[-int(0.2 / h):]
+    assert np.sqrt(np.mean(late**2)) > 1e-9, "DwtLoop's response died out: the comparison would be empty"
+    err = {name: rel_rms_error(res[col][: n - 1], loop[name][1:]) for name, col in cols.items()}
+    report(f"{ssp.parent.name}: simulate_ssp at {v:.2f} m/s, h = {h}, {STOP_S} s vs DwtLoop: worst RMS error "
+           + by_kind(err))
+    bad = {k: e for k, e in err.items() if not e < 1e-9}
+    assert not bad, f"simulate_ssp differs from DwtLoop by more than 1e-9 RMS: {bad}"
 
 
 def test_fmpy_ignores_parameter_bindings(ssp, fam, tmp_path):

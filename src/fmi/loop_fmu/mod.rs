@@ -6,7 +6,9 @@
 //!
 //! Outputs at a communication point t are the loop's sample at t: the true point motions, the force
 //! references (after the band limit, before the delay), the forces on the structure, the drive, the coil
-//! currents, the truth's modal coordinates, the estimate q̂ and a running damping estimate. The force
+//! currents, the truth's modal coordinates, the estimate q̂ and a running damping estimate. By default
+//! the loop's computer publishes one loop step after it samples (`computational_latency`, as DwtAero
+//! and DwtController), so no output depends directly on an input; without the latency the force
 //! references depend directly on flow_velocity (the aero forces at t use V(t)).
 
 mod monitor;
@@ -157,6 +159,7 @@ impl LoopFmu {
         } else {
             0.0
         };
+        lin.path.latency_s = if self.param(Param::Latency) != 0.0 { step } else { 0.0 };
         let fc = self.param(Param::BandLimit);
         lin.path.band_limit_hz = (fc > 0.0).then_some(fc);
         lin.density_kg_m3 = self.param(Param::Density);
@@ -355,9 +358,15 @@ impl FmuModel for LoopFmu {
         Ok(())
     }
 
-    /// The force references and, through them, the drive depend on V at the same sample.
+    /// With the computational latency (the default) nothing depends directly on V: every output at t
+    /// comes from samples before t. Without it the force references and, through them, the drive depend
+    /// on V at the same sample.
     fn output_dependencies(&self) -> Vec<Vec<u32>> {
-        let delay_free = self.design.design.linear.path.delay_s == 0.0;
+        let path = &self.design.design.linear.path;
+        if path.latency_s != 0.0 {
+            return self.table.outputs().map(|_| vec![]).collect();
+        }
+        let delay_free = path.delay_s == 0.0;
         let controlled = self.design.design.controller.is_some();
         self.table
             .outputs()

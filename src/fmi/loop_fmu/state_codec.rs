@@ -7,7 +7,7 @@ use crate::fmi::state_bytes::{StateReader, StateWriter};
 
 pub(super) fn write_loop_state(w: &mut StateWriter, s: &LoopState) {
     w.u64(s.sample);
-    for v in [&s.plant, &s.controller, &s.lags, &s.ring, &s.u_prev] {
+    for v in [&s.plant, &s.controller, &s.lags, &s.ring, &s.u_prev, &s.latched] {
         w.u32(v.len() as u32);
         w.f64s(v);
     }
@@ -49,6 +49,7 @@ pub(super) fn read_loop_state(r: &mut StateReader) -> Result<LoopState, FmiError
     let lags = read_vec(r, "lag states")?;
     let ring = read_vec(r, "delay line")?;
     let u_prev = read_vec(r, "held input")?;
+    let latched = read_vec(r, "latched outputs")?;
     let nb = r.u32("band filters")? as usize;
     if nb > 1024 {
         return Err(fmi_error(format!("FMU state: {nb} band filters")));
@@ -72,7 +73,13 @@ pub(super) fn read_loop_state(r: &mut StateReader) -> Result<LoopState, FmiError
         }
         Some(r.f64s(np, "pending noise")?)
     };
-    let all = plant.iter().chain(&controller).chain(&lags).chain(&ring).chain(&u_prev);
+    let all = plant
+        .iter()
+        .chain(&controller)
+        .chain(&lags)
+        .chain(&ring)
+        .chain(&u_prev)
+        .chain(&latched);
     if all.chain(band.iter().flatten()).any(|v| !v.is_finite()) {
         return Err(fmi_error("FMU state holds non-finite loop states"));
     }
@@ -85,6 +92,7 @@ pub(super) fn read_loop_state(r: &mut StateReader) -> Result<LoopState, FmiError
         ring,
         head,
         u_prev,
+        latched,
         rng_seed,
         rng_word_pos: lo | (hi << 64),
         pending_noise,

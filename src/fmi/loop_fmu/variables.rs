@@ -30,6 +30,7 @@ pub(super) enum Param {
     Compensation,
     BandLimit,
     DampingWindow,
+    Latency,
     Scale(ExciterParam),
 }
 
@@ -164,6 +165,16 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
         )
         .positive(),
         Param::DampingWindow,
+    ));
+    params.push((
+        Variable::boolean_parameter(
+            "computational_latency",
+            &format!(
+                "true: the loop's computer publishes one loop step ({step} s) after it samples (the aero force references and the controller's voltages), as DwtAero and DwtController do, so that any FMI 2.0 master reproduces this loop; false: zero latency (outputs at t depend on flow_velocity at t), which the split family can only reproduce with a master that reads outputs after setting inputs without a doStep, which FMI 2.0 does not allow"
+            ),
+            lin.path.latency_s != 0.0,
+        ),
+        Param::Latency,
     ));
     if controlled && d.rig.is_some() {
         for p in ExciterParam::ALL {
