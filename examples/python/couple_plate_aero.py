@@ -4,8 +4,10 @@
 
 FAMILY_DIR is a family written by `dwt fmu` (DwtAero.fmu, modal_points.json, family.json). The plate
 FMU is built from the family's modal_points.json. At every communication point t_k (h = step_s):
-read the plate's U, U', U'' at t_k, set them on DwtAero, read force_reference, set it as the plate's
-point_force (held over the step), doStep both. That is DwtLoop's ideal loop (no exciters, no delay).
+read the plate's U, U', U'' and DwtAero's force_reference, set U, U', U'' on DwtAero and the force as
+the plate's point_force (held over the step), doStep both. DwtAero publishes at the end of a step what it
+computed from the step's inputs (a one-step latency), so this is DwtLoop's ideal loop with its default
+timing (no exciters, no delay, computational latency of one step h).
 
 The plate starts from DwtLoop's pluck (1 mm). The growth rate is the slope of the log-RMS envelope
 of the point displacements after skip_s; the flutter speed is where it crosses zero (bisection).
@@ -91,8 +93,9 @@ class PlateAero:
         disp = np.empty((n + 1, j))
         for k in range(n):
             y = pget(pout)  # U, U', U'' at t_k (none depends on the force being set now)
-            aset(ain, y)
-            pset(pin, aget(aout))  # force_reference(t_k), held by the plate over [t_k, t_k + h)
+            f = aget(aout)  # force_reference(t_k): what DwtAero published at the end of its last step
+            aset(ain, y)  # read before this set: FMI 2.0 allows no get after a set without a doStep
+            pset(pin, f)  # held by the plate over [t_k, t_k + h)
             pstep(k * h, h)
             astep(k * h, h)
             disp[k] = y[:j]

@@ -66,10 +66,10 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="9" dependencies="1 3 4 5 6 7 8" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="10" dependencies="1 3 4 5 6 7 8" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="11" dependencies="3 4" dependenciesKind="dependent dependent"/>
-      <Unknown index="12" dependencies="3 4" dependenciesKind="dependent dependent"/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="9"/>

@@ -501,7 +501,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     rep.h(2, "FMUs");
     match &packaged {
         Some(packaged) => rep.p(format!(
-            "Written to `fmu/`: {}, `DwtSystem.ssp`, `family.json`, `modal_points.json`. The three-FMU system reproduces DwtLoop when wired in the Gauss-Seidel order of docs/fmu.md.",
+            "Written to `fmu/`: {}, `DwtSystem.ssp`, `family.json`, `modal_points.json`. DwtAero and DwtController publish one loop step after they sample (the computer's latency, which DwtLoop runs too), so any FMI 2.0 master that reads outputs after doStep (Jacobi, fmpy's SSP runner, a parallel container) reproduces DwtLoop (docs/fmu.md).",
             packaged
                 .fmus
                 .iter()

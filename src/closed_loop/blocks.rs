@@ -57,6 +57,33 @@ pub fn band_limit(cutoff_hz: f64, channels: usize) -> Result<StateSpace, String>
     Ok(out)
 }
 
+/// The force controller's one-sample latency as the continuous loop sees it: the Tustin image of z⁻¹,
+/// (1 − s h/2)/(1 + s h/2) on each of `channels` channels (identity for h = 0). The loop's continuous
+/// controller K is the one whose Tustin map is the discrete controller that runs; the same map takes the
+/// extra sample to this all-pass. A Padé of e^{−sh} would instead delay K's response above the Nyquist
+/// frequency, which the discrete controller does not have (K has modes there, see control::design).
+pub fn tustin_delay(latency_s: f64, channels: usize) -> Result<StateSpace, String> {
+    if !(latency_s.is_finite() && latency_s >= 0.0) {
+        return Err(format!("latency {latency_s} s: must be finite and >= 0"));
+    }
+    if latency_s == 0.0 {
+        return Ok(StateSpace::gain(DMatrix::identity(channels, channels)));
+    }
+    // (1 − sτ)/(1 + sτ) = −1 + (2/τ)/(s + 1/τ), τ = h/2
+    let tau = 0.5 * latency_s;
+    let one = StateSpace {
+        a: DMatrix::from_element(1, 1, -1.0 / tau),
+        b: DMatrix::from_element(1, 1, 1.0),
+        c: DMatrix::from_element(1, 1, 2.0 / tau),
+        d: DMatrix::from_element(1, 1, -1.0),
+    };
+    let mut out = StateSpace::gain(DMatrix::zeros(0, 0));
+    for _ in 0..channels {
+        out = out.append(&one);
+    }
+    Ok(out)
+}
+
 /// Delay compensation by Taylor extrapolation τ ahead of the measured motion (3j → 3j):
 ///   U ← U + τ U̇ + τ²/2 Ü,  U̇ ← U̇ + τ Ü,  Ü ← Ü.
 pub fn extrapolation(tau_s: f64, j: usize) -> DMatrix<f64> {
@@ -104,6 +131,23 @@ mod tests {
         assert!((h[(0, 0)] - want).norm() < 1e-12 * want.norm());
         assert!((h[(1, 0)] - want * Complex::new(0.0, w)).norm() < 1e-10 * want.norm() * w);
         assert!((h[(2, 0)] + want * (w * w)).norm() < 1e-10 * want.norm() * w * w);
+    }
+
+    #[test]
+    fn tustin_delay_is_the_bilinear_image_of_one_sample() {
+        // z = e^{jωh} maps to s = (2/h)(z − 1)/(z + 1) = j (2/h) tan(ωh/2); there the all-pass is z⁻¹
+        let h = 1e-4;
+        let d = tustin_delay(h, 2).unwrap();
+        for f_hz in [10.0, 1e3, 4e3] {
+            let w = 2.0 * std::f64::consts::PI * f_hz;
+            let s = Complex::new(0.0, 2.0 / h * (w * h / 2.0).tan());
+            let g = d.eval(s).unwrap();
+            let z_inv = Complex::from_polar(1.0, -w * h);
+            assert!((g[(0, 0)] - z_inv).norm() < 1e-12 && (g[(1, 1)] - z_inv).norm() < 1e-12);
+            assert!(g[(0, 1)].norm() < 1e-15);
+        }
+        assert_eq!(tustin_delay(0.0, 3).unwrap().n_states(), 0);
+        assert!(tustin_delay(-1.0, 1).is_err());
     }
 
     #[test]

@@ -39,8 +39,9 @@ pub struct SignalPath {
     /// Computational latency (s): the loop's computer publishes at the end of each frame what it computed
     /// from the samples at its start, so the force references reach the force path, and the controller's
     /// voltages the amplifiers, this much late (0: zero latency; the FMU family: one loop step). Here a
-    /// pure delay on the aero path (added to `delay_s`) and one on the controller's output (Padé, as the
-    /// delay); the time-domain loop shifts whole samples.
+    /// pure delay on the aero path (added to `delay_s`, Padé) and, on the controller's output, the Tustin
+    /// image of one sample (`blocks::tustin_delay`: the continuous controller is the Tustin image of the
+    /// discrete one); the time-domain loop shifts whole samples.
     #[serde(default)]
     pub latency_s: f64,
 }
@@ -116,7 +117,7 @@ impl LinearLoop {
             }
             Actuation::Controlled { rig, controller } => {
                 // inputs [V (j), motion (3j), e (j)], outputs [rig y (5j), f_ref delayed (j), V_K (j)]
-                let controller = controller.then(&pade(lat, self.path.pade_order, j)?);
+                let controller = controller.then(&blocks::tustin_delay(lat, j)?);
                 let sys = rig.append(&forcing).append(&controller);
                 let w = Wiring::new(5 * j, 7 * j)
                     .connect(0, 6 * j, j, 1.0) // amplifier voltages from the controller

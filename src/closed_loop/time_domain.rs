@@ -198,17 +198,15 @@ impl TimeLoop {
             }
             None => None,
         };
-        let latency = match path.latency_s / step_s {
-            l if l == 0.0 => false,
-            l if (l - 1.0).abs() <= 1e-9 => true,
-            _ => {
-                return Err(super::invalid(
-                    "loop.latency_s",
-                    path.latency_s,
-                    format!("the time-domain loop models a latency of 0 or one step ({step_s} s)"),
-                ))
-            }
-        };
+        let l = path.latency_s / step_s;
+        let latency = l != 0.0;
+        if latency && (l - 1.0).abs() > 1e-9 {
+            return Err(super::invalid(
+                "loop.latency_s",
+                path.latency_s,
+                format!("the time-domain loop models a latency of 0 or one step ({step_s} s)"),
+            ));
+        }
         let aero = AeroStep::new(&lin.aero, &lin.eq, lin.density_kg_m3);
         let line = delay_samples as usize + latency as usize;
         let work = Work::new(j, line, plant.n_outputs(), aero.n_modes(), 1);

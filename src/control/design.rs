@@ -262,6 +262,13 @@ const BACKOFF: [f64; 7] = [1.005, 1.01, 1.02, 1.04, 1.08, 1.16, 1.32];
 /// a few per cent moves those modes back below Nyquist at almost no continuous cost, so the
 /// design steps γ up (BACKOFF) until the sampled loop's weighted norm is within
 /// `sampled_norm_tol` of the continuous one; every step is certified like the optimum.
+///
+/// With `spec.latency_samples = 1` (the FMU family: the controller writes at the end of a frame what
+/// it read at its start) both checks close the sampled loop through that one-sample delay, so γ is
+/// backed off until the loop that actually runs is stable and tracks within the tolerance. We chose
+/// this over synthesising on the rig with a Padé delay because the delay is exactly z⁻¹ in the sampled
+/// loop (no approximation), the synthesis and its certificate stay those of the rig alone, and the
+/// back-off already exists for the same reason (the sampled loop's extra phase at high frequency).
 pub fn design(rig: &RigDesign, spec: &ControlSpec) -> Result<ControllerDesign, DesignError> {
     let t0 = std::time::Instant::now();
     let g = force_plant(rig)?;
@@ -397,6 +404,81 @@ mod tests {
             d.hinf_norm
         );
         assert!(d.hinf_norm <= 1.05 * b, "{case}: {} vs {b}", d.hinf_norm);
+    }
+
+    #[test]
+    fn one_sample_latency_moves_the_sampled_poles_where_the_characteristic_polynomial_puts_them() {
+        // G = 1/s sampled by ZOH: x+ = x + h w; K = k (no states). Zero latency: x+ = (1 − hk) x.
+        // One sample: [x; w]+ = [[1, h], [−k, 0]] [x; w], z² − z + hk = 0, |z| = √(hk) when hk > 1/4.
+        let g = StateSpace {
+            a: DMatrix::zeros(1, 1),
+            b: DMatrix::from_element(1, 1, 1.0),
+            c: DMatrix::from_element(1, 1, 1.0),
+            d: DMatrix::zeros(1, 1),
+        };
+        let (h, k) = (1e-3, 500.0);
+        let kd = DiscreteController {
+            step_s: h,
+            method: Method::Zoh,
+            prewarp_hz: None,
+            ss: StateSpace {
+                a: DMatrix::zeros(0, 0),
+                b: DMatrix::zeros(0, 1),
+                c: DMatrix::zeros(1, 0),
+                d: DMatrix::from_element(1, 1, k),
+            },
+        };
+        let r0 = discrete_loop_radius(&g, &kd, 0).unwrap();
+        let r1 = discrete_loop_radius(&g, &kd, 1).unwrap();
+        assert!((r0 - (1.0 - h * k)).abs() < 1e-12, "{r0}");
+        assert!((r1 - (h * k).sqrt()).abs() < 1e-12, "{r1}");
+        // hk = 1.2: stable without latency (|1 − hk| = 0.2), unstable with it (|z| = √1.2)
+        let kd = DiscreteController {
+            ss: StateSpace {
+                d: DMatrix::from_element(1, 1, 1200.0),
+                ..kd.ss
+            },
+            ..kd
+        };
+        assert!(discrete_loop_radius(&g, &kd, 0).unwrap() < 1.0);
+        assert!((discrete_loop_radius(&g, &kd, 1).unwrap() - 1.2f64.sqrt()).abs() < 1e-12);
+        assert!(
+            discrete_loop_radius(&g, &kd, 2).is_err(),
+            "only 0 or 1 sample is modelled"
+        );
+    }
+
+    #[test]
+    fn paper_plate_controller_for_the_one_sample_latency_is_stable_and_tracks_through_it() {
+        let lc = crate::case::load("paper-plate", &[]).unwrap();
+        let rig = crate::pipeline::rig_design(&lc).unwrap();
+        let spec = ControlSpec {
+            latency_samples: 1,
+            ..crate::pipeline::control_spec(&lc).unwrap()
+        };
+        let d = design(&rig, &spec).unwrap();
+        let g = force_plant(&rig).unwrap();
+        // the loop that runs (with the latency) is stable and within 5 % of the continuous design
+        let r1 = discrete_loop_radius(&g, &d.discrete, 1).unwrap();
+        assert_eq!(r1, d.discrete_loop_spectral_radius);
+        assert!(r1 < 1.0, "{r1}");
+        assert!(
+            d.sampled_hinf_norm <= 1.05 * d.hinf_norm,
+            "{} vs {}",
+            d.sampled_hinf_norm,
+            d.hinf_norm
+        );
+        assert!(
+            d.hinf_norm <= 1.05 * d.gamma_lower_bound,
+            "{} vs {}",
+            d.hinf_norm,
+            d.gamma_lower_bound
+        );
+        let without = crate::control::sampled::weighted_norm(&g, &d.weights, &d.discrete, 0).unwrap();
+        eprintln!(
+            "paper-plate, one-sample latency: γ {:.6} (optimum {:.6}, bound {:.6}), continuous norm {:.6}, sampled {:.6} with the latency and {:.6} without, radius {:.6}",
+            d.gamma, d.optimal_gamma, d.gamma_lower_bound, d.hinf_norm, d.sampled_hinf_norm, without.norm, r1
+        );
     }
 
     #[test]

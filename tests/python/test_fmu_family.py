@@ -4,7 +4,8 @@
   flutter speed and grows at 10 % above.
 * The declared <Outputs> dependencies of every FMU equal what probing finds: an output changes when one
   input is perturbed at a communication point exactly when the model description says it depends on it.
-* The numbers `dwt fmu` wrote into family.json are those of `dwt loop --method eigen` for the same loop.
+* The numbers `dwt fmu` wrote into family.json are those of `dwt loop --method eigen` for the same loop
+  (the ideal loop without the family's latency, which `dwt loop` does not run).
 * Seeded random legal and illegal call sequences (thousands over the four FMUs) never crash the host and
   return the status the FMI 2.0 state machine dictates.
 * FMU state: get/set and serialize/deserialize restore the outputs bit for bit, mid-run, with noise.
@@ -147,14 +148,21 @@ def test_family_speeds_are_those_of_dwt_loop(scratch):
     info = _info()
     nodes = ",".join(map(str, info["points"]))
     modes = ",".join(map(str, info["aero_modes"]))
-    cmd = [str(ref.dwt_bin()), "loop", "paper-plate", "--method", "eigen", "--actuation", "controlled",
+    # `dwt loop` runs without the family's computational latency, and its controller is designed for
+    # zero latency: the ideal loop (no controller) without latency is the number both compute
+    cmd = [str(ref.dwt_bin()), "loop", "paper-plate", "--method", "eigen", "--actuation", "ideal",
            "--nodes", nodes, "--aero-modes", modes, "--json", "-o", str(scratch / "loop-eigen")]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
     speed = out["eigen_speed_m_s"]
-    assert speed == pytest.approx(info["controlled_loop_flutter_speed_m_s"], rel=1e-9), (out, info)
-    assert info["reference_flutter_speed_m_s"] < info["controlled_loop_flutter_speed_m_s"] < 1.05 * info["reference_flutter_speed_m_s"]
+    assert speed == pytest.approx(info["ideal_loop_flutter_speed_zero_latency_m_s"], rel=1e-9), (out, info)
+    v_ref = info["reference_flutter_speed_m_s"]
+    for key in ("ideal_loop_flutter_speed_m_s", "controlled_loop_flutter_speed_m_s",
+                "controlled_loop_flutter_speed_zero_latency_m_s"):
+        assert v_ref < info[key] < 1.05 * v_ref, (key, info[key], v_ref)
+    # a delay on the aero path raises the ideal loop's speed here (family.json's delay study does too)
+    assert info["ideal_loop_flutter_speed_m_s"] > info["ideal_loop_flutter_speed_zero_latency_m_s"]
 
 
 # ---- declared dependencies against probing ----------------------------------------------------------

@@ -312,15 +312,20 @@ def test_ramp_onset(fam, loop1, tmp_path):
     run_s = (1.03 * v_eig - start) / RAMP_RATE + 1.0  # well past the onset
     r = loop1.run(lambda t: start + RAMP_RATE * t, run_s, names(len(fam["points"]), ["point_displacement"]))
     onset = start + RAMP_RATE * ramp_onset(r, window)
-    report(f"ramp {RAMP_RATE} m/s^2 from {start:.3f} m/s: onset through DwtLoop {onset:.3f} m/s, "
-           f"dwt loop --method time {ramp['onset_m_s']:.3f} m/s, eigen speed {v_eig:.3f} m/s")
-    # Same loop, same envelope: the onsets agree to a tenth of what the ramp covers in one window.
-    tol = 0.1 * RAMP_RATE * window
-    assert abs(onset - ramp["onset_m_s"]) < tol, (
-        f"onset through DwtLoop {onset:.3f} m/s vs dwt loop's {ramp['onset_m_s']:.3f} m/s (tolerance {tol:.3f})")
+    dwt_eig = dwt["eigen_speed_m_s"]
+    report(f"ramp {RAMP_RATE} m/s^2 from {start:.3f} m/s: onset through DwtLoop {onset:.3f} m/s (eigen {v_eig:.3f} m/s, "
+           f"one-step latency, controller designed for it); dwt loop --method time {ramp['onset_m_s']:.3f} m/s "
+           f"(eigen {dwt_eig:.3f} m/s, zero latency, its own controller)")
     # Against the eigenvalue speed: the envelope lags sigma(V(t)) by about a window, i.e. rate x window
-    # (src/closed_loop/detect.rs), and the onset sits after the speed, never before it by more than that.
+    # (src/closed_loop/detect.rs), and the onset sits after the speed, never before it by more than a
+    # quarter of that.
     bias = onset - v_eig
     assert -0.25 * RAMP_RATE * window < bias < RAMP_RATE * window, (
         f"ramp onset {onset:.3f} m/s is {bias:+.3f} m/s off the eigen speed {v_eig:.3f} m/s; "
         f"a ramp at {RAMP_RATE} m/s^2 with {window} s windows allows 0 .. {RAMP_RATE * window:.2f} m/s")
+    # `dwt loop` runs the zero-latency loop with a controller designed for it: the same envelope on
+    # another loop, so the two onsets differ as the two loops' eigenvalue speeds do, within the bias band.
+    diff, diff_eig = onset - ramp["onset_m_s"], v_eig - dwt_eig
+    tol = 0.25 * RAMP_RATE * window
+    assert abs(diff - diff_eig) < tol, (
+        f"DwtLoop's onset is {diff:+.3f} m/s from dwt loop's, their eigen speeds {diff_eig:+.3f} m/s (tolerance {tol:.3f})")

@@ -314,15 +314,15 @@ def test_flutter_speed_matches_the_rust_ideal_loop(case, speed):
 @pytest.mark.parametrize("case", FAMILY_CASES)
 def test_sampled_loop_converges_to_the_ideal_loop_speed(case, speed):
     """family.json's speed comes from continuous-time eigenvalues; the loop sampled at h (force held by the
-    plate, DwtAero's lag states driven by held inputs) is O(h) off it: -0.74 % on the experimental plate
-    at h = 1e-4 s, most of it from the held inputs of DwtAero's fast lags (lambda h up to 0.23); DwtLoop's
-    own time response, measured with the same estimator, is off its eigen speed by -0.95 %.
-    Halving h halves that error, so the Richardson extrapolation 2 V(h/2) - V(h) must land on the
-    eigenvalue number, far tighter than the 1 % of the test above."""
+    plate, DwtAero's lag states driven by held inputs, DwtAero's one-step latency) is O(h) off the loop
+    without latency. Halving h halves the sampling error and the latency (one communication step), so
+    the Richardson extrapolation 2 V(h/2) - V(h) must land on the eigenvalue number of the ideal loop
+    without latency (family.json's ideal_loop_flutter_speed_zero_latency_m_s), far tighter than the 1 %
+    of the test above."""
     fam = family_info(case)
     h = fam["step_s"]
     v1, v2 = speed(case, h)["speed_m_s"], speed(case, h / 2)["speed_m_s"]
-    ref = fam["ideal_loop_flutter_speed_m_s"]
+    ref = fam["ideal_loop_flutter_speed_zero_latency_m_s"]
     v0 = 2 * v2 - v1
     report(f"ModalPlate + DwtAero {case}: flutter at h = {h:g} s {v1 / ref - 1:+.3%}, at h/2 {v2 / ref - 1:+.3%}, "
            f"extrapolated to h = 0 {v0:.4f} m/s ({v0 / ref - 1:+.3%}) vs the family's {ref:.4f} m/s")
