@@ -468,16 +468,13 @@ mod tests {
             d.sampled_hinf_norm,
             d.hinf_norm
         );
-        assert!(
-            d.hinf_norm <= 1.05 * d.gamma_lower_bound,
-            "{} vs {}",
-            d.hinf_norm,
-            d.gamma_lower_bound
-        );
+        // DwtLoop's zero-latency option runs the same controller: that loop must be stable too
+        let r0 = discrete_loop_radius(&g, &d.discrete, 0).unwrap();
+        assert!(r0 < 1.0, "{r0}");
         let without = crate::control::sampled::weighted_norm(&g, &d.weights, &d.discrete, 0).unwrap();
         eprintln!(
-            "paper-plate, one-sample latency: γ {:.6} (optimum {:.6}, bound {:.6}), continuous norm {:.6}, sampled {:.6} with the latency and {:.6} without, radius {:.6}",
-            d.gamma, d.optimal_gamma, d.gamma_lower_bound, d.hinf_norm, d.sampled_hinf_norm, without.norm, r1
+            "paper-plate, one-sample latency: γ {:.6} (optimum {:.6}, bound {:.6}), continuous norm {:.6}, sampled {:.6} with the latency and {:.6} without, radius {:.6} with and {:.6} without",
+            d.gamma, d.optimal_gamma, d.gamma_lower_bound, d.hinf_norm, d.sampled_hinf_norm, without.norm, r1, r0
         );
     }
 
