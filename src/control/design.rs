@@ -472,6 +472,15 @@ mod tests {
         let r0 = discrete_loop_radius(&g, &d.discrete, 0).unwrap();
         assert!(r0 < 1.0, "{r0}");
         let without = crate::control::sampled::weighted_norm(&g, &d.weights, &d.discrete, 0).unwrap();
+        let zero = design(
+            &rig,
+            &ControlSpec {
+                latency_samples: 0,
+                ..spec.clone()
+            },
+        )
+        .unwrap();
+        eprintln!("paper-plate, designed for zero latency: γ {:.6}", zero.gamma);
         eprintln!(
             "paper-plate, one-sample latency: γ {:.6} (optimum {:.6}, bound {:.6}), continuous norm {:.6}, sampled {:.6} with the latency and {:.6} without, radius {:.6} with and {:.6} without",
             d.gamma, d.optimal_gamma, d.gamma_lower_bound, d.hinf_norm, d.sampled_hinf_norm, without.norm, r1, r0
