@@ -33,6 +33,12 @@ pub struct ControlSpec {
     pub prewarp_hz: Option<f64>,
     /// The sampled loop's weighted norm must be within this (relative) of the continuous one.
     pub sampled_norm_tol: f64,
+    /// Whole samples between the controller reading its error and its voltage reaching the amplifier:
+    /// 0 (it computes and writes within the sample) or 1 (a real-time computer that writes at the end
+    /// of the frame what it read at its start: the FMU family's timing). The sampled-loop checks below
+    /// close the loop through that delay, so the accepted controller is the one for the loop that runs.
+    #[serde(default)]
+    pub latency_samples: usize,
 }
 
 impl Default for ControlSpec {
@@ -47,6 +53,7 @@ impl Default for ControlSpec {
             method: Method::Tustin,
             prewarp_hz: None,
             sampled_norm_tol: 0.05,
+            latency_samples: 0,
         }
     }
 }
@@ -118,6 +125,9 @@ pub struct ControllerDesign {
     pub closed_loop_abscissa: f64,
     /// Spectral radius of the sampled loop (discrete controller on the ZOH rig); < 1 is stable.
     pub discrete_loop_spectral_radius: f64,
+    /// The controller latency (whole samples) the sampled-loop checks closed the loop through.
+    #[serde(default)]
+    pub latency_samples: usize,
     pub gamma_steps: Vec<GammaStep>,
     /// Whole design (bound, γ-iteration, back-off, discretisation, sampled-loop check).
     pub synthesis_time_s: f64,
@@ -209,17 +219,31 @@ pub fn augmented(g: &StateSpace, w: &ChannelSystems) -> Result<AugmentedPlant, D
     .map_err(DesignError::Rig)
 }
 
-/// Spectral radius of the sampled loop: ZOH rig at the controller step, closed by u = K_d (−f).
-pub fn discrete_loop_radius(g: &StateSpace, k: &DiscreteController) -> Result<f64, DesignError> {
+/// Spectral radius of the sampled loop: ZOH rig at the controller step, closed by u = K_d (−f), with
+/// the voltage reaching the rig `latency` samples after the controller computed it (0 or 1).
+pub fn discrete_loop_radius(g: &StateSpace, k: &DiscreteController, latency: usize) -> Result<f64, DesignError> {
+    if latency > 1 {
+        return Err(DesignError::Sampled(format!(
+            "control latency of {latency} samples: only 0 or 1 is modelled"
+        )));
+    }
     let gd = crate::rig::discrete::zoh(&g.a, &g.b, &g.c, k.step_s).map_err(|e| DesignError::Rig(e.to_string()))?;
-    let (n, nk) = (gd.ad.nrows(), k.ss.n_states());
-    // e = −C x (reference zero), u = C_K ξ + D_K e.
-    let mut a = DMatrix::zeros(n + nk, n + nk);
-    a.view_mut((0, 0), (n, n))
-        .copy_from(&(&gd.ad - &gd.bd * &k.ss.d * &gd.c));
-    a.view_mut((0, n), (n, nk)).copy_from(&(&gd.bd * &k.ss.c));
+    let (n, nk, j) = (gd.ad.nrows(), k.ss.n_states(), k.ss.n_outputs());
+    let nl = latency * j;
+    // e = −C x (reference zero), u = C_K ξ + D_K e; with latency the rig is held at w, and w ← u.
+    let mut a = DMatrix::zeros(n + nk + nl, n + nk + nl);
     a.view_mut((n, 0), (nk, n)).copy_from(&(-(&k.ss.b * &gd.c)));
     a.view_mut((n, n), (nk, nk)).copy_from(&k.ss.a);
+    if latency == 0 {
+        a.view_mut((0, 0), (n, n))
+            .copy_from(&(&gd.ad - &gd.bd * &k.ss.d * &gd.c));
+        a.view_mut((0, n), (n, nk)).copy_from(&(&gd.bd * &k.ss.c));
+    } else {
+        a.view_mut((0, 0), (n, n)).copy_from(&gd.ad);
+        a.view_mut((0, n + nk), (n, j)).copy_from(&gd.bd);
+        a.view_mut((n + nk, 0), (j, n)).copy_from(&(-(&k.ss.d * &gd.c)));
+        a.view_mut((n + nk, n), (j, nk)).copy_from(&k.ss.c);
+    }
     Ok(crate::linalg::eigenvalues(&a, "sampled closed loop")?
         .iter()
         .map(|z| z.norm())
@@ -238,6 +262,13 @@ const BACKOFF: [f64; 7] = [1.005, 1.01, 1.02, 1.04, 1.08, 1.16, 1.32];
 /// a few per cent moves those modes back below Nyquist at almost no continuous cost, so the
 /// design steps γ up (BACKOFF) until the sampled loop's weighted norm is within
 /// `sampled_norm_tol` of the continuous one; every step is certified like the optimum.
+///
+/// With `spec.latency_samples = 1` (the FMU family: the controller writes at the end of a frame what
+/// it read at its start) both checks close the sampled loop through that one-sample delay, so γ is
+/// backed off until the loop that actually runs is stable and tracks within the tolerance. We chose
+/// this over synthesising on the rig with a Padé delay because the delay is exactly z⁻¹ in the sampled
+/// loop (no approximation), the synthesis and its certificate stay those of the rig alone, and the
+/// back-off already exists for the same reason (the sampled loop's extra phase at high frequency).
 pub fn design(rig: &RigDesign, spec: &ControlSpec) -> Result<ControllerDesign, DesignError> {
     let t0 = std::time::Instant::now();
     let g = force_plant(rig)?;
@@ -256,9 +287,9 @@ pub fn design(rig: &RigDesign, spec: &ControlSpec) -> Result<ControllerDesign, D
     let mut backoff = BACKOFF.iter();
     let (discrete, radius, sampled) = loop {
         let discrete = discretise::discretise(&sol.controller, spec.sample_time_s, spec.method, prewarp)?;
-        let radius = discrete_loop_radius(&g, &discrete)?;
+        let radius = discrete_loop_radius(&g, &discrete, spec.latency_samples)?;
         let sampled = if radius < 1.0 {
-            Some(super::sampled::weighted_norm(&g, &w, &discrete).map_err(DesignError::Sampled)?)
+            Some(super::sampled::weighted_norm(&g, &w, &discrete, spec.latency_samples).map_err(DesignError::Sampled)?)
         } else {
             None
         };
@@ -317,6 +348,7 @@ pub fn design(rig: &RigDesign, spec: &ControlSpec) -> Result<ControllerDesign, D
         augmented_states: aug.p.n_states(),
         closed_loop_abscissa: sol.closed_loop_abscissa,
         discrete_loop_spectral_radius: radius,
+        latency_samples: spec.latency_samples,
         gamma_steps: steps,
         synthesis_time_s,
         gamma_iteration_time_s,
@@ -372,6 +404,87 @@ mod tests {
             d.hinf_norm
         );
         assert!(d.hinf_norm <= 1.05 * b, "{case}: {} vs {b}", d.hinf_norm);
+    }
+
+    #[test]
+    fn one_sample_latency_moves_the_sampled_poles_where_the_characteristic_polynomial_puts_them() {
+        // G = 1/s sampled by ZOH: x+ = x + h w; K = k (no states). Zero latency: x+ = (1 − hk) x.
+        // One sample: [x; w]+ = [[1, h], [−k, 0]] [x; w], z² − z + hk = 0, |z| = √(hk) when hk > 1/4.
+        let g = StateSpace {
+            a: DMatrix::zeros(1, 1),
+            b: DMatrix::from_element(1, 1, 1.0),
+            c: DMatrix::from_element(1, 1, 1.0),
+            d: DMatrix::zeros(1, 1),
+        };
+        let (h, k) = (1e-3, 500.0);
+        let kd = DiscreteController {
+            step_s: h,
+            method: Method::Zoh,
+            prewarp_hz: None,
+            ss: StateSpace {
+                a: DMatrix::zeros(0, 0),
+                b: DMatrix::zeros(0, 1),
+                c: DMatrix::zeros(1, 0),
+                d: DMatrix::from_element(1, 1, k),
+            },
+        };
+        let r0 = discrete_loop_radius(&g, &kd, 0).unwrap();
+        let r1 = discrete_loop_radius(&g, &kd, 1).unwrap();
+        assert!((r0 - (1.0 - h * k)).abs() < 1e-12, "{r0}");
+        assert!((r1 - (h * k).sqrt()).abs() < 1e-12, "{r1}");
+        // hk = 1.2: stable without latency (|1 − hk| = 0.2), unstable with it (|z| = √1.2)
+        let kd = DiscreteController {
+            ss: StateSpace {
+                d: DMatrix::from_element(1, 1, 1200.0),
+                ..kd.ss
+            },
+            ..kd
+        };
+        assert!(discrete_loop_radius(&g, &kd, 0).unwrap() < 1.0);
+        assert!((discrete_loop_radius(&g, &kd, 1).unwrap() - 1.2f64.sqrt()).abs() < 1e-12);
+        assert!(
+            discrete_loop_radius(&g, &kd, 2).is_err(),
+            "only 0 or 1 sample is modelled"
+        );
+    }
+
+    #[test]
+    fn paper_plate_controller_for_the_one_sample_latency_is_stable_and_tracks_through_it() {
+        let lc = crate::case::load("paper-plate", &[]).unwrap();
+        let rig = crate::pipeline::rig_design(&lc).unwrap();
+        let spec = ControlSpec {
+            latency_samples: 1,
+            ..crate::pipeline::control_spec(&lc).unwrap()
+        };
+        let d = design(&rig, &spec).unwrap();
+        let g = force_plant(&rig).unwrap();
+        // the loop that runs (with the latency) is stable and within 5 % of the continuous design
+        let r1 = discrete_loop_radius(&g, &d.discrete, 1).unwrap();
+        assert_eq!(r1, d.discrete_loop_spectral_radius);
+        assert!(r1 < 1.0, "{r1}");
+        assert!(
+            d.sampled_hinf_norm <= 1.05 * d.hinf_norm,
+            "{} vs {}",
+            d.sampled_hinf_norm,
+            d.hinf_norm
+        );
+        // DwtLoop's zero-latency option runs the same controller: that loop must be stable too
+        let r0 = discrete_loop_radius(&g, &d.discrete, 0).unwrap();
+        assert!(r0 < 1.0, "{r0}");
+        let without = crate::control::sampled::weighted_norm(&g, &d.weights, &d.discrete, 0).unwrap();
+        let zero = design(
+            &rig,
+            &ControlSpec {
+                latency_samples: 0,
+                ..spec.clone()
+            },
+        )
+        .unwrap();
+        eprintln!("paper-plate, designed for zero latency: γ {:.6}", zero.gamma);
+        eprintln!(
+            "paper-plate, one-sample latency: γ {:.6} (optimum {:.6}, bound {:.6}), continuous norm {:.6}, sampled {:.6} with the latency and {:.6} without, radius {:.6} with and {:.6} without",
+            d.gamma, d.optimal_gamma, d.gamma_lower_bound, d.hinf_norm, d.sampled_hinf_norm, without.norm, r1, r0
+        );
     }
 
     #[test]
