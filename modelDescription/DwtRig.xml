@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DwtRig" guid="{3dcd6300-369e-9acb-d19d-9917413076f8}" description="DWT rig 'paper-plate': 10 modes of 'paper-plate' coupled with 4 electromagnetic exciters (amplifier voltages in, point motions and exciter forces out)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DwtRig" guid="{53227df0-cd0b-a564-423a-a4eb4a4c4431}" description="DWT rig 'paper-plate': 10 modes of 'paper-plate' coupled with 4 electromagnetic exciters (amplifier voltages in, point motions and exciter forces out)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DwtRig" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -55,7 +55,7 @@
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="internal_step_s" valueReference="1" description="fixed internal step of the exact zero-order-hold discretisation, &gt; 0; communication steps must be whole multiples of it" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.0001"/>
+      <Real unit="s" start="0.0001" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="pluck_displacement_m" valueReference="2" description="start released from the static deflection under equal amplifier voltages, scaled to this largest point displacement (0: at rest; the DWT loop's disturbance)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0" min="0"/>
@@ -133,7 +133,7 @@
       <Real unit="A"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[1].mass_kg" valueReference="27" description="exciter 1: moving coil and rod mass m, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0.66"/>
+      <Real unit="kg" start="0.66" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[1].damping_n_s_m" valueReference="28" description="exciter 1: suspension damping c, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" start="20.3" min="0"/>
@@ -142,19 +142,19 @@
       <Real unit="N/m" start="6077.6" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[1].force_constant_n_a" valueReference="30" description="exciter 1: force constant K_f (= back-EMF constant), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/A" start="7.3"/>
+      <Real unit="N/A" start="7.3" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[1].resistance_ohm" valueReference="31" description="exciter 1: coil resistance R, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" start="0.52"/>
+      <Real unit="Ohm" start="0.52" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[1].inductance_h" valueReference="32" description="exciter 1: coil inductance L, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" start="0.000586"/>
+      <Real unit="H" start="0.000586" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[1].amplifier_gain" valueReference="33" description="exciter 1: power amplifier voltage gain G_V, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1"/>
+      <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[2].mass_kg" valueReference="34" description="exciter 2: moving coil and rod mass m, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0.66"/>
+      <Real unit="kg" start="0.66" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[2].damping_n_s_m" valueReference="35" description="exciter 2: suspension damping c, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" start="20.3" min="0"/>
@@ -163,19 +163,19 @@
       <Real unit="N/m" start="6077.6" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[2].force_constant_n_a" valueReference="37" description="exciter 2: force constant K_f (= back-EMF constant), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/A" start="7.3"/>
+      <Real unit="N/A" start="7.3" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[2].resistance_ohm" valueReference="38" description="exciter 2: coil resistance R, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" start="0.52"/>
+      <Real unit="Ohm" start="0.52" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[2].inductance_h" valueReference="39" description="exciter 2: coil inductance L, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" start="0.000586"/>
+      <Real unit="H" start="0.000586" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[2].amplifier_gain" valueReference="40" description="exciter 2: power amplifier voltage gain G_V, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1"/>
+      <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[3].mass_kg" valueReference="41" description="exciter 3: moving coil and rod mass m, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0.66"/>
+      <Real unit="kg" start="0.66" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[3].damping_n_s_m" valueReference="42" description="exciter 3: suspension damping c, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" start="20.3" min="0"/>
@@ -184,19 +184,19 @@
       <Real unit="N/m" start="6077.6" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[3].force_constant_n_a" valueReference="44" description="exciter 3: force constant K_f (= back-EMF constant), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/A" start="7.3"/>
+      <Real unit="N/A" start="7.3" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[3].resistance_ohm" valueReference="45" description="exciter 3: coil resistance R, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" start="0.52"/>
+      <Real unit="Ohm" start="0.52" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[3].inductance_h" valueReference="46" description="exciter 3: coil inductance L, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" start="0.000586"/>
+      <Real unit="H" start="0.000586" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[3].amplifier_gain" valueReference="47" description="exciter 3: power amplifier voltage gain G_V, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1"/>
+      <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[4].mass_kg" valueReference="48" description="exciter 4: moving coil and rod mass m, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0.66"/>
+      <Real unit="kg" start="0.66" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[4].damping_n_s_m" valueReference="49" description="exciter 4: suspension damping c, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" start="20.3" min="0"/>
@@ -205,16 +205,16 @@
       <Real unit="N/m" start="6077.6" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[4].force_constant_n_a" valueReference="51" description="exciter 4: force constant K_f (= back-EMF constant), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/A" start="7.3"/>
+      <Real unit="N/A" start="7.3" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[4].resistance_ohm" valueReference="52" description="exciter 4: coil resistance R, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" start="0.52"/>
+      <Real unit="Ohm" start="0.52" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[4].inductance_h" valueReference="53" description="exciter 4: coil inductance L, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" start="0.000586"/>
+      <Real unit="H" start="0.000586" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter[4].amplifier_gain" valueReference="54" description="exciter 4: power amplifier voltage gain G_V, &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1"/>
+      <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -130,38 +130,42 @@ fn a_freed_or_foreign_instance_is_never_touched() {
 }
 
 #[test]
-fn declared_min_values_are_accepted_and_zero_is_declared_only_where_accepted() {
+fn every_parameter_declares_its_min_and_the_min_is_accepted() {
+    // A master reads the bounds from the model description: 0 where 0 is accepted, else the smallest
+    // normal double ("> 0" in effect, said in the description too), which is accepted while 0 is not.
     let fd = fmu_dir("paper-plate", &[]);
-    let mut with_min = 0;
+    let (mut zero, mut positive) = (0, 0);
     for v in fd.interface.variables.variables.iter() {
         if v.causality != dwt::fmi::variables::Causality::Parameter {
             continue;
         }
+        let min = v.min.unwrap_or_else(|| panic!("{} declares no min", v.name));
         let sink = LogSink::default();
         let i = instantiate(&fd, &sink, &fd.guid).unwrap();
-        match v.min {
-            Some(min) => {
-                with_min += 1;
-                assert_eq!(
-                    set(&i, v.value_reference, min),
-                    OK,
-                    "{} = min {min}: {}",
-                    v.name,
-                    sink.dump()
-                );
-            }
-            None => {
-                // No min declared: the parameter must refuse 0, and say so in its description.
-                assert_eq!(set(&i, v.value_reference, 0.0), ERROR, "{}", v.name);
-                assert!(v.description.contains("> 0"), "{}: {}", v.name, v.description);
-            }
+        assert_eq!(
+            set(&i, v.value_reference, min),
+            OK,
+            "{} = min {min}: {}",
+            v.name,
+            sink.dump()
+        );
+        if min == 0.0 {
+            zero += 1;
+        } else {
+            assert_eq!(min, f64::MIN_POSITIVE, "{}", v.name);
+            assert!(v.description.contains("> 0"), "{}: {}", v.name, v.description);
+            assert_eq!(unsafe { fmi2Reset(i.c) }, OK);
+            assert_eq!(set(&i, v.value_reference, 0.0), ERROR, "{}", v.name);
+            assert!(
+                sink.contains(&format!("{} = 0: must be > 0", v.name)),
+                "{}",
+                sink.dump()
+            );
+            positive += 1;
         }
     }
-    assert_eq!(
-        with_min,
-        2 * 4 + 1,
-        "damping and stiffness of 4 exciters, and the pluck"
-    );
+    // damping and stiffness of 4 exciters and the pluck; internal_step_s and 5 x 4 exciter parameters
+    assert_eq!((zero, positive), (2 * 4 + 1, 1 + 5 * 4));
 }
 
 #[test]
@@ -211,12 +215,12 @@ fn out_of_range_parameters_are_refused_before_initialization() {
         (
             "exciter[1].resistance_ohm",
             -0.5,
-            "exciter[1].resistance_ohm = -0.5 must be > 0",
+            "exciter[1].resistance_ohm = -0.5: must be > 0",
         ),
         (
             "exciter[2].inductance_h",
             0.0,
-            "exciter[2].inductance_h = 0 must be > 0",
+            "exciter[2].inductance_h = 0: must be > 0",
         ),
         ("internal_step_s", 0.0, "internal_step_s = 0"),
     ] {
@@ -422,4 +426,136 @@ fn corrupt_truncated_and_foreign_states_are_refused() {
     let (st, _) = deserialize(&i, &serialized(&e, s_e));
     assert_eq!(st, ERROR);
     assert!(sink.contains("taken from another FMU"), "{}", sink.dump());
+}
+
+#[test]
+fn a_state_that_is_no_longer_finite_ends_the_step_with_an_error_naming_it() {
+    // 1e308 V on an amplifier drives the rig's state past the largest double within a few steps; the
+    // step where that happens must return fmi2Error, every step before fmi2OK with finite outputs.
+    let fd = fmu_dir("paper-plate", &[]);
+    let sink = LogSink::default();
+    let i = instantiate(&fd, &sink, &fd.guid).unwrap();
+    init(&i);
+    assert_eq!(set(&i, fd.vr("amplifier_voltage[1]"), 1e308), OK);
+    let d1 = fd.vr("point_displacement[1]");
+    let c1 = fd.vr("coil_current[1]");
+    let mut failed_at = None;
+    for k in 0..1000 {
+        let t = k as f64 * 1e-3;
+        match step(&i, t, 1e-3) {
+            OK => assert!(
+                get(&i, d1).is_finite() && get(&i, c1).is_finite(),
+                "OK with a non-finite output at step {k}"
+            ),
+            s => {
+                assert_eq!(s, ERROR);
+                failed_at = Some(t + 1e-3);
+                break;
+            }
+        }
+    }
+    let t_end = failed_at.expect("the rig never diverged");
+    let msgs = sink.messages.lock().unwrap().clone();
+    assert_eq!(msgs.len(), 1, "{msgs:?}");
+    let (status, msg) = &msgs[0];
+    assert_eq!(*status, ERROR);
+    assert!(
+        msg.starts_with("fmi2DoStep: the model diverged: rig state[") && msg.contains(&format!("at t = {t_end} s")),
+        "{msg}"
+    );
+    // Error state: no more steps; a reset goes on
+    assert_eq!(step(&i, t_end, 1e-3), ERROR);
+    assert_eq!(unsafe { fmi2Reset(i.c) }, OK);
+    init(&i);
+    assert_eq!(step(&i, 0.0, 1e-3), OK);
+}
+
+/// MXCSR bits seen by the logger while it runs, and whether a subnormal survived a multiply there.
+#[derive(Default)]
+struct MxcsrSink {
+    seen: std::sync::Mutex<Vec<(u32, bool)>>,
+}
+
+#[cfg(target_arch = "x86_64")]
+fn mxcsr() -> u32 {
+    let mut v: u32 = 0;
+    // SAFETY: stmxcsr writes the SSE control word of this thread into `v`.
+    unsafe { std::arch::asm!("stmxcsr [{}]", in(reg) &mut v, options(nostack)) };
+    v
+}
+
+#[cfg(target_arch = "x86_64")]
+unsafe extern "C" fn mxcsr_logger(
+    env: fmi2ComponentEnvironment,
+    _name: fmi2String,
+    _status: fmi2Status,
+    _cat: fmi2String,
+    _fmt: fmi2String,
+    _msg: fmi2String,
+) {
+    let sink = &*(env as *const MxcsrSink);
+    let survives = std::hint::black_box(1e-310f64) * std::hint::black_box(1.0) != 0.0;
+    sink.seen.lock().unwrap().push((mxcsr(), survives));
+}
+
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn the_logger_runs_with_the_hosts_floating_point_mode_even_inside_do_step() {
+    // fmi2DoStep flushes subnormals for the step; FMI 2.0 §2.1 requires the control registers restored
+    // before any callback. A doStep that logs its call (logCalls) and its error must show the host's mode.
+    const FTZ_DAZ: u32 = 0x8040;
+    assert_eq!(mxcsr() & FTZ_DAZ, 0, "the test thread starts without FTZ/DAZ");
+    let fd = fmu_dir("paper-plate", &[]);
+    let sink = MxcsrSink::default();
+    let cb = fmi2CallbackFunctions {
+        // SAFETY: the logger takes the one argument the FMU passes after "%s" (see tests/common).
+        logger: Some(unsafe {
+            std::mem::transmute::<
+                unsafe extern "C" fn(
+                    fmi2ComponentEnvironment,
+                    fmi2String,
+                    fmi2Status,
+                    fmi2String,
+                    fmi2String,
+                    fmi2String,
+                ),
+                unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
+            >(mxcsr_logger)
+        }),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: &sink as *const MxcsrSink as *mut libc::c_void,
+    };
+    let name = std::ffi::CString::new("mxcsr").unwrap();
+    let guid = std::ffi::CString::new(fd.guid.clone()).unwrap();
+    let uri = fd.resource_uri();
+    let c = unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            uri.as_ptr(),
+            &cb,
+            0,
+            1,
+        )
+    };
+    assert!(!c.is_null());
+    let i = Inst { c };
+    init(&i);
+    sink.seen.lock().unwrap().clear();
+    assert_eq!(step(&i, 0.0, 1e-3), OK);
+    assert_eq!(
+        step(&i, 1e-3, 1.5e-4),
+        ERROR,
+        "not a whole number of internal steps: logged as an error"
+    );
+    let seen = sink.seen.lock().unwrap().clone();
+    assert!(seen.len() >= 3, "two call traces and an error: {seen:?}");
+    for (bits, survives) in &seen {
+        assert_eq!(bits & FTZ_DAZ, 0, "logger called with MXCSR {bits:#x}");
+        assert!(*survives, "a subnormal was flushed inside the logger");
+    }
+    assert_eq!(mxcsr() & FTZ_DAZ, 0, "the host's mode is back after the call");
 }

@@ -1,12 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DwtAero" guid="{ff601fcc-7252-4bba-0c84-3b9a7f89a7f2}" description="DWT aero 'experimental-plate': point motions at [44, 48] and flow velocity in, force references out (estimator eq 27, minimum-state aero in 2 modes, force mapping eq 28)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DwtAero" guid="{7a018d90-09c0-c7e1-a716-c188ebb0b58b}" description="DWT aero 'experimental-plate': point motions at [44, 48] and flow velocity in, force references out (estimator eq 27, minimum-state aero in 2 modes, force mapping eq 28)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DwtAero" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
     </Unit>
     <Unit name="kg/m3">
-      <BaseUnit/>
+      <BaseUnit kg="1" m="-3"/>
     </Unit>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -28,7 +28,7 @@
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="flow_velocity" valueReference="1" description="flow velocity V of the simulated airstream, &gt; 0 (a master may ramp it)" causality="input" variability="continuous">
-      <Real unit="m/s" start="183.40205681233908"/>
+      <Real unit="m/s" start="183.40205681233908" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="density" valueReference="2" description="air density of the simulated airstream, &gt;= 0 (tunable: may change between steps)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="kg/m3" start="0.611" min="0"/>

@@ -1,12 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DwtLoop" guid="{d11f1690-21cf-5c34-422a-bb00b131942a}" description="DWT loop 'experimental-plate': 8 truth modes, 2 points [44, 48], aero model in 2 modes, H-infinity controlled exciter actuation at 0.0001 s; flow velocity in, point motions, forces and damping estimate out" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DwtLoop" guid="{25e9bb74-8454-2875-da6e-0f7745c759df}" description="DWT loop 'experimental-plate': 8 truth modes, 2 points [44, 48], aero model in 2 modes, H-infinity controlled exciter actuation at 0.0001 s; flow velocity in, point motions, forces and damping estimate out" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DwtLoop" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
     </Unit>
     <Unit name="kg/m3">
-      <BaseUnit/>
+      <BaseUnit kg="1" m="-3"/>
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
@@ -18,7 +18,7 @@
       <BaseUnit m="1"/>
     </Unit>
     <Unit name="Hz">
-      <BaseUnit/>
+      <BaseUnit s="-1"/>
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
@@ -33,7 +33,7 @@
       <BaseUnit A="1"/>
     </Unit>
     <Unit name="1/s">
-      <BaseUnit/>
+      <BaseUnit s="-1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -46,13 +46,13 @@
   <DefaultExperiment startTime="0" stopTime="2" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="flow_velocity" valueReference="1" description="flow velocity V of the simulated airstream, &gt; 0 (start 0.9 x the reference flutter speed 203.78 m/s)" causality="input" variability="continuous">
-      <Real unit="m/s" start="183.40205681233908"/>
+      <Real unit="m/s" start="183.40205681233908" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="density" valueReference="2" description="air density, &gt;= 0 (tunable)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="kg/m3" start="0.611" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="delay_s" valueReference="3" description="pure delay between measurement and applied force, a whole number of loop steps of 0.0001 s" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0" min="0"/>
+    <ScalarVariable name="delay_s" valueReference="3" description="pure delay between measurement and applied force, a whole number of loop steps of 0.0001 s, at most 1 s" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0" min="0" max="1"/>
     </ScalarVariable>
     <ScalarVariable name="noise_level" valueReference="4" description="noise level epsilon: sensor noise sd = epsilon x the sensor's noise-free RMS over noise_reference (a clean run of 1 s at the start velocity); shape error Phi_hat = Phi (1 + epsilon N)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0" min="0"/>
@@ -69,32 +69,32 @@
     <ScalarVariable name="delay_compensation" valueReference="8" description="extrapolate the measured motion by delay_s (Taylor, from U, U', U'') to compensate the delay" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="band_limit_hz" valueReference="9" description="second-order Butterworth low-pass on the force references (0: off)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" start="0" min="0"/>
+    <ScalarVariable name="band_limit_hz" valueReference="9" description="second-order Butterworth low-pass on the force references (0: off), below the loop's Nyquist frequency 5000 Hz" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" start="0" min="0" max="4999.999999999999"/>
     </ScalarVariable>
-    <ScalarVariable name="damping_window_s" valueReference="10" description="window of the running growth-rate and damping estimate (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.1"/>
+    <ScalarVariable name="damping_window_s" valueReference="10" description="window of the running growth-rate and damping estimate, from one loop step (0.0001 s) to 3600 s" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.1" min="0.0001" max="3600"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.mass" valueReference="11" description="scale on every exciter's moving coil and rod mass m (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1"/>
+      <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.damping" valueReference="12" description="scale on every exciter's suspension damping c (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1"/>
+      <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.stiffness" valueReference="13" description="scale on every exciter's suspension stiffness k (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1"/>
+      <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.force_constant" valueReference="14" description="scale on every exciter's force constant K_f (= back-EMF constant) (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1"/>
+      <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.resistance" valueReference="15" description="scale on every exciter's coil resistance R (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1"/>
+      <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.inductance" valueReference="16" description="scale on every exciter's coil inductance L (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1"/>
+      <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="exciter_scale.amplifier_gain" valueReference="17" description="scale on every exciter's power amplifier voltage gain G_V (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1"/>
+      <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="point_displacement[1]" valueReference="18" description="true displacement at point 1 (node 44, z)" causality="output" variability="continuous">
       <Real unit="m"/>

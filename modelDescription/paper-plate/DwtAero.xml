@@ -1,12 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DwtAero" guid="{17d96454-fcf3-666b-afbe-27a049bcd2df}" description="DWT aero 'paper-plate': point motions at [50, 51, 91, 100] and flow velocity in, force references out (estimator eq 27, minimum-state aero in 4 modes, force mapping eq 28)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DwtAero" guid="{cdda58b1-1da8-95c4-cdfc-38b3d04d4b89}" description="DWT aero 'paper-plate': point motions at [50, 51, 91, 100] and flow velocity in, force references out (estimator eq 27, minimum-state aero in 4 modes, force mapping eq 28)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DwtAero" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
     </Unit>
     <Unit name="kg/m3">
-      <BaseUnit/>
+      <BaseUnit kg="1" m="-3"/>
     </Unit>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -28,7 +28,7 @@
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="flow_velocity" valueReference="1" description="flow velocity V of the simulated airstream, &gt; 0 (a master may ramp it)" causality="input" variability="continuous">
-      <Real unit="m/s" start="233.00382668944584"/>
+      <Real unit="m/s" start="233.00382668944584" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="density" valueReference="2" description="air density of the simulated airstream, &gt;= 0 (tunable: may change between steps)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="kg/m3" start="3.9" min="0"/>

@@ -114,6 +114,18 @@ impl LtiStepper {
         &self.to_physical * nalgebra::DVector::from_column_slice(&self.z[..self.n])
     }
 
+    /// The state in the stepper's own coordinates, borrowed (no allocation: the FMUs' finiteness check).
+    pub fn state(&self) -> &[f64] {
+        &self.z[..self.n]
+    }
+
+    /// The physical state x into `out` (n), without allocating.
+    pub fn physical_state_into(&self, out: &mut [f64]) {
+        let mut o = nalgebra::DVectorViewMut::from_slice(out, self.n);
+        let z = nalgebra::DVectorView::from_slice(&self.z[..self.n], self.n);
+        o.gemv(1.0, &self.to_physical, &z, 0.0);
+    }
+
     /// Restore a state saved by `internal_state`.
     pub fn set_internal_state(&mut self, xi: &[f64]) {
         self.z[..self.n].copy_from_slice(xi);

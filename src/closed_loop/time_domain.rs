@@ -233,6 +233,35 @@ impl TimeLoop {
         self.plant.physical_state()
     }
 
+    /// The plant's physical state into `out` (its length is the plant's state count), without allocating.
+    pub fn plant_state_into(&self, out: &mut [f64]) {
+        self.plant.physical_state_into(out)
+    }
+
+    pub fn n_plant_states(&self) -> usize {
+        self.plant.n_states()
+    }
+
+    /// The first state that is not finite, as (which, index, value): plant, controller, band-limit
+    /// filters, aero lags, delay line. For the FMU's check after each step; no allocation.
+    pub fn first_non_finite(&self) -> Option<(&'static str, usize, f64)> {
+        let first = |what: &'static str, xs: &[f64]| xs.iter().position(|x| !x.is_finite()).map(|i| (what, i, xs[i]));
+        first("plant state", self.plant.state())
+            .or_else(|| {
+                self.controller
+                    .as_ref()
+                    .and_then(|c| first("controller state", c.state()))
+            })
+            .or_else(|| {
+                self.band
+                    .iter()
+                    .flatten()
+                    .find_map(|b| first("band-limit filter state", b.state()))
+            })
+            .or_else(|| first("aero lag state", &self.aero.xa))
+            .or_else(|| first("delay line", &self.w.ring))
+    }
+
     /// Whether the plant and the controller step in modal form (what the benchmark reports).
     pub fn modal(&self) -> (bool, Option<bool>) {
         (self.plant.modal, self.controller.as_ref().map(|c| c.modal))

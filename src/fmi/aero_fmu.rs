@@ -4,7 +4,7 @@
 //! directly on every input (feed-through); the lag states advance exactly over any communication step
 //! with the inputs held, so any step size is accepted.
 
-use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
+use super::model::{first_non_finite, fmi_error, role_at, FmiError, FmuModel, NonFinite, Phase};
 use super::state_bytes::{StateReader, StateWriter};
 use super::variables::{Causality, Variability, Variable, VariableTable, POINT_MOTIONS};
 use crate::closed_loop::aero_step::AeroStep;
@@ -201,6 +201,10 @@ impl FmuModel for AeroFmu {
         self.step.advance(self.v, step_s);
         self.stale = true;
         Ok(())
+    }
+
+    fn non_finite_state(&self) -> Option<NonFinite> {
+        first_non_finite("aero lag state", &self.step.xa)
     }
 
     fn reset(&mut self) -> Result<(), FmiError> {

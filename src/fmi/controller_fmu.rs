@@ -3,7 +3,7 @@
 //! u = C x + D (f_ref − f); with D ≠ 0 the voltages depend directly on both inputs. Communication
 //! steps are whole multiples of the sample time; the error is held over a step.
 
-use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
+use super::model::{first_non_finite, fmi_error, role_at, FmiError, FmuModel, NonFinite, Phase};
 use super::state_bytes::{StateReader, StateWriter};
 use super::variables::{Causality, Variability, VariableTable};
 use crate::closed_loop::stepper::LtiStepper;
@@ -169,6 +169,10 @@ impl FmuModel for ControllerFmu {
         }
         self.stale = true;
         Ok(())
+    }
+
+    fn non_finite_state(&self) -> Option<NonFinite> {
+        first_non_finite("controller state", self.stepper.state())
     }
 
     fn reset(&mut self) -> Result<(), FmiError> {

@@ -180,12 +180,15 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 pub unsafe extern "C" fn fmi2SetDebugLogging(
     c: fmi2Component,
     logging_on: fmi2Boolean,
-    _n: size_t,
-    _categories: *const fmi2String,
+    n: size_t,
+    categories: *const fmi2String,
 ) -> fmi2Status {
     guard(c, FmiFunction::SetDebugLogging, |i| {
-        i.logging_on = logging_on != FMI2_FALSE;
-        Ok(Status::Ok)
+        let names: Vec<Option<String>> = slice(categories, n, "categories")?
+            .iter()
+            .map(|p| read_str(*p))
+            .collect();
+        i.set_debug_logging(logging_on != FMI2_FALSE, &names)
     })
 }
 
@@ -533,13 +536,18 @@ pub unsafe extern "C" fn fmi2DoStep(
     h: fmi2Real,
     _no_set_prior: fmi2Boolean,
 ) -> fmi2Status {
-    let _ftz = FlushDenormals::on();
-    guard(c, FmiFunction::DoStep, |i| i.do_step(t, h))
+    guard(c, FmiFunction::DoStep, |i| {
+        // Only around the model's step: the guard calls the importer's logger (call trace before,
+        // errors after) with the host's MXCSR back in place, as §2.1 requires of any callback.
+        let _ftz = FlushDenormals::on();
+        i.do_step(t, h)
+    })
 }
 
 /// Subnormal numbers flushed to zero for the length of a step (MXCSR FTZ and DAZ), the host's mode put
 /// back afterwards, also on unwind. A loop decaying below flutter for minutes reaches 1e-308 and would
-/// otherwise step ~100 times slower in microcode; nothing physical lives below 2.2e-308.
+/// otherwise step ~100 times slower in microcode; nothing physical lives below 2.2e-308. No callback of
+/// the importer runs while it is on: models do not log, `guard` logs after the body returns.
 struct FlushDenormals {
     #[cfg(target_arch = "x86_64")]
     saved: u32,

@@ -2,6 +2,7 @@
 //! Rust only; `ffi.rs` turns C arguments into calls on this type.
 
 use super::model::{fmi_error, FmiError, FmuModel, Phase};
+use super::model_description::LOG_CATEGORIES;
 use super::resources::FmuResources;
 use super::state::{is_allowed, FmiFunction, FmiState};
 use super::state_bytes::{self, Header};
@@ -23,6 +24,29 @@ pub fn log_category(status: Status) -> &'static str {
 
 /// Category of the call trace that fmi2SetDebugLogging switches on.
 pub const LOG_CALLS: &str = "logCalls";
+
+/// The bit of a declared log category in an instance's mask (its position in LOG_CATEGORIES).
+fn category_bit(name: &str) -> Option<u32> {
+    LOG_CATEGORIES.iter().position(|(n, _)| *n == name).map(|i| 1 << i)
+}
+
+const ALL_CATEGORIES: u32 = (1 << LOG_CATEGORIES.len()) - 1;
+
+/// The categories on after fmi2Instantiate. Errors, warnings and fatal errors are on whatever
+/// loggingOn says, as in the Reference FMUs (`comp->logErrors = true; // always log errors` in
+/// createModelInstance), so a master that never calls fmi2SetDebugLogging still learns why a call
+/// failed; fmi2SetDebugLogging can switch them off like any category. The call trace and Discard
+/// messages need loggingOn (§2.1.3: without debug mode the logger "should not show a message" for
+/// fmi2Discard).
+fn initial_log_mask(logging_on: bool) -> u32 {
+    if logging_on {
+        return ALL_CATEGORIES;
+    }
+    ["logStatusError", "logStatusWarning", "logStatusFatal"]
+        .iter()
+        .filter_map(|c| category_bit(c))
+        .fold(0, |m, b| m | b)
+}
 
 /// Relative tolerance on times: a step may end this far past stopTime (rounding of t + h).
 const TIME_TOLERANCE: f64 = 1e-9;
@@ -53,7 +77,8 @@ pub struct Instance {
     pub guid: String,
     pub model_identifier: &'static str,
     log: LogFn,
-    pub logging_on: bool,
+    /// Which LOG_CATEGORIES are switched on, one bit each.
+    log_mask: u32,
     pub state: FmiState,
     pub time: f64,
     /// From fmi2SetupExperiment when stopTimeDefined: no step may end past it (§2.1.6).
@@ -111,7 +136,7 @@ impl Instance {
             guid,
             model_identifier: resources.model_identifier(),
             log,
-            logging_on,
+            log_mask: initial_log_mask(logging_on),
             state: FmiState::Instantiated,
             time: 0.0,
             stop_time: None,
@@ -120,14 +145,50 @@ impl Instance {
         })
     }
 
+    fn category_on(&self, category: &str) -> bool {
+        category_bit(category).is_some_and(|b| self.log_mask & b != 0)
+    }
+
+    /// A message of `status`, if its category is switched on.
     pub fn log(&self, status: Status, message: &str) {
-        (self.log)(status, log_category(status), message);
+        let category = log_category(status);
+        if self.category_on(category) {
+            (self.log)(status, category, message);
+        }
     }
 
     pub fn log_call(&self, message: &str) {
-        if self.logging_on {
+        if self.category_on(LOG_CALLS) {
             (self.log)(Status::Ok, LOG_CALLS, message);
         }
+    }
+
+    /// fmi2SetDebugLogging (§2.1.5). No categories: all on, or all off. With categories (each one
+    /// declared in <LogCategories>, else fmi2Error naming it and nothing changes): loggingOn = true
+    /// logs only those ("only debug messages according to the categories argument shall be
+    /// printed"), loggingOn = false switches those off and leaves the others as they were.
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[Option<String>]) -> Result<Status, CallError> {
+        let mut named = 0;
+        for (k, c) in categories.iter().enumerate() {
+            let Some(c) = c else {
+                return Err(failed(format!("fmi2SetDebugLogging: categories[{k}] is NULL")));
+            };
+            named |= category_bit(c).ok_or_else(|| {
+                let declared: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
+                failed(format!(
+                    "fmi2SetDebugLogging: categories[{k}] = \"{c}\" is not a log category of {} (declared: {})",
+                    self.model_identifier,
+                    declared.join(", ")
+                ))
+            })?;
+        }
+        self.log_mask = match (categories.is_empty(), logging_on) {
+            (true, true) => ALL_CATEGORIES,
+            (true, false) => 0,
+            (false, true) => named,
+            (false, false) => self.log_mask & !named,
+        };
+        Ok(Status::Ok)
     }
 
     pub fn check_allowed(&self, function: FmiFunction) -> Result<(), CallError> {
@@ -281,6 +342,14 @@ impl Instance {
         }
         self.model.do_step(h)?;
         self.time = t + h;
+        if let Some(bad) = self.model.non_finite_state() {
+            return Err(failed(format!(
+                "fmi2DoStep: the model diverged: {} at t = {} s, the end of the step from {t} s; \
+                 the instance is in Error (fmi2Reset, or fmi2SetFMUstate to a state taken before, goes on)",
+                bad.describe(),
+                self.time
+            )));
+        }
         Ok(Status::Ok)
     }
 

@@ -29,6 +29,44 @@ pub fn role_at<R: Copy>(roles: &[R], vr: u32, model: &str) -> Result<R, FmiError
         })
 }
 
+/// A state that is no longer finite after a step: which one (its name in messages, 0-based index) and
+/// its value. The shared layer ends the step with fmi2Error and a message naming it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NonFinite {
+    pub what: &'static str,
+    /// Position in a vector of states (0-based), None for a scalar.
+    pub index: Option<usize>,
+    pub value: f64,
+}
+
+impl NonFinite {
+    /// "what[i] = value" as the message names it (1-based like the FMU's array variables).
+    pub fn describe(&self) -> String {
+        match self.index {
+            Some(i) => format!("{}[{}] = {}", self.what, i + 1, self.value),
+            None => format!("{} = {}", self.what, self.value),
+        }
+    }
+}
+
+/// The first entry of `xs` that is NaN or infinite, as a `NonFinite` named `what` (no allocation).
+pub fn first_non_finite(what: &'static str, xs: &[f64]) -> Option<NonFinite> {
+    xs.iter().position(|x| !x.is_finite()).map(|i| NonFinite {
+        what,
+        index: Some(i),
+        value: xs[i],
+    })
+}
+
+/// A scalar state that is NaN or infinite.
+pub fn non_finite_scalar(what: &'static str, x: f64) -> Option<NonFinite> {
+    (!x.is_finite()).then_some(NonFinite {
+        what,
+        index: None,
+        value: x,
+    })
+}
+
 /// In which phase a value is being set: fixed parameters may change only before initialization ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Phase {
@@ -78,6 +116,11 @@ pub trait FmuModel: Send {
 
     /// Advance from the current time by `step_s` with the inputs held.
     fn do_step(&mut self, step_s: f64) -> Result<(), FmiError>;
+
+    /// After every step: the first state that is not finite, None if all are. Only the state vector
+    /// (every output follows from it and the held inputs), without allocating: it runs each step.
+    /// Required of every model, so none can report NaN as fmi2OK.
+    fn non_finite_state(&self) -> Option<NonFinite>;
 
     /// Back to the state right after instantiation (start values, zero state).
     fn reset(&mut self) -> Result<(), FmiError>;

@@ -178,11 +178,22 @@ struct Real {
     #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
     unit: Option<String>,
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
-    start: Option<f64>,
+    start: Option<String>,
     #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
-    min: Option<f64>,
+    min: Option<String>,
     #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
-    max: Option<f64>,
+    max: Option<String>,
+}
+
+/// An xs:double as Display writes it (shortest round trip), in exponent form outside [1e-5, 1e16) where
+/// Display would write hundreds of digits (the smallest normal double of a "> 0" min).
+fn xml_double(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a.is_finite() && !(1e-5..1e16).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 #[derive(Serialize)]
@@ -266,9 +277,9 @@ pub fn to_xml(fi: &FmuInterface) -> String {
             },
             real: (v.var_type == VarType::Real).then(|| Real {
                 unit: (!v.unit.is_empty()).then(|| v.unit.to_string()),
-                start: v.start,
-                min: v.min,
-                max: v.max,
+                start: v.start.map(xml_double),
+                min: v.min.map(xml_double),
+                max: v.max.map(xml_double),
             }),
             integer: (v.var_type == VarType::Integer).then(|| Integer {
                 start: v.start.map(|x| x as i64),

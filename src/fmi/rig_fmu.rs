@@ -2,9 +2,9 @@
 //! voltages, outputs point motions, exciter forces and coil currents; the internal step and
 //! every exciter parameter are fixed parameters that may be set before initialization ends.
 
-use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
+use super::model::{first_non_finite, fmi_error, role_at, FmiError, FmuModel, NonFinite, Phase};
 use super::state_bytes::{StateReader, StateWriter};
-use super::variables::{Causality, Variability, VariableTable};
+use super::variables::{Causality, Variability, VariableTable, POSITIVE_MIN};
 use crate::exciters::ExciterParam;
 use crate::rig::{discrete::whole_steps, simulator::SimState, OutputKind, RigDesign, Simulator};
 
@@ -51,8 +51,8 @@ fn rig_variables(design: &RigDesign, pluck_m: f64) -> (VariableTable, Vec<Role>)
         "s",
         "fixed internal step of the exact zero-order-hold discretisation, > 0; communication steps must be whole multiples of it",
         Some(design.internal_step_s),
-        // No `min`: the XML's min is inclusive and 0 is refused; the description says "> 0".
-        None,
+        // The XML's min is inclusive and 0 is refused: the smallest normal double, "> 0" in effect.
+        Some(POSITIVE_MIN),
     );
     roles.push(Role::InternalStep);
     t.push(
@@ -98,12 +98,12 @@ fn rig_variables(design: &RigDesign, pluck_m: f64) -> (VariableTable, Vec<Role>)
     }
     for (i, e) in design.exciters.iter().enumerate() {
         for p in ExciterParam::ALL {
-            // `min` is inclusive in the XML: declared 0 only where 0 is accepted; the
-            // strictly positive ones say "> 0" in their description instead.
+            // `min` is inclusive in the XML: declared 0 only where 0 is accepted; the strictly
+            // positive ones declare POSITIVE_MIN and say "> 0" in their description.
             let (rule, min) = if p.zero_allowed() {
                 (">= 0", Some(0.0))
             } else {
-                ("> 0", None)
+                ("> 0", Some(POSITIVE_MIN))
             };
             t.push(
                 format!("exciter[{}].{}", i + 1, p.field_name()),
@@ -273,6 +273,10 @@ impl FmuModel for RigFmu {
         })?;
         self.sim.advance(n);
         Ok(())
+    }
+
+    fn non_finite_state(&self) -> Option<NonFinite> {
+        first_non_finite("rig state", self.sim.state())
     }
 
     fn reset(&mut self) -> Result<(), FmiError> {

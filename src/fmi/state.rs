@@ -1,12 +1,14 @@
-//! The FMI 2.0 co-simulation state machine as a table of allowed states per function, after the
-//! Reference FMUs (`MASK_fmi2DoStep` ...): each function is an enum variant with a constant mask,
-//! checked by one function, so a misspelt function cannot silently get no mask.
+//! The FMI 2.0 co-simulation state machine as a table of allowed states per function: the table of
+//! FMI 2.0 §4.2.4 ("State Machine of Calling Sequence from Master to Slave"), as the fmusdk and the
+//! Reference FMUs encode it (`MASK_fmi2DoStep` ...). Each function is an enum variant with a constant
+//! mask, checked by one function, so a misspelt function cannot silently get no mask.
 //!
 //! Error policy (the same for every FMU): any fmi2Error returned by a live instance, an illegal
-//! call sequence included, leaves it in `Error`, where only reading values and status,
-//! fmi2SetFMUstate (back to a stored consistent state), FMU-state bookkeeping, fmi2Reset and
-//! fmi2FreeInstance are accepted (FMI 2.0 §2.1.3 and the state machine of §4.2.4). After a caught
-//! panic the instance is `Fatal`: only fmi2FreeInstance is accepted.
+//! call sequence included, leaves it in `Error`, where only reading values, the FMU-state functions
+//! (get, set, free, serialize), fmi2SetDebugLogging, fmi2Reset and fmi2FreeInstance are accepted
+//! (FMI 2.0 §2.1.3 and the table of §4.2.4). After a caught panic the instance is `Fatal`: only
+//! fmi2FreeInstance is accepted, one more than the table's empty Fatal column, so that the importer
+//! can still release the instance's memory.
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(u16)]
@@ -75,16 +77,8 @@ const GET: u16 = mask(&[
     Error,
 ]);
 const SET: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
-/// A state worth storing is a consistent one: not after an error (§2.1.8).
-const GET_STATE: u16 = mask(&[Instantiated, InitializationMode, StepComplete, Terminated]);
-const STATUS: u16 = mask(&[
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-]);
+/// fmi2Get*Status: while a step runs or after one (not in Error, not after a cancel).
+const STATUS: u16 = mask(&[StepComplete, StepInProgress, StepFailed, Terminated]);
 
 pub const MASK_SET_DEBUG_LOGGING: u16 = LIVE | StepInProgress as u16;
 /// Free is the one call a Fatal instance accepts.
@@ -92,11 +86,12 @@ pub const MASK_FREE_INSTANCE: u16 = LIVE | Fatal as u16;
 pub const MASK_SETUP_EXPERIMENT: u16 = Instantiated as u16;
 pub const MASK_ENTER_INITIALIZATION_MODE: u16 = Instantiated as u16;
 pub const MASK_EXIT_INITIALIZATION_MODE: u16 = InitializationMode as u16;
-pub const MASK_TERMINATE: u16 = mask(&[StepComplete, StepFailed, StepCanceled]);
+pub const MASK_TERMINATE: u16 = mask(&[StepComplete, StepFailed]);
 pub const MASK_RESET: u16 = LIVE;
 pub const MASK_GET: u16 = GET;
 pub const MASK_SET: u16 = SET;
-pub const MASK_GET_FMU_STATE: u16 = GET_STATE;
+/// Also in Error: the table allows taking a state there (restoring it puts the instance back in Error).
+pub const MASK_GET_FMU_STATE: u16 = LIVE;
 pub const MASK_SET_FMU_STATE: u16 = LIVE;
 pub const MASK_FREE_FMU_STATE: u16 = LIVE;
 pub const MASK_SERIALIZED_FMU_STATE_SIZE: u16 = LIVE;
@@ -274,31 +269,78 @@ mod tests {
         }
     }
 
+    /// The table of FMI 2.0 §4.2.4 for co-simulation, transcribed: one column per state in the order
+    /// Instantiated, InitializationMode, StepComplete (slaveInitialized), StepInProgress, StepFailed,
+    /// StepCanceled, Terminated, Error, Fatal; 'x' where the call is allowed.
+    const STANDARD: &[(&str, &str)] = &[
+        ("fmi2SetDebugLogging", "xxxxxxxx."),
+        ("fmi2FreeInstance", "xxx.xxxx."),
+        ("fmi2SetupExperiment", "x........"),
+        ("fmi2EnterInitializationMode", "x........"),
+        ("fmi2ExitInitializationMode", ".x......."),
+        ("fmi2Terminate", "..x.x...."),
+        ("fmi2Reset", "xxx.xxxx."),
+        ("fmi2GetReal", ".xx.xxxx."),
+        ("fmi2GetInteger", ".xx.xxxx."),
+        ("fmi2GetBoolean", ".xx.xxxx."),
+        ("fmi2GetString", ".xx.xxxx."),
+        ("fmi2SetReal", "xxx......"),
+        ("fmi2SetInteger", "xxx......"),
+        ("fmi2SetBoolean", "xxx......"),
+        ("fmi2SetString", "xxx......"),
+        ("fmi2GetFMUstate", "xxx.xxxx."),
+        ("fmi2SetFMUstate", "xxx.xxxx."),
+        ("fmi2FreeFMUstate", "xxx.xxxx."),
+        ("fmi2SerializedFMUstateSize", "xxx.xxxx."),
+        ("fmi2SerializeFMUstate", "xxx.xxxx."),
+        ("fmi2DeSerializeFMUstate", "xxx.xxxx."),
+        ("fmi2GetDirectionalDerivative", ".xx.xxxx."),
+        ("fmi2SetRealInputDerivatives", "xxx......"),
+        ("fmi2GetRealOutputDerivatives", "..x.xxxx."),
+        ("fmi2DoStep", "..x......"),
+        ("fmi2CancelStep", "...x....."),
+        ("fmi2GetStatus", "..xxx.x.."),
+        ("fmi2GetRealStatus", "..xxx.x.."),
+        ("fmi2GetIntegerStatus", "..xxx.x.."),
+        ("fmi2GetBooleanStatus", "..xxx.x.."),
+        ("fmi2GetStringStatus", "..xxx.x.."),
+    ];
+    const COLUMNS: [FmiState; 9] = [
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepInProgress,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+        Fatal,
+    ];
+
     #[test]
-    fn error_state_allows_reading_restoring_reset_and_free_only() {
-        let allowed: Vec<&str> = FmiFunction::ALL
-            .into_iter()
-            .filter(|f| is_allowed(*f, Error))
-            .map(|f| f.name())
-            .collect();
-        for f in [
-            "fmi2DoStep",
-            "fmi2SetReal",
-            "fmi2Terminate",
-            "fmi2GetFMUstate",
-            "fmi2ExitInitializationMode",
-        ] {
-            assert!(!allowed.contains(&f), "{f} is allowed in Error");
+    fn every_function_is_allowed_exactly_where_the_standard_table_allows_it() {
+        assert_eq!(STANDARD.len(), FmiFunction::ALL.len());
+        for f in FmiFunction::ALL {
+            let row = STANDARD
+                .iter()
+                .find(|(name, _)| *name == f.name())
+                .unwrap_or_else(|| panic!("{} not in the table", f.name()))
+                .1;
+            for (state, cell) in COLUMNS.into_iter().zip(row.chars()) {
+                // the one deliberate extra: a Fatal instance can still be freed
+                let want = cell == 'x' || (f == F::FreeInstance && state == Fatal);
+                assert_eq!(is_allowed(f, state), want, "{} in {state:?}", f.name());
+            }
+            // no instance exists at the two ends
+            assert!(!is_allowed(f, StartAndEnd), "{}", f.name());
         }
-        for f in [
-            "fmi2GetReal",
-            "fmi2SetFMUstate",
-            "fmi2Reset",
-            "fmi2FreeInstance",
-            "fmi2GetRealStatus",
-        ] {
-            assert!(allowed.contains(&f), "{f} is refused in Error");
-        }
+    }
+
+    #[test]
+    fn a_state_can_be_taken_in_the_error_state() {
+        assert!(is_allowed(F::GetFMUstate, Error));
+        assert!(!is_allowed(F::DoStep, Error));
+        assert!(!is_allowed(F::GetRealStatus, Error));
     }
 
     #[test]

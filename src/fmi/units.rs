@@ -1,4 +1,6 @@
-//! SI base-unit exponents of the units our variables use (FMI 2.0 UnitDefinitions).
+//! SI base-unit exponents of the units our variables use (FMI 2.0 UnitDefinitions, §2.2.2: an empty
+//! <BaseUnit/> declares a unit dimensionless, so every dimensional unit must be listed here;
+//! tests/model_description_units.rs checks the written exponents against its own table).
 
 /// Exponents of (kg, m, s, A) for a unit symbol; None if we do not know it.
 pub fn base_exponents(unit: &str) -> Option<[i32; 4]> {
@@ -9,6 +11,9 @@ pub fn base_exponents(unit: &str) -> Option<[i32; 4]> {
         "m/s" => [0, 1, -1, 0],
         "m/s2" => [0, 1, -2, 0],
         "kg" => [1, 0, 0, 0],
+        "kg/m3" => [1, -3, 0, 0],
+        "Hz" => [0, 0, -1, 0],
+        "1/s" => [0, 0, -1, 0],
         "N" => [1, 1, -2, 0],
         "N/m" => [1, 0, -2, 0],
         "N.s/m" => [1, 0, -1, 0],

@@ -9,7 +9,7 @@ pub fn resource_dir(uri: &str) -> Result<PathBuf, String> {
         return Err("fmuResourceLocation is empty".into());
     }
     let path = if let Some(rest) = strip_scheme(uri) {
-        let rest = rest.strip_prefix("//localhost").unwrap_or(rest);
+        let rest = without_local_host(uri, rest)?;
         // Collapse any run of leading slashes to one: file:/, file:///, file://// all mean /.
         let trimmed = rest.trim_start_matches('/');
         format!("/{trimmed}")
@@ -19,6 +19,24 @@ pub fn resource_dir(uri: &str) -> Result<PathBuf, String> {
         uri.to_string()
     };
     Ok(PathBuf::from(percent_decode(&path)?))
+}
+
+/// The path after `file:` without its authority: empty (`file:///p`) or `localhost` (RFC 8089); any
+/// other host is a remote file this process cannot open, refused rather than read as a local path.
+fn without_local_host<'a>(uri: &str, rest: &'a str) -> Result<&'a str, String> {
+    let Some(after) = rest.strip_prefix("//") else {
+        return Ok(rest); // file:/p
+    };
+    let end = after.find('/').unwrap_or(after.len());
+    let host = &after[..end];
+    if host.is_empty() || host.eq_ignore_ascii_case("localhost") {
+        Ok(&after[end..])
+    } else {
+        Err(format!(
+            "fmuResourceLocation '{uri}' names the remote host '{host}': only local files can be read \
+             (file:///path or file://localhost/path)"
+        ))
+    }
 }
 
 fn strip_scheme(uri: &str) -> Option<&str> {
@@ -71,6 +89,36 @@ mod tests {
                 "{uri}"
             );
         }
+    }
+
+    #[test]
+    fn a_remote_host_is_refused_and_the_local_host_accepted() {
+        for uri in [
+            "file://otherhost/p",
+            "file://example.com/tmp/resources",
+            "file://localhost.evil/p",
+        ] {
+            let e = resource_dir(uri).unwrap_err();
+            assert!(e.contains("remote host") && e.contains(uri), "{uri}: {e}");
+        }
+        assert_eq!(
+            resource_dir("file://otherhost/p")
+                .unwrap_err()
+                .matches("'otherhost'")
+                .count(),
+            1
+        );
+        for uri in [
+            "file://localhost/p",
+            "file://LOCALHOST/p",
+            "file:///p",
+            "file:/p",
+            "file:////p",
+        ] {
+            assert_eq!(resource_dir(uri).unwrap(), PathBuf::from("/p"), "{uri}");
+        }
+        // a host with nothing after it is a remote host too, not the root directory
+        assert!(resource_dir("file://otherhost").is_err());
     }
 
     #[test]

@@ -86,11 +86,15 @@ pub struct Variable {
     /// Inclusive bounds as the XML states them; the shared layer refuses values outside.
     pub min: Option<f64>,
     pub max: Option<f64>,
-    /// Strictly > 0, which the XML's inclusive `min` cannot say (the description says "> 0"); the
-    /// shared layer refuses 0 and below.
+    /// Strictly > 0, which the XML's inclusive `min` cannot say: declared as min = POSITIVE_MIN, the
+    /// description says "> 0", and the shared layer refuses 0 and below with "must be > 0".
     #[serde(skip)]
     pub positive: bool,
 }
+
+/// The declared min of a strictly positive variable: the smallest normal double (2.2e-308), so a master
+/// sees the bound in the model description; 0, subnormals and negatives are refused.
+pub const POSITIVE_MIN: f64 = f64::MIN_POSITIVE;
 
 impl Variable {
     /// A fixed Real parameter with an inclusive min (its value reference is set when pushed).
@@ -134,10 +138,16 @@ impl Variable {
         }
     }
 
-    /// The same variable, strictly > 0 (no XML min; the description must say "> 0").
+    /// The same variable, strictly > 0 (declared min POSITIVE_MIN; the description must say "> 0").
     pub fn positive(mut self) -> Variable {
         self.positive = true;
-        self.min = None;
+        self.min = Some(POSITIVE_MIN);
+        self
+    }
+
+    /// The same variable with an inclusive declared max.
+    pub fn at_most(mut self, max: f64) -> Variable {
+        self.max = Some(max);
         self
     }
 
@@ -178,19 +188,36 @@ impl Variable {
     /// Whether `value` may be stored, as a message naming the variable if not.
     pub fn check(&self, value: f64) -> Result<(), String> {
         let name = &self.name;
-        if !value.is_finite() {
+        let value = Short(value);
+        let v = value.0;
+        if !v.is_finite() {
             return Err(format!("{name} = {value}: values must be finite"));
         }
-        if self.positive && value <= 0.0 {
+        if (self.positive || self.min == Some(POSITIVE_MIN)) && v < POSITIVE_MIN {
             return Err(format!("{name} = {value}: must be > 0"));
         }
-        if let Some(lo) = self.min.filter(|lo| value < *lo) {
-            return Err(format!("{name} = {value}: must be >= {lo} (the declared min)"));
+        if let Some(lo) = self.min.filter(|lo| v < *lo) {
+            return Err(format!("{name} = {value}: must be >= {} (the declared min)", Short(lo)));
         }
-        if let Some(hi) = self.max.filter(|hi| value > *hi) {
-            return Err(format!("{name} = {value}: must be <= {hi} (the declared max)"));
+        if let Some(hi) = self.max.filter(|hi| v > *hi) {
+            return Err(format!("{name} = {value}: must be <= {} (the declared max)", Short(hi)));
         }
         Ok(())
+    }
+}
+
+/// A number in a message: as Display writes it, in exponent form when that would run to many digits
+/// (1e300, not 301 digits).
+struct Short(f64);
+
+impl std::fmt::Display for Short {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a != 0.0 && a.is_finite() && !(1e-5..1e16).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
     }
 }
 

@@ -18,7 +18,8 @@ _LEGAL = [
     ("reset", LIVE),
     ("getReal", {"init", "stepComplete", "terminated", "error"}),
     ("setInput", {"instantiated", "init", "stepComplete"}),
-    ("getFMUstate", {"instantiated", "init", "stepComplete", "terminated"}),
+    # FMI 2.0 §4.2.4: a state can be taken in Error too (restoring it puts the instance back in Error)
+    ("getFMUstate", LIVE),
     ("setFMUstate", LIVE),
 ]
 # Calls that fail in every state (bad values), each placed after the legal call it spoils.

@@ -663,24 +663,30 @@ def test_step_past_stop_time_is_an_error(rig):
 
 
 def test_error_state_policy_as_documented(rig):
-    """README: any fmi2Error (an illegal call included) leaves the instance in Error, where only
-    reading values and status, restoring a stored state, reset and free are accepted."""
+    """Any fmi2Error (an illegal call included) leaves the instance in Error, where (FMI 2.0 §4.2.4)
+    reading values, the FMU-state functions, reset and free are accepted, and nothing else."""
     log = LogCapture()
     inst = rig(CASE, log=log)
     reach(inst, "running")
     state = inst.fmu.getFMUstate()
     y = inst.get("coil_current[1]")
     expect_error(log, lambda: inst.fmu.exitInitializationMode(), "Illegal call sequence", "StepComplete")
-    # Error: values can be read, nothing can be changed or stepped, no state taken.
+    # Error: values can be read and a state taken; nothing can be changed or stepped, no status read.
     assert inst.get("coil_current[1]") == y
-    assert inst.fmu.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(2 * H)
+    in_error = inst.fmu.getFMUstate()
+    expect_error(log, lambda: inst.fmu.getRealStatus(fmi2LastSuccessfulTime), "fmi2GetRealStatus", "Error")
     expect_error(log, lambda: inst.fmu.doStep(2 * H, H), "fmi2DoStep", "Illegal call sequence", "Error")
     expect_error(log, lambda: inst.set(**{V1: 1.0}), "fmi2SetReal", "Error")
-    expect_error(log, lambda: inst.fmu.getFMUstate(), "fmi2GetFMUstate", "Error")
     expect_error(log, lambda: inst.fmu.terminate(), "fmi2Terminate", "Error")
-    # A stored state brings it back to where the state was taken: stepping goes on.
+    # A stored state brings it back to where the state was taken: stepping goes on ...
     inst.fmu.setFMUstate(state)
+    assert inst.fmu.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(2 * H)
     inst.fmu.doStep(2 * H, H)
+    # ... and the state taken in Error brings back Error, with the values it was taken with.
+    inst.fmu.setFMUstate(in_error)
+    assert inst.get("coil_current[1]") == y
+    expect_error(log, lambda: inst.fmu.doStep(2 * H, H), "fmi2DoStep", "Illegal call sequence", "Error")
+    inst.fmu.freeFMUstate(in_error)
     inst.fmu.freeFMUstate(state)
     # An illegal call before initialization is an error too; reset recovers.
     inst.fmu.reset()

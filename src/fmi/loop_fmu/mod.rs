@@ -15,7 +15,7 @@ mod variables;
 
 pub use variables::LoopFmuDesign;
 
-use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
+use super::model::{fmi_error, role_at, FmiError, FmuModel, NonFinite, Phase};
 use super::state_bytes::{StateReader, StateWriter};
 use super::variables::VariableTable;
 use crate::closed_loop::time_domain::{LoopState, TimeLoop, TimeSettings, Velocity};
@@ -23,12 +23,14 @@ use crate::closed_loop::Actuation;
 use crate::equivalence::noise::perturbed_shapes;
 use crate::equivalence::Equivalence;
 use crate::exciters::ExciterParam;
+use crate::limits::{Estimate, MemoryLimit};
 use crate::rig::discrete::whole_steps;
 use crate::rig::RigStateSpace;
 use monitor::Monitor;
 use nalgebra::DMatrix;
 use state_codec::{read_loop_state, write_loop_state};
 use variables::{scale_name, variables, Param, Role};
+pub use variables::{MAX_DAMPING_WINDOW_S, MAX_DELAY_S};
 
 /// Length of the clean run whose sensor RMS scales the sensor noise (s).
 const NOISE_REFERENCE_S: f64 = 1.0;
@@ -45,8 +47,9 @@ struct Built {
     params: Vec<f64>,
     monitor: Monitor,
     prepared: bool,
-    /// The plant's physical state at this sample, computed when an output needs it.
-    state: Option<nalgebra::DVector<f64>>,
+    /// The plant's physical state at this sample, computed when an output needs it (`state_fresh`).
+    state: Vec<f64>,
+    state_fresh: bool,
 }
 
 pub struct LoopFmu {
@@ -64,9 +67,24 @@ pub struct LoopFmu {
 }
 
 impl Built {
-    fn plant_state(&mut self) -> &nalgebra::DVector<f64> {
-        let tl = &self.tl;
-        self.state.get_or_insert_with(|| tl.plant_state())
+    /// Into the buffer made at build: reading an output allocates nothing.
+    fn plant_state(&mut self) -> &[f64] {
+        if !self.state_fresh {
+            self.tl.plant_state_into(&mut self.state);
+            self.state_fresh = true;
+        }
+        &self.state
+    }
+}
+
+/// What the delay line of `delay_samples` samples at `j` points holds, for the memory check before
+/// it is allocated: the line itself and its copy in every FMU state.
+fn delay_line_estimate(delay_s: f64, delay_samples: f64, j: usize) -> Estimate {
+    let slots = delay_samples + 1.0;
+    Estimate {
+        what: format!("delay_s = {delay_s} s: the delay line would hold"),
+        bytes: 2.0 * slots * j as f64 * 8.0,
+        detail: format!("{slots:.1e} samples x {j} points x 8 B, and as much in each FMU state"),
     }
 }
 
@@ -151,6 +169,16 @@ impl LoopFmu {
         let mut lin = d.linear.clone();
         let step = d.step_s;
         let delay_s = self.param(Param::Delay);
+        // Checked here, before the delay line is allocated (the table's max bounds it already; the
+        // budget also covers a design with a very short loop step).
+        let samples = (delay_s / step).round();
+        if (delay_s / step - samples).abs() > 1e-6 * samples.max(1.0) {
+            return Err(format!(
+                "delay_s = {delay_s}: must be a whole number of loop steps of {step} s (e.g. {} s)",
+                samples * step
+            ));
+        }
+        delay_line_estimate(delay_s, samples, d.points.len()).check(&MemoryLimit::from_env())?;
         lin.path.delay_s = delay_s;
         lin.path.compensation_s = if self.param(Param::Compensation) != 0.0 {
             delay_s
@@ -225,6 +253,7 @@ impl LoopFmu {
             // rig states [q̇; q; I] (rig::continuous), outputs [U; U̇; Ü; f; I]
             Actuation::Controlled { rig, .. } => (Some(rig.c.rows(4 * j, j).into_owned()), lin.eq.n_truth_modes),
         };
+        let n_states = tl.n_plant_states();
         Ok(Built {
             tl,
             noise_sd,
@@ -233,7 +262,8 @@ impl LoopFmu {
             params: self.params.clone(),
             monitor: Monitor::new(window as u64, j),
             prepared: false,
-            state: None,
+            state: vec![0.0; n_states],
+            state_fresh: false,
         })
     }
 
@@ -276,9 +306,9 @@ impl FmuModel for LoopFmu {
             }
             Role::Current(i) => {
                 b.plant_state();
-                match (&b.current_rows, &b.state) {
-                    (Some(c), Some(x)) => c.row(i).iter().zip(x.iter()).map(|(a, b)| a * b).sum(),
-                    _ => 0.0,
+                match &b.current_rows {
+                    Some(c) => c.row(i).iter().zip(&b.state).map(|(a, b)| a * b).sum(),
+                    None => 0.0,
                 }
             }
             Role::Motion(k) => b.tl.last().sensors_clean[k],
@@ -340,13 +370,26 @@ impl FmuModel for LoopFmu {
                 b.tl.prepare(v, b.noise_sd.as_deref());
             }
             b.tl.commit();
-            b.state = None;
+            b.state_fresh = false;
             // the monitor follows the true displacement at the new sample
             b.tl.prepare(v, b.noise_sd.as_deref());
             b.prepared = true;
             b.monitor.add(&b.tl.last().sensors_clean[..j], dt);
         }
         Ok(())
+    }
+
+    /// The loop's states, then the damping monitor's sums (they overflow first when the loop grows).
+    fn non_finite_state(&self) -> Option<NonFinite> {
+        let b = self.built.as_ref()?;
+        if let Some((what, index, value)) = b.tl.first_non_finite() {
+            return Some(NonFinite {
+                what,
+                index: Some(index),
+                value,
+            });
+        }
+        b.monitor.first_non_finite()
     }
 
     fn reset(&mut self) -> Result<(), FmiError> {
@@ -411,7 +454,7 @@ impl FmuModel for LoopFmu {
                 b.monitor = mon.clone();
             }
             b.prepared = false;
-            b.state = None;
+            b.state_fresh = false;
             Ok(())
         })();
         if result.is_err() {
@@ -449,5 +492,29 @@ impl LoopFmu {
             return Err(fmi_error("FMU state holds a non-finite parameter"));
         }
         Ok((v, params, loop_state))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_delay_line_is_checked_against_the_memory_limit_before_it_is_allocated() {
+        let limit = MemoryLimit::from_sources(Some("512"), None);
+        // the declared max, 1 s at 10 kHz and 4 points: 10 001 samples x 4 x 8 B, twice = 640 kB
+        let ok = delay_line_estimate(1.0, 1e4, 4);
+        assert_eq!(ok.bytes, 2.0 * 10_001.0 * 4.0 * 8.0);
+        assert!(ok.check(&limit).is_ok());
+        // the 1e6 s: 1e10 samples, 640 GB
+        let e = delay_line_estimate(1e6, 1e10, 4).check(&limit).unwrap_err();
+        assert!(
+            e.starts_with("delay_s = 1000000 s: the delay line would hold 6.4e11 bytes (1.0e10 samples x 4 points")
+                && e.contains("over the 0.5 GiB limit (DWT_MEMORY_LIMIT_MB)"),
+            "{e}"
+        );
+        // 1e300 s does not wrap to a small number: the estimate stays huge (or infinite) and is refused
+        assert!(delay_line_estimate(1e300, 1e304, 4).check(&limit).is_err());
+        assert!(delay_line_estimate(1e300, f64::INFINITY, 4).check(&limit).is_err());
     }
 }

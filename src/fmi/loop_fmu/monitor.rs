@@ -1,5 +1,7 @@
 //! DwtLoop's running growth-rate and damping estimate.
 
+use crate::fmi::model::{first_non_finite, non_finite_scalar, NonFinite};
+
 /// The running growth-rate and damping estimate over windows of whole samples: the log-RMS slope of all
 /// point displacements between the last two windows, and the frequency from the zero crossings of the
 /// point that moved most in the last window.
@@ -59,6 +61,14 @@ impl Monitor {
             self.sum_sq.iter_mut().for_each(|v| *v = 0.0);
             self.crossings.iter_mut().for_each(|v| *v = 0.0);
         }
+    }
+
+    /// The first running sum or estimate that is not finite (no allocation).
+    pub(super) fn first_non_finite(&self) -> Option<NonFinite> {
+        first_non_finite("damping monitor: sum of squares of point displacement", &self.sum_sq)
+            .or_else(|| non_finite_scalar("damping monitor: last window's RMS", self.prev_rms))
+            .or_else(|| non_finite_scalar("growth_rate", self.growth_1_s))
+            .or_else(|| non_finite_scalar("damping_ratio_estimate", self.damping))
     }
 
     pub(super) fn to_vec(&self) -> Vec<f64> {

@@ -49,6 +49,18 @@ pub(super) enum Role {
     Damping,
 }
 
+/// The longest delay DwtLoop accepts (s): a DWT's measured delays are milliseconds; one second at the
+/// family's 10 kHz loop step is a delay line of 10^4 samples per point (320 kB at 4 points).
+pub const MAX_DELAY_S: f64 = 1.0;
+
+/// The longest damping window (s): an hour of test; the window is a count of loop steps.
+pub const MAX_DAMPING_WINDOW_S: f64 = 3600.0;
+
+/// The largest double below `x` (the XML's max is inclusive; the band limit must stay below Nyquist).
+fn below(x: f64) -> f64 {
+    f64::from_bits(x.to_bits() - 1)
+}
+
 pub(super) fn scale_name(p: ExciterParam) -> &'static str {
     match p {
         ExciterParam::Mass => "mass",
@@ -66,6 +78,7 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
     let (j, m, n) = (lin.eq.n_points, lin.eq.n_aero_modes, lin.eq.n_truth_modes);
     let controlled = d.design.controller.is_some();
     let step = d.design.step_s;
+    let nyquist_hz = 0.5 / step;
     let mut t = VariableTable::default();
     let mut roles = Vec::new();
     t.push_var(
@@ -91,10 +104,13 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
                 "delay_s",
                 Variability::Fixed,
                 "s",
-                &format!("pure delay between measurement and applied force, a whole number of loop steps of {step} s"),
+                &format!(
+                    "pure delay between measurement and applied force, a whole number of loop steps of {step} s, at most {MAX_DELAY_S} s"
+                ),
                 lin.path.delay_s,
                 0.0,
-            ),
+            )
+            .at_most(MAX_DELAY_S),
             Param::Delay,
         ),
         (
@@ -147,10 +163,11 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
             "band_limit_hz",
             Variability::Fixed,
             "Hz",
-            "second-order Butterworth low-pass on the force references (0: off)",
+            &format!("second-order Butterworth low-pass on the force references (0: off), below the loop's Nyquist frequency {nyquist_hz} Hz"),
             lin.path.band_limit_hz.unwrap_or(0.0),
             0.0,
-        ),
+        )
+        .at_most(below(nyquist_hz)),
         Param::BandLimit,
     ));
     params.push((
@@ -158,11 +175,13 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
             "damping_window_s",
             Variability::Fixed,
             "s",
-            "window of the running growth-rate and damping estimate (> 0)",
+            &format!(
+                "window of the running growth-rate and damping estimate, from one loop step ({step} s) to {MAX_DAMPING_WINDOW_S} s"
+            ),
             0.1,
-            0.0,
+            step,
         )
-        .positive(),
+        .at_most(MAX_DAMPING_WINDOW_S),
         Param::DampingWindow,
     ));
     if controlled && d.rig.is_some() {
