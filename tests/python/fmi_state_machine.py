@@ -24,7 +24,7 @@ _LEGAL = [
 ]
 # Calls that fail in every state (bad values), each placed after the legal call it spoils.
 _FAILING = {"doStep": "badStep", "setInput": "setNaN"}
-WEIGHT = {"doStep": 8.0, "getReal": 2.0, "setInput": 2.0, "reset": 0.3, "setFMUstate": 0.5, "setNaN": 0.2, "badStep": 0.2}
+WEIGHT = {"doStep": 8.0, "getReal": 2.0, "setInput": 2.0, "reset": 0.3, "getFMUstate": 0.3, "setFMUstate": 0.5, "setNaN": 0.2, "badStep": 0.2}
 NEXT = {"enterInit": "init", "exitInit": "stepComplete", "terminate": "terminated", "reset": "instantiated"}
 
 
