@@ -6,9 +6,11 @@
 //!    median, p99.9 and maximum, next to the 100 µs budget of a 10 kHz tick. Exits non-zero when a p99.9
 //!    breaks the budget (the maximum is printed: a preempted step on a shared VM says nothing of the code);
 //! 2. no slowdown over a long run: DwtLoop at its start velocity (0.9 x the reference flutter speed) decays
-//!    from the pluck for 10 minutes of simulated time in 1 ms steps, into the range where the states would
-//!    be subnormal without fmi2DoStep's flush-to-zero; the wall time per simulated second of every minute
-//!    must stay within a factor 3 of the fastest minute's.
+//!    for 10 minutes of simulated time in 1 ms steps; the wall time per simulated second of every minute
+//!    must stay within a factor 3 of the fastest minute's. The pluck is DECAY_PLUCK_M: the loop is linear,
+//!    so this is the tail of a decay from the default 1 mm pluck some 10 minutes later, and its states
+//!    cross the subnormal range (below 2.2e-308) in the last minutes. Without fmi2DoStep's flush to zero
+//!    they would stay there, nonzero and slow; with it the displacement at 600 s is exactly 0.
 //!
 //! `cargo bench --bench fmu_realtime`
 
@@ -22,6 +24,12 @@ use std::time::Instant;
 const STEPS: usize = 1_000_000;
 const BUDGET_S: f64 = 100e-6;
 const SLOWDOWN_FACTOR: f64 = 3.0;
+/// Pluck of the long decay (m): 1 mm decays to ~3e-147 m in 600 s on the paper plate (measured by this
+/// bench with the default pluck), so from 1e-190 m the slowest mode leaves the normal range (2.2e-308)
+/// within the 10 minutes, the faster modes long before.
+const DECAY_PLUCK_M: f64 = 1e-190;
+/// Wall time given to the control run without the flush (s).
+const CONTROL_WALL_S: f64 = 30.0;
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
     let k = ((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
@@ -70,6 +78,29 @@ fn minutes_of_decay(fmu: &AbiFmu) -> (Vec<f64>, f64) {
     (minutes, y[0])
 }
 
+/// The control: the same decay through the model API (what fmi2DoStep runs, without its flush to zero),
+/// in chunks of 10 s of simulated time until CONTROL_WALL_S of wall time: (end of chunk s, wall time per
+/// simulated second).
+fn decay_without_flush(res: &dwt::fmi::FmuResources) -> Vec<(f64, f64)> {
+    use dwt::fmi::model::Phase;
+    let mut m = res.instantiate_model().unwrap();
+    let vr = m.variables().by_name("disturbance_m").unwrap().value_reference;
+    m.set_value(vr, DECAY_PLUCK_M, Phase::BeforeInitialization).unwrap();
+    m.exit_initialization().unwrap();
+    let (mut out, mut wall, mut t) = (Vec::new(), 0.0, 0.0);
+    while wall < CONTROL_WALL_S && t < 600.0 - 1e-9 {
+        let t0 = Instant::now();
+        for _ in 0..10_000 {
+            m.do_step(1e-3).unwrap();
+        }
+        let dt = t0.elapsed().as_secs_f64();
+        wall += dt;
+        t += 10.0;
+        out.push((t, dt / 10.0));
+    }
+    out
+}
+
 fn main() {
     let (fmus, step) = realtime_three();
     assert!((step - 1e-4).abs() < 1e-12, "the family runs at 10 kHz");
@@ -99,9 +130,11 @@ fn main() {
         }
     }
     let looped = &fmus.iter().find(|(n, _)| *n == "DwtLoop").expect("DwtLoop").1;
-    let fmu = AbiFmu::new(looped, "decay");
+    let fmu = AbiFmu::with_start(looped, "decay", &[("disturbance_m", DECAY_PLUCK_M)]);
     let (minutes, last_u) = minutes_of_decay(&fmu);
-    println!("DwtLoop decaying below flutter, 1 ms steps: wall time per simulated second in each minute (ms):");
+    println!(
+        "DwtLoop decaying below flutter from a {DECAY_PLUCK_M:e} m pluck, 1 ms steps: wall time per simulated second in each minute (ms):"
+    );
     println!(
         "  {}   (point_displacement[1] at 600 s: {last_u:e} m)",
         minutes
@@ -117,6 +150,21 @@ fn main() {
         slowest / fastest,
         minutes[0] * 1e3,
         minutes[9] * 1e3
+    );
+    let control = decay_without_flush(looped);
+    let worst = control.iter().map(|c| c.1).fold(0.0, f64::max);
+    println!(
+        "  control without the flush (model API), ms per simulated second in 10 s chunks up to {} s: {}",
+        control.last().map_or(0.0, |c| c.0),
+        control
+            .iter()
+            .map(|c| format!("{:.1}", c.1 * 1e3))
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    println!(
+        "  slowest control chunk / fastest flushed minute = {:.1}",
+        worst / fastest
     );
     if slowest > SLOWDOWN_FACTOR * fastest {
         broken.push(format!(

@@ -19,6 +19,11 @@ pub struct AbiFmu {
 impl AbiFmu {
     /// Instantiated and initialized (setup at t = 0, enter and exit initialization).
     pub fn new(res: &FmuResources, name: &str) -> AbiFmu {
+        Self::with_start(res, name, &[])
+    }
+
+    /// As `new`, with Real start values set in initialization mode.
+    pub fn with_start(res: &FmuResources, name: &str, start: &[(&str, f64)]) -> AbiFmu {
         let dir = tempfile::tempdir().unwrap();
         let resources = dir.path().join("resources");
         std::fs::create_dir_all(&resources).unwrap();
@@ -42,6 +47,10 @@ impl AbiFmu {
         unsafe {
             assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
             assert_eq!(fmi2EnterInitializationMode(c), 0);
+            for (var, value) in start {
+                let vr = interface.variables.by_name(var).unwrap().value_reference;
+                assert_eq!(fmi2SetReal(c, &vr, 1, value), 0, "{var} = {value}");
+            }
             assert_eq!(fmi2ExitInitializationMode(c), 0);
         }
         AbiFmu {

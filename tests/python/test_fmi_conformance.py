@@ -153,6 +153,27 @@ def test_a_long_run_above_flutter_stops_with_an_error_not_nan():
     s.fmu.freeInstance()
 
 
+@pytest.mark.parametrize(
+    "name,inputs,state",
+    [
+        # e = f_ref - f overflows to inf: the controller's state cannot stay finite
+        ("DwtController", {"force_reference[1]": 1e308, "exciter_force[1]": -1e308}, "controller state["),
+        # velocities near the largest double drive the lags through q-hat-dot past it
+        ("DwtAero", {"point_velocity[1]": 1e308, "point_velocity[2]": -1e308, "density": 1e6}, "aero lag state["),
+    ],
+)
+def test_the_split_fmus_end_a_diverging_step_with_an_error_too(name, inputs, state):
+    log = LogCapture()
+    s = Slave(name, instance=f"diverge-{name}", log=log).init()
+    s.set(**inputs)
+    k, t_end = _run_until_error(s, family_info()["step_s"], 100)
+    assert k >= 0, f"{name} never diverged"
+    errors = _errors(log)
+    assert len(errors) == 1 and f"the model diverged: {state}" in errors[0], errors
+    assert f"at t = {_rust(t_end)} s" in errors[0], errors[0]
+    s.fmu.freeInstance()
+
+
 # ---- log categories ------------------------------------------------------------------------------------
 
 
