@@ -82,13 +82,15 @@ impl Estimate {
         if self.bytes.is_finite() && self.bytes <= limit.bytes {
             return Ok(());
         }
+        // below 0.1 GiB in MiB, so a small limit does not read "0.0 GiB"
+        let size = if limit.bytes < 0.1 * GIB {
+            format!("{:.1} MiB", limit.bytes / (1024.0 * 1024.0))
+        } else {
+            format!("{:.1} GiB", limit.bytes / GIB)
+        };
         Err(format!(
-            "{} {:.1e} bytes ({}), over the {:.1} GiB limit ({})",
-            self.what,
-            self.bytes,
-            self.detail,
-            limit.bytes / GIB,
-            limit.source
+            "{} {:.1e} bytes ({}), over the {size} limit ({})",
+            self.what, self.bytes, self.detail, limit.source
         ))
     }
 }

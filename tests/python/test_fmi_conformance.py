@@ -79,6 +79,25 @@ def test_a_delay_beyond_its_bound_is_an_error_naming_it_and_the_host_survives(va
     assert written in msg and "must be <= 1 (the declared max)" in msg, msg
 
 
+def test_a_delay_line_over_the_memory_budget_is_refused_at_exit_initialization():
+    """The declared max fits any sane budget; with DWT_MEMORY_LIMIT_MB (the CLI's limit, src/limits.rs) at
+    0.1 MiB the 1 s delay line (640 kB with its FMU-state copy) does not, and exitInitializationMode says so."""
+    import os
+    from pathlib import Path
+
+    code = _CHILD.format(tests=str(Path(__file__).parent), value=1.0, h=family_info()["step_s"])
+    env = dict(os.environ, DWT_MEMORY_LIMIT_MB="0.1")
+    child = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, env=env)
+    assert child.returncode == 0, child.stderr[-2000:]
+    out = json.loads(child.stdout.strip().splitlines()[-1])
+    assert out["status"] == ERROR, out
+    errors = [m for st, _, m in out["records"] if st >= ERROR]
+    assert len(errors) == 1, errors
+    msg = errors[0]
+    assert msg.startswith("fmi2ExitInitializationMode: delay_s = 1 s: the delay line would hold 6.4e5 bytes"), msg
+    assert "over the 0.1 MiB limit (DWT_MEMORY_LIMIT_MB)" in msg, msg
+
+
 def test_fmpy_simulate_with_a_huge_delay_fails_cleanly(scratch):
     """The issue's command line: `fmpy simulate DwtLoop.fmu --start-values delay_s 1e6` must end with an
     error naming the parameter, not a SIGABRT (exit code 134)."""
