@@ -11,7 +11,7 @@
 //! `closed_loop::time_domain`), so masters that pass the outputs at the start time and masters that
 //! start every connection at 0 give the same run.
 
-use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
+use super::model::{first_non_finite, fmi_error, role_at, FmiError, FmuModel, NonFinite, Phase};
 use super::state_bytes::{StateReader, StateWriter};
 use super::variables::{Causality, Variability, Variable, VariableTable, POINT_MOTIONS};
 use crate::closed_loop::aero_step::AeroStep;
@@ -206,6 +206,10 @@ impl FmuModel for AeroFmu {
         self.qh_pub.copy_from_slice(&self.step.qh);
         self.armed = true;
         Ok(())
+    }
+
+    fn non_finite_state(&self) -> Option<NonFinite> {
+        first_non_finite("aero lag state", &self.step.xa)
     }
 
     fn reset(&mut self) -> Result<(), FmiError> {

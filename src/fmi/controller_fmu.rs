@@ -10,7 +10,7 @@
 //! one-sample delay, `control::design`). The voltages are 0 until the first step ends, and the first
 //! step after initialization computes from a zero error (armed at the release, as DwtAero).
 
-use super::model::{fmi_error, role_at, FmiError, FmuModel, Phase};
+use super::model::{first_non_finite, fmi_error, role_at, FmiError, FmuModel, NonFinite, Phase};
 use super::state_bytes::{StateReader, StateWriter};
 use super::variables::{Causality, Variability, VariableTable};
 use crate::closed_loop::stepper::LtiStepper;
@@ -169,6 +169,10 @@ impl FmuModel for ControllerFmu {
         self.u_pub.copy_from_slice(&self.u);
         self.armed = true;
         Ok(())
+    }
+
+    fn non_finite_state(&self) -> Option<NonFinite> {
+        first_non_finite("controller state", self.stepper.state())
     }
 
     fn reset(&mut self) -> Result<(), FmiError> {

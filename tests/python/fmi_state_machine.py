@@ -18,12 +18,13 @@ _LEGAL = [
     ("reset", LIVE),
     ("getReal", {"init", "stepComplete", "terminated", "error"}),
     ("setInput", {"instantiated", "init", "stepComplete"}),
-    ("getFMUstate", {"instantiated", "init", "stepComplete", "terminated"}),
+    # FMI 2.0 §4.2.4: a state can be taken in Error too (restoring it puts the instance back in Error)
+    ("getFMUstate", LIVE),
     ("setFMUstate", LIVE),
 ]
 # Calls that fail in every state (bad values), each placed after the legal call it spoils.
 _FAILING = {"doStep": "badStep", "setInput": "setNaN"}
-WEIGHT = {"doStep": 8.0, "getReal": 2.0, "setInput": 2.0, "reset": 0.3, "setFMUstate": 0.5, "setNaN": 0.2, "badStep": 0.2}
+WEIGHT = {"doStep": 8.0, "getReal": 2.0, "setInput": 2.0, "reset": 0.3, "getFMUstate": 0.3, "setFMUstate": 0.5, "setNaN": 0.2, "badStep": 0.2}
 NEXT = {"enterInit": "init", "exitInit": "stepComplete", "terminate": "terminated", "reset": "instantiated"}
 
 
