@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DwtLoop" guid="{88786ef7-c8b8-ee30-0ae2-724d398a1274}" description="DWT loop 'paper-plate': 10 truth modes, 4 points [50, 51, 91, 100], aero model in 4 modes, H-infinity controlled exciter actuation at 0.0001 s; flow velocity in, point motions, forces and damping estimate out" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DwtLoop" guid="{92e5e1a5-71e7-e78b-4619-3f3c454fbd71}" description="DWT loop 'paper-plate': 10 truth modes, 4 points [50, 51, 91, 100], aero model in 4 modes, H-infinity controlled exciter actuation at 0.0001 s; flow velocity in, point motions, forces and damping estimate out" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DwtLoop" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s">
@@ -75,163 +75,165 @@
     <ScalarVariable name="damping_window_s" valueReference="10" description="window of the running growth-rate and damping estimate, from one loop step (0.0001 s) to 3600 s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.1" min="0.0001" max="3600"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter_scale.mass" valueReference="11" description="scale on every exciter's moving coil and rod mass m (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="computational_latency" valueReference="11" description="true: the loop's computer publishes one loop step (0.0001 s) after it samples (the aero force references and the controller's voltages), as DwtAero and DwtController do, so that any FMI 2.0 master reproduces this loop; false: zero latency (outputs at t depend on flow_velocity at t), which the split family can only reproduce with a master that reads outputs after setting inputs without a doStep, which FMI 2.0 does not allow" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="exciter_scale.mass" valueReference="12" description="scale on every exciter's moving coil and rod mass m (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter_scale.damping" valueReference="12" description="scale on every exciter's suspension damping c (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter_scale.damping" valueReference="13" description="scale on every exciter's suspension damping c (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter_scale.stiffness" valueReference="13" description="scale on every exciter's suspension stiffness k (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter_scale.stiffness" valueReference="14" description="scale on every exciter's suspension stiffness k (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter_scale.force_constant" valueReference="14" description="scale on every exciter's force constant K_f (= back-EMF constant) (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter_scale.force_constant" valueReference="15" description="scale on every exciter's force constant K_f (= back-EMF constant) (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter_scale.resistance" valueReference="15" description="scale on every exciter's coil resistance R (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter_scale.resistance" valueReference="16" description="scale on every exciter's coil resistance R (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter_scale.inductance" valueReference="16" description="scale on every exciter's coil inductance L (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter_scale.inductance" valueReference="17" description="scale on every exciter's coil inductance L (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter_scale.amplifier_gain" valueReference="17" description="scale on every exciter's power amplifier voltage gain G_V (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="exciter_scale.amplifier_gain" valueReference="18" description="scale on every exciter's power amplifier voltage gain G_V (the rig changes, the controller stays designed for the nominal rig), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="point_displacement[1]" valueReference="18" description="true displacement at point 1 (node 50, z)" causality="output" variability="continuous">
+    <ScalarVariable name="point_displacement[1]" valueReference="19" description="true displacement at point 1 (node 50, z)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="point_displacement[2]" valueReference="19" description="true displacement at point 2 (node 51, z)" causality="output" variability="continuous">
+    <ScalarVariable name="point_displacement[2]" valueReference="20" description="true displacement at point 2 (node 51, z)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="point_displacement[3]" valueReference="20" description="true displacement at point 3 (node 91, z)" causality="output" variability="continuous">
+    <ScalarVariable name="point_displacement[3]" valueReference="21" description="true displacement at point 3 (node 91, z)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="point_displacement[4]" valueReference="21" description="true displacement at point 4 (node 100, z)" causality="output" variability="continuous">
+    <ScalarVariable name="point_displacement[4]" valueReference="22" description="true displacement at point 4 (node 100, z)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="point_velocity[1]" valueReference="22" description="true velocity at point 1 (node 50, z)" causality="output" variability="continuous">
+    <ScalarVariable name="point_velocity[1]" valueReference="23" description="true velocity at point 1 (node 50, z)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="point_velocity[2]" valueReference="23" description="true velocity at point 2 (node 51, z)" causality="output" variability="continuous">
+    <ScalarVariable name="point_velocity[2]" valueReference="24" description="true velocity at point 2 (node 51, z)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="point_velocity[3]" valueReference="24" description="true velocity at point 3 (node 91, z)" causality="output" variability="continuous">
+    <ScalarVariable name="point_velocity[3]" valueReference="25" description="true velocity at point 3 (node 91, z)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="point_velocity[4]" valueReference="25" description="true velocity at point 4 (node 100, z)" causality="output" variability="continuous">
+    <ScalarVariable name="point_velocity[4]" valueReference="26" description="true velocity at point 4 (node 100, z)" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="point_acceleration[1]" valueReference="26" description="true acceleration at point 1 (node 50, z)" causality="output" variability="continuous">
+    <ScalarVariable name="point_acceleration[1]" valueReference="27" description="true acceleration at point 1 (node 50, z)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="point_acceleration[2]" valueReference="27" description="true acceleration at point 2 (node 51, z)" causality="output" variability="continuous">
+    <ScalarVariable name="point_acceleration[2]" valueReference="28" description="true acceleration at point 2 (node 51, z)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="point_acceleration[3]" valueReference="28" description="true acceleration at point 3 (node 91, z)" causality="output" variability="continuous">
+    <ScalarVariable name="point_acceleration[3]" valueReference="29" description="true acceleration at point 3 (node 91, z)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="point_acceleration[4]" valueReference="29" description="true acceleration at point 4 (node 100, z)" causality="output" variability="continuous">
+    <ScalarVariable name="point_acceleration[4]" valueReference="30" description="true acceleration at point 4 (node 100, z)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="force_reference[1]" valueReference="30" description="force reference at point 1 (node 50; eq 28, after the band limit, before the delay)" causality="output" variability="continuous">
+    <ScalarVariable name="force_reference[1]" valueReference="31" description="force reference at point 1 (node 50; eq 28, after the band limit, before the delay)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="force_reference[2]" valueReference="31" description="force reference at point 2 (node 51; eq 28, after the band limit, before the delay)" causality="output" variability="continuous">
+    <ScalarVariable name="force_reference[2]" valueReference="32" description="force reference at point 2 (node 51; eq 28, after the band limit, before the delay)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="force_reference[3]" valueReference="32" description="force reference at point 3 (node 91; eq 28, after the band limit, before the delay)" causality="output" variability="continuous">
+    <ScalarVariable name="force_reference[3]" valueReference="33" description="force reference at point 3 (node 91; eq 28, after the band limit, before the delay)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="force_reference[4]" valueReference="33" description="force reference at point 4 (node 100; eq 28, after the band limit, before the delay)" causality="output" variability="continuous">
+    <ScalarVariable name="force_reference[4]" valueReference="34" description="force reference at point 4 (node 100; eq 28, after the band limit, before the delay)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter_force[1]" valueReference="34" description="force applied to the structure at point 1 (node 50)" causality="output" variability="continuous">
+    <ScalarVariable name="exciter_force[1]" valueReference="35" description="force applied to the structure at point 1 (node 50)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter_force[2]" valueReference="35" description="force applied to the structure at point 2 (node 51)" causality="output" variability="continuous">
+    <ScalarVariable name="exciter_force[2]" valueReference="36" description="force applied to the structure at point 2 (node 51)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter_force[3]" valueReference="36" description="force applied to the structure at point 3 (node 91)" causality="output" variability="continuous">
+    <ScalarVariable name="exciter_force[3]" valueReference="37" description="force applied to the structure at point 3 (node 91)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="exciter_force[4]" valueReference="37" description="force applied to the structure at point 4 (node 100)" causality="output" variability="continuous">
+    <ScalarVariable name="exciter_force[4]" valueReference="38" description="force applied to the structure at point 4 (node 100)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="amplifier_voltage[1]" valueReference="38" description="controller voltage to power amplifier 1" causality="output" variability="continuous">
+    <ScalarVariable name="amplifier_voltage[1]" valueReference="39" description="controller voltage to power amplifier 1" causality="output" variability="continuous">
       <Real unit="V"/>
     </ScalarVariable>
-    <ScalarVariable name="amplifier_voltage[2]" valueReference="39" description="controller voltage to power amplifier 2" causality="output" variability="continuous">
+    <ScalarVariable name="amplifier_voltage[2]" valueReference="40" description="controller voltage to power amplifier 2" causality="output" variability="continuous">
       <Real unit="V"/>
     </ScalarVariable>
-    <ScalarVariable name="amplifier_voltage[3]" valueReference="40" description="controller voltage to power amplifier 3" causality="output" variability="continuous">
+    <ScalarVariable name="amplifier_voltage[3]" valueReference="41" description="controller voltage to power amplifier 3" causality="output" variability="continuous">
       <Real unit="V"/>
     </ScalarVariable>
-    <ScalarVariable name="amplifier_voltage[4]" valueReference="41" description="controller voltage to power amplifier 4" causality="output" variability="continuous">
+    <ScalarVariable name="amplifier_voltage[4]" valueReference="42" description="controller voltage to power amplifier 4" causality="output" variability="continuous">
       <Real unit="V"/>
     </ScalarVariable>
-    <ScalarVariable name="coil_current[1]" valueReference="42" description="coil current of exciter 1" causality="output" variability="continuous">
+    <ScalarVariable name="coil_current[1]" valueReference="43" description="coil current of exciter 1" causality="output" variability="continuous">
       <Real unit="A"/>
     </ScalarVariable>
-    <ScalarVariable name="coil_current[2]" valueReference="43" description="coil current of exciter 2" causality="output" variability="continuous">
+    <ScalarVariable name="coil_current[2]" valueReference="44" description="coil current of exciter 2" causality="output" variability="continuous">
       <Real unit="A"/>
     </ScalarVariable>
-    <ScalarVariable name="coil_current[3]" valueReference="44" description="coil current of exciter 3" causality="output" variability="continuous">
+    <ScalarVariable name="coil_current[3]" valueReference="45" description="coil current of exciter 3" causality="output" variability="continuous">
       <Real unit="A"/>
     </ScalarVariable>
-    <ScalarVariable name="coil_current[4]" valueReference="45" description="coil current of exciter 4" causality="output" variability="continuous">
+    <ScalarVariable name="coil_current[4]" valueReference="46" description="coil current of exciter 4" causality="output" variability="continuous">
       <Real unit="A"/>
     </ScalarVariable>
-    <ScalarVariable name="modal_coordinate[1]" valueReference="46" description="generalised coordinate of truth mode 1 (mass-normalised shapes)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_coordinate[1]" valueReference="47" description="generalised coordinate of truth mode 1 (mass-normalised shapes)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_coordinate[2]" valueReference="47" description="generalised coordinate of truth mode 2 (mass-normalised shapes)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_coordinate[2]" valueReference="48" description="generalised coordinate of truth mode 2 (mass-normalised shapes)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_coordinate[3]" valueReference="48" description="generalised coordinate of truth mode 3 (mass-normalised shapes)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_coordinate[3]" valueReference="49" description="generalised coordinate of truth mode 3 (mass-normalised shapes)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_coordinate[4]" valueReference="49" description="generalised coordinate of truth mode 4 (mass-normalised shapes)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_coordinate[4]" valueReference="50" description="generalised coordinate of truth mode 4 (mass-normalised shapes)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_coordinate[5]" valueReference="50" description="generalised coordinate of truth mode 5 (mass-normalised shapes)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_coordinate[5]" valueReference="51" description="generalised coordinate of truth mode 5 (mass-normalised shapes)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_coordinate[6]" valueReference="51" description="generalised coordinate of truth mode 6 (mass-normalised shapes)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_coordinate[6]" valueReference="52" description="generalised coordinate of truth mode 6 (mass-normalised shapes)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_coordinate[7]" valueReference="52" description="generalised coordinate of truth mode 7 (mass-normalised shapes)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_coordinate[7]" valueReference="53" description="generalised coordinate of truth mode 7 (mass-normalised shapes)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_coordinate[8]" valueReference="53" description="generalised coordinate of truth mode 8 (mass-normalised shapes)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_coordinate[8]" valueReference="54" description="generalised coordinate of truth mode 8 (mass-normalised shapes)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_coordinate[9]" valueReference="54" description="generalised coordinate of truth mode 9 (mass-normalised shapes)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_coordinate[9]" valueReference="55" description="generalised coordinate of truth mode 9 (mass-normalised shapes)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_coordinate[10]" valueReference="55" description="generalised coordinate of truth mode 10 (mass-normalised shapes)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_coordinate[10]" valueReference="56" description="generalised coordinate of truth mode 10 (mass-normalised shapes)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_estimate[1]" valueReference="56" description="estimated generalised coordinate of aero mode 1 (truth mode 1, eq 27)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_estimate[1]" valueReference="57" description="estimated generalised coordinate of aero mode 1 (truth mode 1, eq 27)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_estimate[2]" valueReference="57" description="estimated generalised coordinate of aero mode 2 (truth mode 2, eq 27)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_estimate[2]" valueReference="58" description="estimated generalised coordinate of aero mode 2 (truth mode 2, eq 27)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_estimate[3]" valueReference="58" description="estimated generalised coordinate of aero mode 3 (truth mode 3, eq 27)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_estimate[3]" valueReference="59" description="estimated generalised coordinate of aero mode 3 (truth mode 3, eq 27)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="modal_estimate[4]" valueReference="59" description="estimated generalised coordinate of aero mode 4 (truth mode 4, eq 27)" causality="output" variability="continuous">
+    <ScalarVariable name="modal_estimate[4]" valueReference="60" description="estimated generalised coordinate of aero mode 4 (truth mode 4, eq 27)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="growth_rate" valueReference="60" description="running growth rate of the point displacements: log-RMS slope over the last two damping windows (0 until two windows have passed)" causality="output" variability="continuous">
+    <ScalarVariable name="growth_rate" valueReference="61" description="running growth rate of the point displacements: log-RMS slope over the last two damping windows (0 until two windows have passed)" causality="output" variability="continuous">
       <Real unit="1/s"/>
     </ScalarVariable>
-    <ScalarVariable name="damping_ratio_estimate" valueReference="61" description="running damping ratio -growth_rate / (2 pi f), f from the zero crossings of point 1 in the last window (0 until known)" causality="output" variability="continuous">
+    <ScalarVariable name="damping_ratio_estimate" valueReference="62" description="running damping ratio -growth_rate / (2 pi f), f from the zero crossings of point 1 in the last window (0 until known)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="18" dependencies=""/>
       <Unknown index="19" dependencies=""/>
       <Unknown index="20" dependencies=""/>
       <Unknown index="21" dependencies=""/>
@@ -243,18 +245,18 @@
       <Unknown index="27" dependencies=""/>
       <Unknown index="28" dependencies=""/>
       <Unknown index="29" dependencies=""/>
-      <Unknown index="30" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="31" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="32" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="33" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
       <Unknown index="34" dependencies=""/>
       <Unknown index="35" dependencies=""/>
       <Unknown index="36" dependencies=""/>
       <Unknown index="37" dependencies=""/>
-      <Unknown index="38" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="39" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="40" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="41" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
       <Unknown index="42" dependencies=""/>
       <Unknown index="43" dependencies=""/>
       <Unknown index="44" dependencies=""/>
@@ -275,9 +277,9 @@
       <Unknown index="59" dependencies=""/>
       <Unknown index="60" dependencies=""/>
       <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
@@ -321,6 +323,7 @@
       <Unknown index="59"/>
       <Unknown index="60"/>
       <Unknown index="61"/>
+      <Unknown index="62"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
