@@ -199,6 +199,18 @@ pub fn run(args: &ControllerArgs) -> Result<()> {
     let mut v = summary(&d, step_us);
     v["w_p_band_hz"] = serde_json::json!(spec.w_p.effective_band_hz());
     v["w_p_centre_hz"] = serde_json::json!(spec.w_p.centre_hz);
+    // the rods' moving mass against the modes it loads, and whether the spec is met
+    let loads = dwt::dwt_flutter::actuation::mass_loading(&dwt::pipeline::rig_design(&lc)?);
+    let warnings: Vec<String> = dwt::dwt_flutter::actuation::mass_warning(&loads)
+        .into_iter()
+        .chain(dwt::dwt_flutter::actuation::spec_warning(&d))
+        .collect();
+    v["spec_met"] = serde_json::json!(d.hinf_norm <= 1.0);
+    v["exciter_mass_loading"] = serde_json::json!(loads);
+    v["warnings"] = serde_json::json!(warnings);
+    for w in &warnings {
+        eprintln!("dwt: warning: {w}");
+    }
     if args.case.json {
         v["output_dir"] = dir.display().to_string().into();
         v["files"] = files.into();
@@ -228,6 +240,19 @@ pub fn run(args: &ControllerArgs) -> Result<()> {
             },
             d.closed_loop_abscissa
         );
+        println!(
+            "  spec {}: ‖·‖∞ = {:.4} {} 1",
+            if d.hinf_norm <= 1.0 { "met" } else { "NOT MET" },
+            d.hinf_norm,
+            if d.hinf_norm <= 1.0 { "≤" } else { ">" }
+        );
+        let top = loads.iter().max_by(|a, b| a.ratio.total_cmp(&b.ratio));
+        if let Some(l) = top {
+            println!(
+                "  exciters' moving mass Σ m φ² against the modal mass: largest on mode {} ({:.2} Hz), {:.3} kg against {:.3} kg (ratio {:.2})",
+                l.mode, l.frequency_hz, l.exciter_mass_kg, l.modal_mass_kg, l.ratio
+            );
+        }
         println!(
             "  discrete: {:?} at {} s, sampled-loop spectral radius {:.8}, {:.2} µs per step",
             d.discrete.method, d.discrete.step_s, d.discrete_loop_spectral_radius, step_us

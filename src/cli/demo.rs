@@ -381,6 +381,17 @@ pub fn run(a: &DemoArgs) -> Result<()> {
             ],
         ],
     );
+    // the methods' cross-check and an unmet H∞ spec, said under the headline (and on stderr, in demo.json)
+    let warnings: Vec<String> = headline
+        .warnings
+        .iter()
+        .cloned()
+        .chain(dwt::dwt_flutter::actuation::spec_warning(&cdesign))
+        .collect();
+    for w in &warnings {
+        rep.p(format!("**Warning:** {w}."));
+        eprintln!("dwt: warning: {w}");
+    }
     rep.h(2, "Structure and placement");
     rep.p(format!(
         "{} structural modes ({} Hz); the loop's aero model carries modes {:?}. The EfI set is Kammer's effective independence over the aero modes; the spillover-aware set exchanges points to minimise the flutter-speed error under {} % shape noise{}.",
@@ -557,6 +568,8 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         "dwt_flutter_speed_m_s": headline_speed,
         "dwt_error_percent": headline_err,
         "controlled_loop_flutter_speed_m_s": info.controlled_loop_flutter_speed_m_s,
+        "warnings": warnings,
+        "cross_check": headline.cross_check,
         "table2": cells,
         "delay_study": delay_cells,
         "fmus": packaged,

@@ -234,7 +234,10 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         "error_percent": speed.map(|v| 100.0 * (v / v_ref - 1.0)),
         "frequency_domain_speed_m_s": ans.frequency_domain_m_s,
         "first_instability": ans.first,
+        "no_instability": ans.none_reason,
         "efi": placement.points.iter().map(|p| p.efi).collect::<Vec<_>>(),
+        "cross_check": ans.cross_check,
+        "warnings": ans.warnings,
     });
     if let (Some(o), Some(d)) = (out.as_object_mut(), ans.details.as_object()) {
         for (k, v) in d {
@@ -253,6 +256,9 @@ pub fn run(args: &LoopArgs) -> Result<()> {
     }
     out["files"] = json!(files);
     output::write_json(&dir.join("loop.json"), &out)?;
+    for w in &ans.warnings {
+        eprintln!("dwt: warning: {w}");
+    }
     if args.case.json {
         output::print_json(&out);
         return Ok(());
@@ -280,7 +286,19 @@ pub fn run(args: &LoopArgs) -> Result<()> {
             out["noise_model"].as_str().unwrap_or(""),
             100.0 * (v / v_ref - 1.0)
         ),
-        None => println!("DWT: no instability found in the velocity range"),
+        None => {
+            let v = &s.truth.settings.velocities_m_s;
+            let reason = ans.none_reason.as_ref().map_or(String::new(), |r| format!(": {r}"));
+            if args.method == LoopMethod::Time {
+                println!("DWT (time): no instability found at the speeds tried{reason}");
+            } else {
+                println!(
+                    "DWT ({method_name}): no instability found in the velocity range [{}, {}] m/s{reason}",
+                    v[0],
+                    v[v.len() - 1]
+                );
+            }
+        }
     }
     if args.method != LoopMethod::Frequency {
         if let Some(f) = ans.frequency_domain_m_s {

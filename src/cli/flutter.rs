@@ -113,6 +113,7 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
         "vacuum_frequencies_hz": freqs,
         "results": report.results.iter().map(|r| result_json(r, freqs)).collect::<Vec<_>>(),
         "agreement": agreement(&report.results),
+        "cross_check": cross_check(&report.results),
         "timing_s": {"modes": run.timing_s[0], "aero": run.timing_s[1], "flutter": run.timing_s[2]},
         "case_warnings": lc.warnings,
         "output_dir": dir.display().to_string(),
@@ -121,11 +122,22 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
     if head.flutter.is_none() {
         summary["no_flutter"] = head.summary().into();
     }
-    for r in &report.results {
-        for w in &r.warnings {
-            eprintln!("dwt: warning: {w}");
+    // each method's warnings once (an undamped structure is said by every method), then the cross-check's
+    let mut warnings: Vec<String> = Vec::new();
+    for w in report
+        .results
+        .iter()
+        .flat_map(|r| &r.warnings)
+        .chain(cross_check(&report.results).iter())
+    {
+        if !warnings.contains(w) {
+            warnings.push(w.clone());
         }
     }
+    for w in &warnings {
+        eprintln!("dwt: warning: {w}");
+    }
+    summary["warnings"] = json!(warnings);
     if args.case.json {
         print_json(&summary);
     } else {
@@ -211,6 +223,66 @@ fn agreement(results: &[MethodResult]) -> Vec<Value> {
             })
         })
         .collect()
+}
+
+/// Methods that differ by more than this in flutter speed ...
+const SPEED_SPREAD: f64 = 0.01;
+/// ... or this in frequency are said to disagree.
+const FREQUENCY_SPREAD: f64 = 0.02;
+
+/// Warnings where the methods at one Mach number disagree beyond SPEED_SPREAD / FREQUENCY_SPREAD, or one
+/// finds no flutter where another does.
+fn cross_check(results: &[MethodResult]) -> Vec<String> {
+    let mut machs: Vec<f64> = results.iter().map(|r| r.mach).collect();
+    machs.dedup();
+    let mut out = Vec::new();
+    for m in machs {
+        let at: Vec<&MethodResult> = results.iter().filter(|r| r.mach == m).collect();
+        let found: Vec<(&str, f64, f64)> = at
+            .iter()
+            .filter_map(|r| {
+                r.flutter
+                    .as_ref()
+                    .map(|f| (r.method.name(), f.velocity_m_s, f.frequency_hz))
+            })
+            .collect();
+        let listing = found
+            .iter()
+            .map(|(n, v, f)| format!("{n} {v:.2} m/s at {f:.2} Hz"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let spread = |x: Vec<f64>| {
+            let lo = x.iter().cloned().fold(f64::INFINITY, f64::min);
+            let hi = x.iter().cloned().fold(0.0, f64::max);
+            if x.len() > 1 && lo > 0.0 {
+                hi / lo - 1.0
+            } else {
+                0.0
+            }
+        };
+        let sv = spread(found.iter().map(|x| x.1).collect());
+        let sf = spread(found.iter().map(|x| x.2).collect());
+        if sv > SPEED_SPREAD || sf > FREQUENCY_SPREAD {
+            out.push(format!(
+                "M {m}: the flutter methods disagree by {:.2} % in speed and {:.2} % in frequency (more than {} % / {} %): {listing}",
+                100.0 * sv,
+                100.0 * sf,
+                100.0 * SPEED_SPREAD,
+                100.0 * FREQUENCY_SPREAD
+            ));
+        }
+        if !found.is_empty() {
+            for r in at.iter().filter(|r| r.flutter.is_none()) {
+                out.push(format!(
+                    "M {m}: {} finds no flutter in [{}, {}] m/s, while {listing}",
+                    r.method.name(),
+                    r.velocity_range_m_s[0],
+                    r.velocity_range_m_s[1]
+                ));
+            }
+        }
+    }
+    out
 }
 
 fn write_table(path: &std::path::Path, r: &MethodResult) -> Result<()> {

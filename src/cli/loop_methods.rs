@@ -4,11 +4,12 @@
 
 use super::dwt_loop::LoopSetup;
 use anyhow::{anyhow, Result};
-use dwt::closed_loop::detect::{self, DetectSettings};
+use dwt::closed_loop::detect::{self, DetectSettings, NoOnset};
+use dwt::closed_loop::linear::Scan;
 use dwt::closed_loop::time_domain::{TimeLoop, TimeSettings};
 use dwt::closed_loop::{self, LinearLoop, LoopAero, SignalPath};
 use dwt::control::ControllerDesign;
-use dwt::dwt_flutter::{loops, LoopSpec};
+use dwt::dwt_flutter::{actuation, loops, path_pk, LoopSpec};
 use serde_json::{json, Value};
 
 /// Velocities the eigenvalue scan visits before bisecting.
@@ -47,6 +48,143 @@ pub struct LoopAnswer {
     pub detection: Option<detect::Detection>,
     pub ramp: Option<detect::RampOnset>,
     pub time_loop: Option<TimeLoop>,
+    /// Each method's answer (the cheap ones beside the one asked for) and their spread.
+    pub cross_check: Value,
+    /// What the user must hear: disagreement, a method that failed, an unmet spec, heavy exciters.
+    pub warnings: Vec<String>,
+    /// Why the answer is "none", when it is: what was tried.
+    pub none_reason: Option<String>,
+}
+
+/// Methods that differ by more than this in speed ...
+pub const SPEED_SPREAD: f64 = 0.01;
+/// ... or this in frequency are said to disagree.
+pub const FREQUENCY_SPREAD: f64 = 0.02;
+
+/// One method's answer for the cross-check.
+struct MethodAnswer {
+    name: &'static str,
+    speed_m_s: Option<f64>,
+    frequency_hz: Option<f64>,
+    /// Why it gave no answer (a failure, not "stable").
+    error: Option<String>,
+}
+
+/// The `cross_check` object and the warnings when the methods disagree or one fails where another answers.
+fn cross_check(answers: &[MethodAnswer], asked: &'static str) -> (Value, Vec<String>) {
+    let spread = |x: &[f64]| {
+        (x.len() > 1).then(|| {
+            let lo = x.iter().cloned().fold(f64::INFINITY, f64::min);
+            let hi = x.iter().cloned().fold(0.0, f64::max);
+            hi / lo - 1.0
+        })
+    };
+    let speeds: Vec<f64> = answers.iter().filter_map(|a| a.speed_m_s).collect();
+    let freqs: Vec<f64> = answers
+        .iter()
+        .filter_map(|a| a.frequency_hz)
+        .filter(|f| *f > 0.0)
+        .collect();
+    let (sv, sf) = (spread(&speeds), spread(&freqs));
+    let listing = || {
+        answers
+            .iter()
+            .filter_map(|a| {
+                a.speed_m_s.map(|v| match a.frequency_hz {
+                    Some(f) => format!("{} {v:.2} m/s at {f:.2} Hz", a.name),
+                    None => format!("{} {v:.2} m/s", a.name),
+                })
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut warnings = Vec::new();
+    if sv.is_some_and(|x| x > SPEED_SPREAD) || sf.is_some_and(|x| x > FREQUENCY_SPREAD) {
+        warnings.push(format!(
+            "the loop's methods disagree by {:.2} % in speed and {:.2} % in frequency (more than {} % / {} %): {}; the answer of one of them is wrong for this loop (another branch, or the aero fit)",
+            100.0 * sv.unwrap_or(0.0),
+            100.0 * sf.unwrap_or(0.0),
+            100.0 * SPEED_SPREAD,
+            100.0 * FREQUENCY_SPREAD,
+            listing()
+        ));
+    }
+    if !speeds.is_empty() {
+        for a in answers.iter().filter(|a| a.speed_m_s.is_none()) {
+            let what = a.error.as_deref().unwrap_or("finds no instability");
+            warnings.push(format!("{}: {what}, while {}", a.name, listing()));
+        }
+    }
+    let v = json!({
+        "asked": asked,
+        "methods": answers.iter().map(|a| json!({
+            "method": a.name, "speed_m_s": a.speed_m_s, "frequency_hz": a.frequency_hz, "error": a.error,
+        })).collect::<Vec<_>>(),
+        "speed_spread": sv,
+        "frequency_spread": sf,
+        "speed_tolerance": SPEED_SPREAD,
+        "frequency_tolerance": FREQUENCY_SPREAD,
+        "agree": warnings.is_empty(),
+    });
+    (v, warnings)
+}
+
+/// What the eigenvalues saw when the loop is unstable already at the start of the range, and what to change:
+/// the root, the mode it follows, whether the loop without air is unstable too (then the loop itself is).
+fn unstable_at_start(
+    s: &LoopSetup,
+    spec: &LoopSpec,
+    lin: &LinearLoop,
+    aero: &LoopAero,
+    first: &closed_loop::Abscissa,
+    v_lo: f64,
+    frequency_domain_m_s: Option<f64>,
+) -> String {
+    let freqs: Vec<f64> = s.truth.modal.modes.iter().map(|m| m.frequency_hz).collect();
+    let (mode, f_mode) = freqs
+        .iter()
+        .enumerate()
+        .min_by(|a, b| {
+            (a.1 - first.frequency_hz)
+                .abs()
+                .total_cmp(&(b.1 - first.frequency_hz).abs())
+        })
+        .map(|(i, f)| (i + 1, *f))
+        .unwrap_or((0, f64::NAN));
+    let k = 2.0 * std::f64::consts::PI * first.frequency_hz * aero.b_ref_m / v_lo;
+    let mut out = format!(
+        "the loop is unstable already at {v_lo:.1} m/s, the start of the velocity range: root at {:.2} Hz growing at {:.3e} 1/s, nearest structural mode {mode} ({f_mode:.2} Hz), k = {k:.3} there (the loop's aero fit has full weight up to k = {:.3}, fitted to k = {:.3})",
+        first.frequency_hz, first.growth_rate_1_s, s.case_k_max, aero.k_max
+    );
+    match lin.without_aero(v_lo) {
+        Ok(a)
+            if a.growth_rate_1_s
+                > lin
+                    .growth_tolerance_1_s(2.0 * std::f64::consts::PI * a.frequency_hz)
+                    .unwrap_or(0.0) =>
+        {
+            out.push_str(&format!(
+                ". Without air (ρ = 0) the loop is unstable too (root at {:.2} Hz growing at {:.3e} 1/s): the loop itself (controller, exciters, spillover through the estimator at points {:?}) is unstable, not the speed range; check the controller ([control] weights), the exciters (exciter_defaults) or the points (--nodes)",
+                a.frequency_hz, a.growth_rate_1_s, spec.points
+            ));
+        }
+        Ok(_) => {
+            let exact = match frequency_domain_m_s {
+                Some(v) if v > 1.01 * v_lo => format!(" (the exact-aero frequency domain is stable there and flutters at {v:.2} m/s)"),
+                Some(_) => " (the exact-aero frequency domain flutters at the start too: the flutter may lie below the range; lower the start of flutter.velocity_range_m_s)".to_string(),
+                None => String::new(),
+            };
+            let lags = s.section.aero_lags;
+            out.push_str(&format!(
+                ". Without air (ρ = 0) the loop is stable, so the instability comes from the loop's minimum-state aero model at this speed{exact}: change its lags (--set loop.aero_lags={}, now {lags}), raise its full-weight range (the largest k of aero.reduced_frequencies, now {:.3}) or carry other aero modes (--modes, now {})",
+                if lags > 3 { 3 } else { lags + 1 },
+                s.case_k_max,
+                spec.aero_modes
+            ));
+        }
+        Err(e) => out.push_str(&format!("; the loop without air could not be checked: {e}")),
+    }
+    out
 }
 
 pub fn loop_aero(s: &LoopSetup, m: usize) -> Result<LoopAero> {
@@ -73,18 +211,29 @@ fn linear(
 
 pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAnswer> {
     let eq = loops::equivalence(&s.truth, &s.candidates, spec).map_err(|e| anyhow!("{e}"))?;
+    let mut warnings: Vec<String> = Vec::new();
+    warnings.extend(dwt::flutter::crossings::undamped_warning(&s.truth.st));
     let ctl = if o.controlled {
         Some(loop_controller(s, spec)?)
     } else {
         None
     };
+    let mut loading = None;
+    if let Some((rig, d)) = &ctl {
+        let l = actuation::mass_loading(rig);
+        warnings.extend(actuation::mass_warning(&l));
+        warnings.extend(actuation::spec_warning(d));
+        loading = Some(l);
+    }
     let tracking = ctl.as_ref().map(|(_, d)| (&d.plant, &d.controller));
     let plain_delay = o.path.band_limit_hz.is_none() && o.path.compensation_s == 0.0 && !o.controlled;
-    // frequency domain: the full p-k sweep when the path is a pure delay (it sees every branch), the
-    // continuation through the whole path otherwise
+    // frequency domain: the full p-k sweep (every branch) on the loop's GAFs when the path is a pure delay,
+    // the p-k sweep with the whole path H(ω) (the force loop's T(iω) of the exciters included) otherwise;
+    // the continuation from the reference's neutral point beside it
     let cont = closed_loop::frequency::onset(&s.truth, &eq, &o.path, tracking);
     let (mut f_speed, mut f_freq) = (cont.map(|p| p.velocity_m_s), cont.map(|p| p.frequency_hz()));
     let (mut pk_mode, mut pk_speed) = (None, None);
+    let mut f_error = None;
     if plain_delay {
         let gaf = eq.dwt_gaf_set(&s.truth.gaf).map_err(|e| anyhow!("{e}"))?;
         if let Some(f) = s.truth.pk(&gaf, o.path.delay_s).map_err(|e| anyhow!("{e}"))?.flutter {
@@ -93,11 +242,33 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
             pk_mode = Some(f.mode);
             pk_speed = Some(f.velocity_m_s);
         }
+    } else {
+        let j = eq.n_points;
+        let h = |omega: f64| closed_loop::frequency::path_response(&o.path, j, tracking, omega);
+        match path_pk::first_instability(&s.truth, &eq, &h) {
+            Ok(p) => {
+                if let Some(f) = &p.flutter {
+                    f_speed = Some(f.velocity_m_s);
+                    f_freq = Some(f.frequency_hz);
+                    pk_mode = Some(f.mode);
+                    pk_speed = Some(f.velocity_m_s);
+                }
+                // said, not fatal: p-k's damping off the imaginary axis is an approximation, its neutral points
+                // are exact; the eigenvalues beside it check
+                if !p.unstable_at_start.is_empty() {
+                    warnings.push(format!(
+                        "frequency domain: the branches of modes {:?} of the loop's p-k sweep are unstable already at {} m/s, the start of the range; its answer is the first crossing after it",
+                        p.unstable_at_start, s.truth.settings.velocities_m_s[0]
+                    ));
+                }
+            }
+            Err(e) => f_error = Some(format!("the loop's p-k sweep failed: {e}")),
+        }
     }
     let divergence = loops::divergence_speed(&s.truth, &eq);
-    let controller_json = ctl
-        .as_ref()
-        .map(|(_, d)| json!({"order": d.order, "gamma": d.gamma, "hinf_norm": d.hinf_norm}));
+    let controller_json = ctl.as_ref().map(
+        |(_, d)| json!({"order": d.order, "gamma": d.gamma, "hinf_norm": d.hinf_norm, "spec_met": d.hinf_norm <= 1.0}),
+    );
     let mut ans = LoopAnswer {
         speed_m_s: f_speed,
         frequency_hz: f_freq,
@@ -110,72 +281,210 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
             "divergence_speed_m_s": divergence,
             "cond_phi_hat": eq.cond_phi_hat,
             "controller": controller_json,
+            "exciter_mass_loading": loading,
         }),
         detection: None,
         ramp: None,
         time_loop: None,
+        cross_check: Value::Null,
+        warnings: Vec::new(),
+        none_reason: None,
     };
-    match o.method {
-        Method::Frequency => {
-            ans.first = match (f_speed, divergence) {
-                (Some(v), Some(d)) if d < v => "divergence",
-                (None, Some(_)) => "divergence",
-                (Some(_), _) => "flutter",
-                (None, None) => "none",
-            };
-        }
-        Method::Eigen | Method::Time => {
-            let aero = s.loop_aero_in(&spec.aero_mode_indices()).map_err(|e| anyhow!("{e}"))?;
-            let lin = linear(s, spec, &aero, o.path, ctl.as_ref())?;
-            let v = &s.truth.settings.velocities_m_s;
-            let (v_lo, v_hi) = (v[0], v[v.len() - 1]);
-            let onset = lin.onset(v_lo, v_hi, SCAN_POINTS).map_err(|e| anyhow!("{e}"))?;
-            ans.details["aero_fit"] = json!({
-                "lags": aero.fit.lags, "k_max": aero.k_max, "worst_weighted_error": aero.worst_error(),
-                "tail_exponent": closed_loop::aero::TAIL_EXPONENT,
-            });
-            ans.details["loop_states"] = json!(lin.abscissa(v_lo).map_err(|e| anyhow!("{e}"))?.n_states);
-            ans.details["eigen_speed_m_s"] = json!(onset.map(|o| o.velocity_m_s));
-            ans.details["eigen_frequency_hz"] = json!(onset.map(|o| o.frequency_hz));
-            ans.speed_m_s = onset.map(|o| o.velocity_m_s);
-            ans.frequency_hz = onset.map(|o| o.frequency_hz);
-            ans.first = onset.map_or("none", |o| o.kind);
-            if o.method == Method::Time {
-                let mut tl = TimeLoop::new(&lin, ctl.as_ref().map(|(_, d)| &d.discrete), LOOP_STEP_S)
-                    .map_err(|e| anyhow!("{e}"))?;
-                let ts = TimeSettings {
-                    step_s: LOOP_STEP_S,
-                    sensor_noise: o.sensor_noise,
-                    seed: o.seed,
-                    ..TimeSettings::default()
-                };
-                let ds = DetectSettings::default();
-                // the bracket starts at the truth's reference, not at the eigenvalue answer: an independent search
-                let det = detect::bisect(&mut tl, s.truth.start.velocity_m_s, &ts, &ds);
-                ans.speed_m_s = det.as_ref().map(|d| d.velocity_m_s);
-                ans.frequency_hz = None;
-                ans.first = if det.is_some() { "flutter" } else { "none" };
-                ans.details["time"] = json!({
-                    "step_s": LOOP_STEP_S, "run_s": ds.run_s, "window_s": ds.window_s, "skip_s": ds.skip_s,
-                    "runs": det.as_ref().map(|d| d.runs), "growth_rates": det.as_ref().map(|d| d.tried.clone()),
-                    "flops_per_step": tl.flops_per_step(),
-                });
-                if let (Some(rate), Some(d)) = (o.ramp_rate_m_s2, det.as_ref()) {
-                    let start = 0.97 * d.velocity_m_s;
-                    // 6 % of the speed, plus the time the flutter mode needs to grow out of the decayed response
-                    let run_s = 0.06 * d.velocity_m_s / rate + 4.0;
-                    let r = detect::ramp(&mut tl, start, rate, run_s, &ts, &ds);
-                    ans.details["ramp"] = json!({
-                        "rate_m_s2": rate, "start_m_s": start,
-                        "onset_m_s": r.as_ref().map(|r| r.velocity_m_s),
-                        "bias_m_s": r.as_ref().map(|r| r.velocity_m_s - d.velocity_m_s),
-                    });
-                    ans.ramp = r;
-                }
-                ans.detection = det;
-                ans.time_loop = Some(tl);
-            }
+    let mut answers = vec![MethodAnswer {
+        name: "frequency",
+        speed_m_s: f_speed,
+        frequency_hz: f_freq,
+        error: f_error.clone(),
+    }];
+    ans.first = match (f_speed, divergence) {
+        (Some(v), Some(d)) if d < v => "divergence",
+        (None, Some(_)) => "divergence",
+        (Some(_), _) => "flutter",
+        (None, None) => "none",
+    };
+    if o.method == Method::Frequency {
+        if let Some(e) = &f_error {
+            return Err(anyhow!("frequency domain: {e}"));
         }
     }
+    // the eigenvalues of the linear loop: asked for, or beside the frequency domain as its check
+    let v = &s.truth.settings.velocities_m_s;
+    let (v_lo, v_hi) = (v[0], v[v.len() - 1]);
+    let others = |answers: &[MethodAnswer]| {
+        let a: Vec<String> = answers
+            .iter()
+            .filter_map(|a| a.speed_m_s.map(|v| format!("{} answers {v:.2} m/s", a.name)))
+            .collect();
+        if a.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", a.join(", "))
+        }
+    };
+    let eigen = (|| -> Result<(LoopAero, LinearLoop, Scan)> {
+        let aero = s.loop_aero_in(&spec.aero_mode_indices()).map_err(|e| anyhow!("{e}"))?;
+        let lin = linear(s, spec, &aero, o.path, ctl.as_ref())?;
+        let scan = lin.scan(v_lo, v_hi, SCAN_POINTS).map_err(|e| anyhow!("{e}"))?;
+        Ok((aero, lin, scan))
+    })();
+    let (aero, lin, scan) = match eigen {
+        Ok(x) => x,
+        Err(e) if o.method == Method::Frequency => {
+            answers.push(MethodAnswer {
+                name: "eigen",
+                speed_m_s: None,
+                frequency_hz: None,
+                error: Some(format!("failed: {e}")),
+            });
+            finish(&mut ans, &answers, "frequency", warnings);
+            return Ok(ans);
+        }
+        Err(e) => return Err(anyhow!("{e}{}", others(&answers))),
+    };
+    ans.details["aero_fit"] = json!({
+        "lags": aero.fit.lags, "k_max": aero.k_max, "worst_weighted_error": aero.worst_error(),
+        "tail_exponent": closed_loop::aero::TAIL_EXPONENT,
+    });
+    ans.details["loop_states"] = json!(lin.abscissa(v_lo).map_err(|e| anyhow!("{e}"))?.n_states);
+    ans.details["growth_tolerance_1_s"] = json!(lin.growth_tolerance_1_s(0.0).map_err(|e| anyhow!("{e}"))?);
+    let onset = match scan {
+        Scan::Onset(x) => Some(x),
+        Scan::Stable => None,
+        Scan::UnstableAtStart(first) => {
+            let why = unstable_at_start(s, spec, &lin, &aero, &first, v_lo, f_speed);
+            if o.method == Method::Eigen {
+                return Err(anyhow!("eigen: {why}{}", others(&answers)));
+            }
+            answers.push(MethodAnswer {
+                name: "eigen",
+                speed_m_s: None,
+                frequency_hz: None,
+                error: Some(why),
+            });
+            None
+        }
+    };
+    ans.details["eigen_speed_m_s"] = json!(onset.map(|o| o.velocity_m_s));
+    ans.details["eigen_frequency_hz"] = json!(onset.map(|o| o.frequency_hz));
+    if !matches!(scan, Scan::UnstableAtStart(_)) {
+        answers.push(MethodAnswer {
+            name: "eigen",
+            speed_m_s: onset.map(|o| o.velocity_m_s),
+            frequency_hz: onset.map(|o| o.frequency_hz),
+            error: None,
+        });
+    }
+    if o.method == Method::Frequency {
+        finish(&mut ans, &answers, "frequency", warnings);
+        return Ok(ans);
+    }
+    ans.speed_m_s = onset.map(|o| o.velocity_m_s);
+    ans.frequency_hz = onset.map(|o| o.frequency_hz);
+    ans.first = onset.map_or("none", |o| o.kind);
+    if onset.is_none() {
+        ans.none_reason = Some(format!(
+            "the eigenvalues of the loop stay below round-off growth ({:.1e} 1/s) from {v_lo} to {v_hi} m/s",
+            lin.growth_tolerance_1_s(0.0).unwrap_or(0.0)
+        ));
+    }
+    if o.method == Method::Eigen {
+        finish(&mut ans, &answers, "eigen", warnings);
+        return Ok(ans);
+    }
+    // the time method: a pluck at each speed, bisection on the measured growth rate
+    let mut tl =
+        TimeLoop::new(&lin, ctl.as_ref().map(|(_, d)| &d.discrete), LOOP_STEP_S).map_err(|e| anyhow!("{e}"))?;
+    let ts = TimeSettings {
+        step_s: LOOP_STEP_S,
+        sensor_noise: o.sensor_noise,
+        seed: o.seed,
+        ..TimeSettings::default()
+    };
+    let ds = DetectSettings {
+        growth_tol_1_s: lin.growth_tolerance_1_s(0.0).map_err(|e| anyhow!("{e}"))?,
+        ..DetectSettings::default()
+    };
+    // the bracket starts at the truth's reference, not at the eigenvalue answer: an independent search
+    let det = detect::bisect_outcome(&mut tl, s.truth.start.velocity_m_s, &ts, &ds);
+    let tried = match &det {
+        Ok(d) => d.tried.clone(),
+        Err(n) => n.tried().to_vec(),
+    };
+    ans.details["time"] = json!({
+        "step_s": LOOP_STEP_S, "run_s": ds.run_s, "window_s": ds.window_s, "skip_s": ds.skip_s,
+        "runs": tried.len(), "growth_rates": tried,
+        "outcome": match &det {
+            Ok(_) => "onset",
+            Err(NoOnset::GrowsEverywhere { .. }) => "grows_everywhere",
+            Err(NoOnset::DecaysEverywhere { .. }) => "decays_everywhere",
+            Err(NoOnset::NotFinite { .. }) => "not_finite",
+        },
+        "flops_per_step": tl.flops_per_step(),
+    });
+    let lags = s.section.aero_lags;
+    let advice = format!(
+        "change the loop's aero model (--set loop.aero_lags={}, now {lags}), carry fewer structural modes (--set structure.n_modes=N, now {}) or other aero modes (--modes, now {})",
+        if lags > 3 { 3 } else { lags + 1 },
+        s.truth.n_modes(),
+        spec.aero_modes
+    );
+    match &det {
+        Ok(_) => {}
+        Err(NoOnset::GrowsEverywhere { tried }) => {
+            return Err(anyhow!(
+                "time: the time-domain loop grows at every speed tried ({}): it is unstable below any flutter the bracket could find{}; {advice}",
+                detect::describe_tried(tried),
+                others(&answers)
+            ))
+        }
+        Err(NoOnset::NotFinite { velocity_m_s, tried }) => {
+            return Err(anyhow!(
+                "time: the time-domain loop's state is not finite within the run at {velocity_m_s:.2} m/s (speeds tried: {}){}; {advice}",
+                detect::describe_tried(tried),
+                others(&answers)
+            ))
+        }
+        Err(NoOnset::DecaysEverywhere { tried }) => {
+            ans.none_reason = Some(format!(
+                "every run decayed ({})",
+                detect::describe_tried(tried)
+            ));
+        }
+    }
+    let det = det.ok();
+    ans.speed_m_s = det.as_ref().map(|d| d.velocity_m_s);
+    ans.frequency_hz = None;
+    ans.first = if det.is_some() { "flutter" } else { "none" };
+    answers.push(MethodAnswer {
+        name: "time",
+        speed_m_s: ans.speed_m_s,
+        frequency_hz: None,
+        error: det
+            .is_none()
+            .then(|| "finds no instability: every run decayed".to_string()),
+    });
+    if let (Some(rate), Some(d)) = (o.ramp_rate_m_s2, det.as_ref()) {
+        let start = 0.97 * d.velocity_m_s;
+        // 6 % of the speed, plus the time the flutter mode needs to grow out of the decayed response
+        let run_s = 0.06 * d.velocity_m_s / rate + 4.0;
+        let r = detect::ramp(&mut tl, start, rate, run_s, &ts, &ds);
+        ans.details["ramp"] = json!({
+            "rate_m_s2": rate, "start_m_s": start,
+            "onset_m_s": r.as_ref().map(|r| r.velocity_m_s),
+            "bias_m_s": r.as_ref().map(|r| r.velocity_m_s - d.velocity_m_s),
+        });
+        ans.ramp = r;
+    }
+    ans.detection = det;
+    ans.time_loop = Some(tl);
+    finish(&mut ans, &answers, "time", warnings);
     Ok(ans)
+}
+
+/// The cross-check and every warning into the answer.
+fn finish(ans: &mut LoopAnswer, answers: &[MethodAnswer], asked: &'static str, mut warnings: Vec<String>) {
+    let (cc, w) = cross_check(answers, asked);
+    warnings.extend(w);
+    ans.cross_check = cc;
+    ans.warnings = warnings;
 }

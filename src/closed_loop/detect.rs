@@ -17,6 +17,9 @@ pub struct DetectSettings {
     pub window_s: f64,
     /// Stop the bisection at this relative bracket width.
     pub rel_tol: f64,
+    /// Growth rates at or below this (1/s) are neutral, not growth: round-off on an undamped mode.
+    #[serde(default)]
+    pub growth_tol_1_s: f64,
 }
 
 impl Default for DetectSettings {
@@ -26,6 +29,7 @@ impl Default for DetectSettings {
             skip_s: 1.5,
             window_s: 0.25,
             rel_tol: 2e-4,
+            growth_tol_1_s: 0.0,
         }
     }
 }
@@ -96,41 +100,99 @@ pub struct Detection {
     pub runs: usize,
 }
 
+/// What a bisection saw when it found no onset: the speeds it ran and the growth rates measured there.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum NoOnset {
+    /// Every run grew: the loop is unstable over the whole bracket (or its low end is below the range).
+    GrowsEverywhere { tried: Vec<(f64, f64)> },
+    /// Every run decayed: no instability within the bracket.
+    DecaysEverywhere { tried: Vec<(f64, f64)> },
+    /// A run's response was not finite (the loop blew up within the run) at this speed.
+    NotFinite { velocity_m_s: f64, tried: Vec<(f64, f64)> },
+}
+
+impl NoOnset {
+    pub fn tried(&self) -> &[(f64, f64)] {
+        match self {
+            NoOnset::GrowsEverywhere { tried } | NoOnset::DecaysEverywhere { tried } => tried,
+            NoOnset::NotFinite { tried, .. } => tried,
+        }
+    }
+}
+
+/// "20.0 m/s: +457 1/s, 30.0 m/s: −3.1 1/s", in the order run.
+pub fn describe_tried(tried: &[(f64, f64)]) -> String {
+    let mut t = tried.to_vec();
+    t.sort_by(|a, b| a.0.total_cmp(&b.0));
+    t.iter()
+        .map(|(v, r)| format!("{v:.2} m/s: {r:+.3e} 1/s"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// The velocity where the measured growth rate crosses zero: bracket around `guess_m_s`, bisect, and
 /// interpolate linearly in the last bracket. None when no sign change is found within a factor 2 of the guess.
 pub fn bisect(lp: &mut TimeLoop, guess_m_s: f64, time: &TimeSettings, s: &DetectSettings) -> Option<Detection> {
+    bisect_outcome(lp, guess_m_s, time, s).ok()
+}
+
+/// `bisect`, saying why when there is no onset: every run grew, every run decayed, or a response was not
+/// finite. A rate at or below `s.growth_tol_1_s` counts as decay (round-off on an undamped mode).
+pub fn bisect_outcome(
+    lp: &mut TimeLoop,
+    guess_m_s: f64,
+    time: &TimeSettings,
+    s: &DetectSettings,
+) -> Result<Detection, NoOnset> {
     let n = (s.run_s / lp.step_s()).round() as usize;
+    let tol = s.growth_tol_1_s.max(0.0);
     let mut tried = Vec::new();
-    let rate = |lp: &mut TimeLoop, v: f64, tried: &mut Vec<(f64, f64)>| {
-        let r = growth_rate(&lp.run(Velocity::Constant(v), n, time), s);
+    // a non-finite response is reported, never read as a growth rate (ln of NaN clamps to a "decay")
+    let rate = |lp: &mut TimeLoop, v: f64, tried: &mut Vec<(f64, f64)>| -> Result<f64, f64> {
+        let rec = lp.run(Velocity::Constant(v), n, time);
+        let finite = rec.displacement_m.iter().all(|x| x.is_finite());
+        let r = if finite { growth_rate(&rec, s) } else { f64::NAN };
         tried.push((v, r));
-        r
+        if r.is_finite() {
+            Ok(r - tol)
+        } else {
+            Err(v)
+        }
+    };
+    let not_finite = |v: f64, tried: &Vec<(f64, f64)>| NoOnset::NotFinite {
+        velocity_m_s: v,
+        tried: tried.clone(),
     };
     let (mut lo, mut hi) = (0.9 * guess_m_s, 1.1 * guess_m_s);
-    let mut r_lo = rate(lp, lo, &mut tried);
-    let mut r_hi = rate(lp, hi, &mut tried);
+    let mut r_lo = rate(lp, lo, &mut tried).map_err(|v| not_finite(v, &tried))?;
+    let mut r_hi = rate(lp, hi, &mut tried).map_err(|v| not_finite(v, &tried))?;
     for _ in 0..6 {
-        if r_lo < 0.0 && r_hi > 0.0 {
+        if r_lo <= 0.0 && r_hi > 0.0 {
             break;
         }
-        if r_lo >= 0.0 {
+        if r_lo > 0.0 {
             hi = lo;
             r_hi = r_lo;
             lo *= 0.9;
-            r_lo = rate(lp, lo, &mut tried);
+            r_lo = rate(lp, lo, &mut tried).map_err(|v| not_finite(v, &tried))?;
         } else {
             lo = hi;
             r_lo = r_hi;
             hi *= 1.1;
-            r_hi = rate(lp, hi, &mut tried);
+            r_hi = rate(lp, hi, &mut tried).map_err(|v| not_finite(v, &tried))?;
         }
     }
-    if !(r_lo < 0.0 && r_hi > 0.0) {
-        return None;
+    if !(r_lo <= 0.0 && r_hi > 0.0) {
+        return Err(if r_lo > 0.0 {
+            NoOnset::GrowsEverywhere { tried }
+        } else {
+            NoOnset::DecaysEverywhere { tried }
+        });
     }
     while hi - lo > s.rel_tol * hi {
         let mid = 0.5 * (lo + hi);
-        let r = rate(lp, mid, &mut tried);
+        let r = rate(lp, mid, &mut tried).map_err(|v| not_finite(v, &tried))?;
         if r > 0.0 {
             hi = mid;
             r_hi = r;
@@ -141,7 +203,7 @@ pub fn bisect(lp: &mut TimeLoop, guess_m_s: f64, time: &TimeSettings, s: &Detect
     }
     let v = lo + (hi - lo) * r_lo / (r_lo - r_hi);
     let runs = tried.len();
-    Some(Detection {
+    Ok(Detection {
         velocity_m_s: v,
         tried,
         runs,

@@ -69,6 +69,20 @@ pub struct Abscissa {
     pub n_states: usize,
 }
 
+/// Growth below this fraction of the structure's least decay rate (ζω) is round-off, not flutter.
+pub const ROUNDOFF_FRACTION: f64 = 1e-3;
+/// ... and below this damping g = 2σ/ω whatever the structure's damping (an undamped structure).
+pub const ROUNDOFF_G: f64 = 1e-6;
+
+/// What a velocity scan of the loop found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Scan {
+    Onset(LoopOnset),
+    Stable,
+    /// Unstable already at the first speed: the root that sets the abscissa there.
+    UnstableAtStart(Abscissa),
+}
+
 /// The loop's first instability over a velocity range.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct LoopOnset {
@@ -128,27 +142,63 @@ impl LinearLoop {
         })
     }
 
+    /// The growth rate (1/s) a root of angular frequency `omega` must exceed to count as unstable: a small
+    /// fraction of the least-damped pole's decay of the actuation block (ζω of the structure, or of the rig
+    /// with its exciters), floored at a g of ROUNDOFF_G (an undamped structure: what the eigenvalue solver's
+    /// round-off leaves on a neutral mode is not flutter).
+    pub fn growth_tolerance_1_s(&self, omega: f64) -> Result<f64, String> {
+        let a = match &self.actuation {
+            Actuation::Ideal { structure } => structure,
+            Actuation::Controlled { rig, .. } => rig,
+        };
+        let least = a
+            .poles("the loop's structure")
+            .map_err(|e| e.to_string())?
+            .iter()
+            .filter(|p| p.im > 0.0)
+            .map(|p| -p.re)
+            .fold(f64::INFINITY, f64::min);
+        let least = if least.is_finite() { least.max(0.0) } else { 0.0 };
+        Ok((ROUNDOFF_FRACTION * least).max(0.5 * ROUNDOFF_G * omega.abs()))
+    }
+
+    /// Whether a root counts as growing (above the round-off tolerance at its frequency).
+    fn grows(&self, a: &Abscissa) -> Result<bool, String> {
+        let tol = self.growth_tolerance_1_s(2.0 * std::f64::consts::PI * a.frequency_hz)?;
+        Ok(a.growth_rate_1_s > tol)
+    }
+
     /// The lowest velocity in `[v_lo, v_hi]` where the loop turns unstable: a scan of `n` speeds, then
     /// bisection to 1e-6 relative. None when it is stable over the whole range; an error when it is
     /// unstable already at `v_lo` (a spurious or real low-speed instability the caller must see).
     pub fn onset(&self, v_lo: f64, v_hi: f64, n: usize) -> Result<Option<LoopOnset>, String> {
-        let first = self.abscissa(v_lo)?;
-        if first.growth_rate_1_s > 0.0 {
-            return Err(format!(
-                "the loop is unstable already at {v_lo:.1} m/s (root at {:.2} Hz growing at {:.3e} 1/s): lower the speed range or check the aero model",
+        match self.scan(v_lo, v_hi, n)? {
+            Scan::Onset(o) => Ok(Some(o)),
+            Scan::Stable => Ok(None),
+            Scan::UnstableAtStart(first) => Err(format!(
+                "the loop is unstable already at {v_lo:.1} m/s, the start of the velocity range (root at {:.2} Hz growing at {:.3e} 1/s): check the aero model's fit at that speed and the controller",
                 first.frequency_hz, first.growth_rate_1_s
-            ));
+            )),
+        }
+    }
+
+    /// `onset`, with the root it saw when the loop is unstable already at `v_lo`. Growth at or below
+    /// `growth_tolerance_1_s` is round-off, not an instability.
+    pub fn scan(&self, v_lo: f64, v_hi: f64, n: usize) -> Result<Scan, String> {
+        let first = self.abscissa(v_lo)?;
+        if self.grows(&first)? {
+            return Ok(Scan::UnstableAtStart(first));
         }
         let mut prev = v_lo;
         for i in 1..=n.max(1) {
             let v = v_lo + (v_hi - v_lo) * i as f64 / n.max(1) as f64;
             let a = self.abscissa(v)?;
-            if a.growth_rate_1_s > 0.0 {
+            if self.grows(&a)? {
                 let (mut lo, mut hi, mut top) = (prev, v, a);
                 while hi - lo > 1e-6 * hi {
                     let mid = 0.5 * (lo + hi);
                     let am = self.abscissa(mid)?;
-                    if am.growth_rate_1_s > 0.0 {
+                    if self.grows(&am)? {
                         hi = mid;
                         top = am;
                     } else {
@@ -161,7 +211,7 @@ impl LinearLoop {
                 } else {
                     "flutter"
                 };
-                return Ok(Some(LoopOnset {
+                return Ok(Scan::Onset(LoopOnset {
                     velocity_m_s: 0.5 * (lo + hi),
                     frequency_hz: top.frequency_hz,
                     kind,
@@ -169,6 +219,16 @@ impl LinearLoop {
             }
             prev = v;
         }
-        Ok(None)
+        Ok(Scan::Stable)
+    }
+
+    /// The same loop with the air switched off (ρ = 0: no aerodynamic force, the lag states decouple): its
+    /// least stable root at `v` says whether the loop itself (structure, exciters, controller, path) is stable.
+    pub fn without_aero(&self, v: f64) -> Result<Abscissa, String> {
+        LinearLoop {
+            density_kg_m3: 0.0,
+            ..self.clone()
+        }
+        .abscissa(v)
     }
 }

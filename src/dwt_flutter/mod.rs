@@ -4,7 +4,9 @@
 //! reference flutter point to the loop's one directly; `truth` holds what the loop is measured against,
 //! `loops` solves one loop, `study` the paper's tables and figures.
 
+pub mod actuation;
 pub mod loops;
+pub mod path_pk;
 pub mod point;
 pub mod study;
 pub mod truth;

@@ -14,6 +14,54 @@ use std::f64::consts::PI;
 /// Frequencies below this fraction of the highest in-vacuo frequency count as a real root.
 const REAL_ROOT_FRACTION: f64 = 1e-7;
 
+/// Damping g below this fraction of the least-damped mode's structural g (2ζ) is round-off, not an onset ...
+pub const ROUNDOFF_FRACTION: f64 = 1e-3;
+/// ... and below this g whatever the structure's damping (an undamped structure's neutral modes).
+pub const ROUNDOFF_G: f64 = 1e-6;
+
+/// Structural g (2ζ) below which a mode counts as undamped.
+const UNDAMPED_G: f64 = 1e-4;
+
+/// The structural damping g_j = c_jj / (m_jj ω_j) (= 2ζ_j) of each in-vacuo mode.
+pub fn structural_g(st: &Structure) -> Vec<f64> {
+    (0..st.n())
+        .map(|j| {
+            let w = st.vacuum_omega[j];
+            if w > 0.0 {
+                st.c[(j, j)] / (st.m[(j, j)] * w)
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// |g| a sign change must reach (summed over its two sides) to count as a crossing: a sign change of a root
+/// whose damping stays within round-off of zero is no flutter.
+pub fn roundoff_g(st: &Structure) -> f64 {
+    let least = structural_g(st).into_iter().fold(f64::INFINITY, f64::min);
+    let least = if least.is_finite() { least.max(0.0) } else { 0.0 };
+    (ROUNDOFF_FRACTION * least).max(ROUNDOFF_G)
+}
+
+/// A warning when some mode has (almost) no structural damping: its onset is then where round-off changes sign.
+pub fn undamped_warning(st: &Structure) -> Option<String> {
+    let undamped: Vec<String> = structural_g(st)
+        .iter()
+        .enumerate()
+        .filter(|(_, g)| **g < UNDAMPED_G)
+        .map(|(j, _)| (j + 1).to_string())
+        .collect();
+    (!undamped.is_empty()).then(|| {
+        format!(
+            "the structure is undamped (ζ < {:.0e}) in mode(s) {}: a neutral mode's growth is then round-off and flutter onsets are ill-defined (sign changes of g below {:.0e} are not counted); give the structure its damping (fe.damping_ratio, e.g. 0.01)",
+            0.5 * UNDAMPED_G,
+            undamped.join(", "),
+            ROUNDOFF_G
+        )
+    })
+}
+
 pub fn real_root_scale(st: &Structure) -> f64 {
     st.vacuum_omega.iter().cloned().fold(0.0, f64::max).max(1e-6) * REAL_ROOT_FRACTION
 }
@@ -113,6 +161,43 @@ pub fn crossings(
     }
     out.sort_by(|a, b| a.velocity_m_s.total_cmp(&b.velocity_m_s));
     out
+}
+
+/// Drop the crossings whose branch's damping stays within round-off of zero on both sides of the sign
+/// change (|g_a| + |g_b| ≤ `roundoff_g`, g = 2 Re s/|Im s|, a real root scaled by the lowest in-vacuo ω):
+/// growth that is round-off on an undamped mode is not flutter. Warns for what it dropped, and when the
+/// structure is undamped.
+pub fn drop_roundoff(st: &Structure, br: &[Branch], cr: &mut Vec<Crossing>, warnings: &mut Vec<String>) {
+    let g_tol = roundoff_g(st);
+    let w_min = st
+        .vacuum_omega
+        .iter()
+        .cloned()
+        .fold(f64::INFINITY, f64::min)
+        .max(real_root_scale(st));
+    let g_of = |p: &VgPoint| 2.0 * p.real_part_1_s / (2.0 * PI * p.frequency_hz).max(w_min);
+    let before = cr.len();
+    cr.retain(|c| {
+        let Some(b) = br.iter().find(|b| b.mode == c.mode) else {
+            return true;
+        };
+        let pts = &b.points;
+        let Some(i) = (0..pts.len().saturating_sub(1))
+            .find(|&i| pts[i].velocity_m_s <= c.velocity_m_s && c.velocity_m_s <= pts[i + 1].velocity_m_s)
+        else {
+            return true;
+        };
+        g_of(&pts[i]).abs() + g_of(&pts[i + 1]).abs() > g_tol
+    });
+    let dropped = before - cr.len();
+    if dropped > 0 {
+        warnings.push(format!(
+            "{dropped} sign change(s) of a branch's damping within round-off of zero (|g| ≤ {g_tol:.1e} on both sides) are not counted as onsets"
+        ));
+    }
+    if let Some(w) = undamped_warning(st) {
+        warnings.push(w);
+    }
 }
 
 /// Static divergence: the lowest q∞ > 0 with (K − q∞ A0) x = 0, and its velocity.

@@ -286,6 +286,7 @@ fn velocity_sweep(
         .map(|(i, _)| i + 1)
         .collect();
     let aero_free = classify(free, &mut br, &mut cr, &mut unstable_at_start);
+    super::crossings::drop_roundoff(st, &br, &mut cr, &mut warnings);
     common_warnings(method, &br, &cr, &unstable_at_start, v, &mut warnings);
     let unconverged: usize = br
         .iter()
