@@ -3,6 +3,7 @@
 //! velocity, and the time-domain detection (bisection on the measured growth rate, and a velocity ramp).
 
 use super::dwt_loop::LoopSetup;
+use super::loop_checks::{cross_check, unstable_at_start, MethodAnswer};
 use anyhow::{anyhow, Result};
 use dwt::closed_loop::detect::{self, DetectSettings, NoOnset};
 use dwt::closed_loop::linear::Scan;
@@ -54,137 +55,6 @@ pub struct LoopAnswer {
     pub warnings: Vec<String>,
     /// Why the answer is "none", when it is: what was tried.
     pub none_reason: Option<String>,
-}
-
-/// Methods that differ by more than this in speed ...
-pub const SPEED_SPREAD: f64 = 0.01;
-/// ... or this in frequency are said to disagree.
-pub const FREQUENCY_SPREAD: f64 = 0.02;
-
-/// One method's answer for the cross-check.
-struct MethodAnswer {
-    name: &'static str,
-    speed_m_s: Option<f64>,
-    frequency_hz: Option<f64>,
-    /// Why it gave no answer (a failure, not "stable").
-    error: Option<String>,
-}
-
-/// The `cross_check` object and the warnings when the methods disagree or one fails where another answers.
-fn cross_check(answers: &[MethodAnswer], asked: &'static str) -> (Value, Vec<String>) {
-    let spread = |x: &[f64]| {
-        (x.len() > 1).then(|| {
-            let lo = x.iter().cloned().fold(f64::INFINITY, f64::min);
-            let hi = x.iter().cloned().fold(0.0, f64::max);
-            hi / lo - 1.0
-        })
-    };
-    let speeds: Vec<f64> = answers.iter().filter_map(|a| a.speed_m_s).collect();
-    let freqs: Vec<f64> = answers
-        .iter()
-        .filter_map(|a| a.frequency_hz)
-        .filter(|f| *f > 0.0)
-        .collect();
-    let (sv, sf) = (spread(&speeds), spread(&freqs));
-    let listing = || {
-        answers
-            .iter()
-            .filter_map(|a| {
-                a.speed_m_s.map(|v| match a.frequency_hz {
-                    Some(f) => format!("{} {v:.2} m/s at {f:.2} Hz", a.name),
-                    None => format!("{} {v:.2} m/s", a.name),
-                })
-            })
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let mut warnings = Vec::new();
-    if sv.is_some_and(|x| x > SPEED_SPREAD) || sf.is_some_and(|x| x > FREQUENCY_SPREAD) {
-        warnings.push(format!(
-            "the loop's methods disagree by {:.2} % in speed and {:.2} % in frequency (more than {} % / {} %): {}; the answer of one of them is wrong for this loop (another branch, or the aero fit)",
-            100.0 * sv.unwrap_or(0.0),
-            100.0 * sf.unwrap_or(0.0),
-            100.0 * SPEED_SPREAD,
-            100.0 * FREQUENCY_SPREAD,
-            listing()
-        ));
-    }
-    if !speeds.is_empty() {
-        for a in answers.iter().filter(|a| a.speed_m_s.is_none()) {
-            let what = a.error.as_deref().unwrap_or("finds no instability");
-            warnings.push(format!("{}: {what}, while {}", a.name, listing()));
-        }
-    }
-    let v = json!({
-        "asked": asked,
-        "methods": answers.iter().map(|a| json!({
-            "method": a.name, "speed_m_s": a.speed_m_s, "frequency_hz": a.frequency_hz, "error": a.error,
-        })).collect::<Vec<_>>(),
-        "speed_spread": sv,
-        "frequency_spread": sf,
-        "speed_tolerance": SPEED_SPREAD,
-        "frequency_tolerance": FREQUENCY_SPREAD,
-        "agree": warnings.is_empty(),
-    });
-    (v, warnings)
-}
-
-/// What the eigenvalues saw when the loop is unstable already at the start of the range, and what to change:
-/// the root, the mode it follows, whether the loop without air is unstable too (then the loop itself is).
-fn unstable_at_start(
-    s: &LoopSetup,
-    spec: &LoopSpec,
-    lin: &LinearLoop,
-    aero: &LoopAero,
-    first: &closed_loop::Abscissa,
-    v_lo: f64,
-    frequency_domain_m_s: Option<f64>,
-) -> String {
-    let freqs: Vec<f64> = s.truth.modal.modes.iter().map(|m| m.frequency_hz).collect();
-    let (mode, f_mode) = freqs
-        .iter()
-        .enumerate()
-        .min_by(|a, b| {
-            (a.1 - first.frequency_hz)
-                .abs()
-                .total_cmp(&(b.1 - first.frequency_hz).abs())
-        })
-        .map(|(i, f)| (i + 1, *f))
-        .unwrap_or((0, f64::NAN));
-    let k = 2.0 * std::f64::consts::PI * first.frequency_hz * aero.b_ref_m / v_lo;
-    let mut out = format!(
-        "the loop is unstable already at {v_lo:.1} m/s, the start of the velocity range: root at {:.2} Hz growing at {:.3e} 1/s, nearest structural mode {mode} ({f_mode:.2} Hz), k = {k:.3} there (the loop's aero fit has full weight up to k = {:.3}, fitted to k = {:.3})",
-        first.frequency_hz, first.growth_rate_1_s, s.case_k_max, aero.k_max
-    );
-    match lin.without_aero(v_lo) {
-        Ok(a)
-            if a.growth_rate_1_s
-                > lin
-                    .growth_tolerance_1_s(2.0 * std::f64::consts::PI * a.frequency_hz)
-                    .unwrap_or(0.0) =>
-        {
-            out.push_str(&format!(
-                ". Without air (ρ = 0) the loop is unstable too (root at {:.2} Hz growing at {:.3e} 1/s): the loop itself (controller, exciters, spillover through the estimator at points {:?}) is unstable, not the speed range; check the controller ([control] weights), the exciters (exciter_defaults) or the points (--nodes)",
-                a.frequency_hz, a.growth_rate_1_s, spec.points
-            ));
-        }
-        Ok(_) => {
-            let exact = match frequency_domain_m_s {
-                Some(v) if v > 1.01 * v_lo => format!(" (the exact-aero frequency domain is stable there and flutters at {v:.2} m/s)"),
-                Some(_) => " (the exact-aero frequency domain flutters at the start too: the flutter may lie below the range; lower the start of flutter.velocity_range_m_s)".to_string(),
-                None => String::new(),
-            };
-            let lags = s.section.aero_lags;
-            out.push_str(&format!(
-                ". Without air (ρ = 0) the loop is stable, so the instability comes from the loop's minimum-state aero model at this speed{exact}: change its lags (--set loop.aero_lags={}, now {lags}), raise its full-weight range (the largest k of aero.reduced_frequencies, now {:.3}) or carry other aero modes (--modes, now {})",
-                if lags > 3 { 3 } else { lags + 1 },
-                s.case_k_max,
-                spec.aero_modes
-            ));
-        }
-        Err(e) => out.push_str(&format!("; the loop without air could not be checked: {e}")),
-    }
-    out
 }
 
 pub fn loop_aero(s: &LoopSetup, m: usize) -> Result<LoopAero> {

@@ -6,6 +6,7 @@ pub mod demo;
 mod demo_plots;
 pub mod dwt_loop;
 pub mod flutter;
+pub mod loop_checks;
 pub mod loop_methods;
 pub mod loop_plots;
 pub mod loop_study;
