@@ -5,7 +5,7 @@
 //! flutter; an unmet H∞ spec and heavy exciters are said. Held-out cases: the swept plate of the corpus and
 //! the in-plane test wing (undamped as filed).
 
-use dwt::flutter::crossings::{drop_roundoff, roundoff_g};
+use dwt::flutter::crossings::{drop_roundoff, roundoff_g, undamped_warning};
 use dwt::flutter::{Branch, Crossing, CrossingKind, StructuralMatrices, VgPoint};
 use serde_json::Value;
 use std::process::{Command, Output};
@@ -226,16 +226,16 @@ fn crossings_within_roundoff_of_zero_are_dropped_relative_to_the_structures_damp
     let br = [branch(1, &[-1e-12, 1e-12, -1e-12]), branch(2, &[-2e-3, -1e-3, 1e-3])];
     for zeta in [0.0, 0.015] {
         let st = structure(zeta);
-        // the threshold: 1e-3 of the least structural g = 2ζ, floored at 1e-6 for an undamped structure
+        // the threshold: 1e-3 of the least structural g = 2ζ, floored at 1e-9 for an undamped structure
         let tol = roundoff_g(&st);
-        assert!((tol - (1e-3 * 2.0 * zeta).max(1e-6)).abs() < 1e-15, "{tol}");
+        assert!((tol - (1e-3 * 2.0 * zeta).max(1e-9)).abs() < 1e-15, "{tol}");
         let mut cr = vec![crossing(1, 15.0), crossing(2, 25.0)];
         let mut w = Vec::new();
         drop_roundoff(&st, &br, &mut cr, &mut w);
         assert_eq!(cr.len(), 1, "{cr:?}");
         assert_eq!(cr[0].mode, 2);
         assert!(w.iter().any(|w| w.contains("round-off")), "{w:?}");
-        assert_eq!(w.iter().any(|w| w.contains("undamped")), zeta == 0.0, "{w:?}");
+        assert_eq!(undamped_warning(&st).is_some(), zeta == 0.0);
     }
     // a damped structure's threshold (3e-5 at ζ = 1.5 %) drops a hump of 1e-5 the undamped floor keeps
     let small = [branch(1, &[-1e-5, 1e-5, 2e-5])];

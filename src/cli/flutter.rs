@@ -123,7 +123,13 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
         summary["no_flutter"] = head.summary().into();
     }
     // each method's warnings once (an undamped structure is said by every method), then the cross-check's
-    let mut warnings: Vec<String> = Vec::new();
+    let mut warnings: Vec<String> = run
+        .structure
+        .build()
+        .ok()
+        .and_then(|st| dwt::flutter::crossings::undamped_warning(&st))
+        .into_iter()
+        .collect();
     for w in report
         .results
         .iter()

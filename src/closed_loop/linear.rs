@@ -69,10 +69,9 @@ pub struct Abscissa {
     pub n_states: usize,
 }
 
-/// Growth below this fraction of the structure's least decay rate (ζω) is round-off, not flutter.
-pub const ROUNDOFF_FRACTION: f64 = 1e-3;
-/// ... and below this damping g = 2σ/ω whatever the structure's damping (an undamped structure).
-pub const ROUNDOFF_G: f64 = 1e-6;
+// Growth below ROUNDOFF_FRACTION of the structure's least decay rate (ζω), or below a damping g of ROUNDOFF_G
+// whatever the structure's damping, is round-off, not flutter: the thresholds of the flutter crossings.
+pub use crate::flutter::crossings::{ROUNDOFF_FRACTION, ROUNDOFF_G};
 
 /// What a velocity scan of the loop found.
 #[derive(Debug, Clone, Copy, PartialEq)]

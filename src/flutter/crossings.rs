@@ -17,7 +17,7 @@ const REAL_ROOT_FRACTION: f64 = 1e-7;
 /// Damping g below this fraction of the least-damped mode's structural g (2ζ) is round-off, not an onset ...
 pub const ROUNDOFF_FRACTION: f64 = 1e-3;
 /// ... and below this g whatever the structure's damping (an undamped structure's neutral modes).
-pub const ROUNDOFF_G: f64 = 1e-6;
+pub const ROUNDOFF_G: f64 = 1e-9;
 
 /// Structural g (2ζ) below which a mode counts as undamped.
 const UNDAMPED_G: f64 = 1e-4;
@@ -54,7 +54,7 @@ pub fn undamped_warning(st: &Structure) -> Option<String> {
         .collect();
     (!undamped.is_empty()).then(|| {
         format!(
-            "the structure is undamped (ζ < {:.0e}) in mode(s) {}: a neutral mode's growth is then round-off and flutter onsets are ill-defined (sign changes of g below {:.0e} are not counted); give the structure its damping (fe.damping_ratio, e.g. 0.01)",
+            "the structure is undamped (ζ < {:.0e}) in mode(s) {}: where the air does not damp such a mode its growth rate is round-off and an onset on it is ill-defined (sign changes of g below {:.0e} are not counted); give the structure its damping (fe.damping_ratio, e.g. 0.01)",
             0.5 * UNDAMPED_G,
             undamped.join(", "),
             ROUNDOFF_G
@@ -165,8 +165,8 @@ pub fn crossings(
 
 /// Drop the crossings whose branch's damping stays within round-off of zero on both sides of the sign
 /// change (|g_a| + |g_b| ≤ `roundoff_g`, g = 2 Re s/|Im s|, a real root scaled by the lowest in-vacuo ω):
-/// growth that is round-off on an undamped mode is not flutter. Warns for what it dropped, and when the
-/// structure is undamped.
+/// growth that is round-off on an undamped mode is not flutter. Warns for what it dropped (the commands say
+/// `undamped_warning` once for the structure).
 pub fn drop_roundoff(st: &Structure, br: &[Branch], cr: &mut Vec<Crossing>, warnings: &mut Vec<String>) {
     let g_tol = roundoff_g(st);
     let w_min = st
@@ -194,9 +194,6 @@ pub fn drop_roundoff(st: &Structure, br: &[Branch], cr: &mut Vec<Crossing>, warn
         warnings.push(format!(
             "{dropped} sign change(s) of a branch's damping within round-off of zero (|g| ≤ {g_tol:.1e} on both sides) are not counted as onsets"
         ));
-    }
-    if let Some(w) = undamped_warning(st) {
-        warnings.push(w);
     }
 }
 
