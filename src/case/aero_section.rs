@@ -98,11 +98,23 @@ pub fn case_error(lc: &super::LoadedCase, e: crate::aero::AeroError) -> super::C
         crate::aero::AeroError::Invalid { field, value, reason } => lc.invalid(&format!("aero.{field}"), value, reason),
         crate::aero::AeroError::NoConvergence {
             ref what, iterations, ..
-        } if what.contains("RFA") => lc.invalid(
-            "aero.rfa.max_iterations",
-            iterations,
-            format!("{e}; raise aero.rfa.max_iterations or loosen aero.rfa.tolerance"),
-        ),
+        } if what.contains("RFA") => {
+            // the effective value (the key may be absent: then it is the default), and values to try
+            let n_lags = lc.case.aero.as_ref().map(|a| a.rfa.n_lags).unwrap_or(0);
+            let fewer = if n_lags > 1 {
+                format!(", or try aero.rfa.n_lags = {}", n_lags - 1)
+            } else {
+                String::new()
+            };
+            lc.invalid(
+                "aero.rfa.max_iterations",
+                iterations,
+                format!(
+                    "{e}; try aero.rfa.max_iterations = {} or a looser aero.rfa.tolerance{fewer}",
+                    4 * iterations
+                ),
+            )
+        }
         other => lc.invalid("aero", "[aero]", other.to_string()),
     }
 }

@@ -130,7 +130,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
 
     // 4. the loop's aero model and the H∞ force controller for exciters at its points
     let (aero, (rig, cdesign)) = st.run("loop aero model and H∞ force controller", || {
-        let aero = s.loop_aero_in(&spec.aero_mode_indices()).map_err(|e| anyhow!("{e}"))?;
+        let aero = s.loop_aero_for(&spec).map_err(|e| anyhow!("{e}"))?;
         let ctl = s.loop_controller(&spec).map_err(|e| anyhow!("{e}"))?;
         Ok((aero, ctl))
     })?;

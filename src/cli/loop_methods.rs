@@ -125,7 +125,7 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
             };
         }
         Method::Eigen | Method::Time => {
-            let aero = s.loop_aero_in(&spec.aero_mode_indices()).map_err(|e| anyhow!("{e}"))?;
+            let aero = s.loop_aero_for(spec).map_err(|e| anyhow!("{e}"))?;
             let lin = linear(s, spec, &aero, o.path, ctl.as_ref())?;
             let v = &s.truth.settings.velocities_m_s;
             let (v_lo, v_hi) = (v[0], v[v.len() - 1]);
@@ -133,6 +133,7 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
             ans.details["aero_fit"] = json!({
                 "lags": aero.fit.lags, "k_max": aero.k_max, "worst_weighted_error": aero.worst_error(),
                 "tail_exponent": closed_loop::aero::TAIL_EXPONENT,
+                "choice": aero.choice, "holdout_error": aero.holdout_error,
             });
             ans.details["loop_states"] = json!(lin.abscissa(v_lo).map_err(|e| anyhow!("{e}"))?.n_states);
             ans.details["eigen_speed_m_s"] = json!(onset.map(|o| o.velocity_m_s));

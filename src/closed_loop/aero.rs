@@ -6,6 +6,13 @@
 //! and the point forces of eq 28, f_ref = (Φ̂_jᵀ)⁺ f̄. Only scalars depend on V, so a run can ramp it.
 //! The lags γ > 0 make the aero block stable at every V; the fit covers the k list of the truth, which
 //! `dwt_flutter::truth` extends to the loop's bandwidth at the lowest speed (`loop_k_list`).
+//!
+//! No one fit suits every structure: a DLM mesh that is coarse for the high modes at low speed gives Q(ik)
+//! that stops growing like k² in the tail, and a fit tuned to the flutter region then extrapolates the
+//! apparent-mass term there and destabilises the spilled high modes. `LoopAero::fit_checked` therefore
+//! walks a ladder (fewer lags, then a heavier tail weight, then Roger's form) and keeps the first fit that
+//! is accurate between the tabulated k (hold-out) and passes the caller's check (the loop stable at the
+//! lowest speed), or says what it tried.
 
 use crate::aero::gaf::{from_real_rows, GafSet};
 use crate::aero::rfa::{minimum_state, GafTable, MinimumStateFit, RfaSettings};
@@ -27,7 +34,34 @@ pub struct LoopAero {
     /// Largest reduced frequency of the fit.
     pub k_max: f64,
     pub fit: MinimumStateFit,
+    /// How the fit was chosen ("minimum-state, 6 lags, tail weight (k_case/k)^4", ...); empty for a plain
+    /// `fit`.
+    #[serde(default)]
+    pub choice: String,
+    /// Worst element error between the tabulated k (at the geometric midpoints, against the cubic spline
+    /// of the table), weighted like the fit; None when not measured.
+    #[serde(default)]
+    pub holdout_error: Option<f64>,
 }
+
+/// One rung of the ladder `fit_checked` walks, with what became of it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitAttempt {
+    pub form: String,
+    pub n_lags: usize,
+    pub tail_exponent: f64,
+    pub fit_error: f64,
+    pub holdout_error: f64,
+    /// Why it was not used (None: the one kept).
+    pub rejected: Option<String>,
+}
+
+/// Worst hold-out error a loop aero fit may have (5 % of an element's largest weighted |Q|): on the corpus
+/// a fit with 3 % left the eigenvalue flutter speed within 1 % of the exact one, one with 7 % 1.7 % off.
+pub const HOLDOUT_LIMIT: f64 = 0.05;
+
+/// Iterations of the alternating least squares per rung (a rung that needs more is judged by its errors).
+const RUNG_ITERATIONS: usize = 5000;
 
 /// The same as dense matrices, for building blocks and stepping.
 #[derive(Debug, Clone)]
@@ -65,7 +99,26 @@ impl LoopAero {
                 format!("the GAF set carries {} modes", gaf.n_modes),
             ));
         }
-        let table = GafTable {
+        let table = Self::table(gaf, mi, modes, k_full_weight, TAIL_EXPONENT);
+        table.check(2 + settings.n_lags)?;
+        let lags = minimum_state::choose_lags(&table, settings)?;
+        let fit = MinimumStateFit::fit(&table, &lags, settings)?;
+        Ok(LoopAero {
+            n_modes: m,
+            mode_indices: modes.to_vec(),
+            mach,
+            b_ref_m: gaf.b_ref_m,
+            k_max: gaf.k.iter().cloned().fold(0.0, f64::max),
+            fit,
+            choice: String::new(),
+            holdout_error: None,
+        })
+    }
+
+    /// Q_mm of `gaf` at Mach index `mi` with the tail weight (k_full_weight / k)^exponent above k_full_weight.
+    fn table(gaf: &GafSet, mi: usize, modes: &[usize], k_full_weight: f64, exponent: f64) -> GafTable {
+        let m = modes.len();
+        GafTable {
             k: gaf.k.clone(),
             q: (0..gaf.k.len())
                 .map(|i| {
@@ -80,23 +133,153 @@ impl LoopAero {
                         if k <= k_full_weight {
                             1.0
                         } else {
-                            (k_full_weight / k).powf(TAIL_EXPONENT)
+                            (k_full_weight / k).powf(exponent)
                         }
                     })
                     .collect(),
             ),
-        };
-        table.check(2 + settings.n_lags)?;
-        let lags = minimum_state::choose_lags(&table, settings)?;
-        let fit = MinimumStateFit::fit(&table, &lags, settings)?;
-        Ok(LoopAero {
-            n_modes: m,
-            mode_indices: modes.to_vec(),
-            mach,
-            b_ref_m: gaf.b_ref_m,
-            k_max: gaf.k.iter().cloned().fold(0.0, f64::max),
-            fit,
-        })
+        }
+    }
+
+    /// The loop's aero model by a ladder of fits: minimum-state with `settings.n_lags` lags down to 2 under
+    /// the tail weight exponent 4, the same under exponent 2, then Roger's form (one lag matrix per lag, as a
+    /// minimum-state model with m states per lag) with 4 down to 2 lags. A rung is kept when its worst
+    /// hold-out error (between the tabulated k) is at most `HOLDOUT_LIMIT` and `check` accepts it; `check`
+    /// is where the caller tests the loop it will build (stable at the lowest speed). Every rung tried is
+    /// returned. When no rung passes, the error names the stage and the keys to change.
+    pub fn fit_checked(
+        gaf: &GafSet,
+        mach: f64,
+        modes: &[usize],
+        settings: &RfaSettings,
+        k_full_weight: f64,
+        check: &dyn Fn(&LoopAero) -> Result<(), String>,
+    ) -> Result<(LoopAero, Vec<FitAttempt>), AeroError> {
+        let m = modes.len();
+        settings.validate()?;
+        let mi = gaf
+            .mach
+            .iter()
+            .position(|x| (x - mach).abs() < 1e-12)
+            .ok_or_else(|| crate::aero::error::invalid("mach", mach, "not in the GAF set's Mach list"))?;
+        if m == 0 || modes.iter().any(|&i| i >= gaf.n_modes) {
+            return Err(crate::aero::error::invalid(
+                "loop.modes",
+                format!("{modes:?}"),
+                format!("the GAF set carries {} modes", gaf.n_modes),
+            ));
+        }
+        let k_max = gaf.k.iter().cloned().fold(0.0, f64::max);
+        let q_mm: Vec<DMatrix<crate::aero::C64>> = (0..gaf.k.len())
+            .map(|i| {
+                let q = gaf.q_matrix(mi, i);
+                DMatrix::from_fn(m, m, |r, c| q[(modes[r], modes[c])])
+            })
+            .collect();
+        let spline = crate::flutter::gaf_spline::GafSpline::new(&gaf.k, &q_mm)
+            .map_err(|e| crate::aero::error::invalid("reduced_frequencies", format!("{:?}", gaf.k), e.to_string()))?;
+        let mut rungs: Vec<(&'static str, usize, f64)> = Vec::new();
+        for exponent in [TAIL_EXPONENT, 2.0] {
+            for n in (2..=settings.n_lags.max(2)).rev() {
+                rungs.push(("minimum-state", n, exponent));
+            }
+        }
+        for n in (2..=settings.n_lags.clamp(2, 4)).rev() {
+            rungs.push(("roger", n, TAIL_EXPONENT));
+        }
+        let mut attempts = Vec::new();
+        for (rung, (form, n, exponent)) in rungs.into_iter().enumerate() {
+            let table = Self::table(gaf, mi, modes, k_full_weight, exponent);
+            let mut rs = settings.clone();
+            rs.n_lags = n;
+            rs.lags = None;
+            // the case's own choice gets every iteration it allows; the fallbacks are judged sooner
+            rs.max_iterations = if rung == 0 {
+                settings.max_iterations
+            } else {
+                settings.max_iterations.min(RUNG_ITERATIONS)
+            };
+            let fitted = table.check(2 + n).and_then(|_| {
+                if form == "roger" {
+                    let lags = crate::aero::rfa::roger::choose_lags(&table, &rs)?;
+                    Ok(roger_as_minimum_state(
+                        &crate::aero::rfa::RogerFit::fit(&table, &lags, &rs)?,
+                        &table,
+                        &rs,
+                    ))
+                } else {
+                    let lags = minimum_state::choose_lags(&table, &rs)?;
+                    MinimumStateFit::fit_lenient(&table, &lags, &rs)
+                }
+            });
+            let fit = match fitted {
+                Ok(f) => f,
+                Err(e) => {
+                    attempts.push(FitAttempt {
+                        form: form.into(),
+                        n_lags: n,
+                        tail_exponent: exponent,
+                        fit_error: f64::NAN,
+                        holdout_error: f64::NAN,
+                        rejected: Some(e.to_string()),
+                    });
+                    continue;
+                }
+            };
+            let holdout = holdout_error(&fit, &table, &spline);
+            let aero = LoopAero {
+                n_modes: m,
+                mode_indices: modes.to_vec(),
+                mach,
+                b_ref_m: gaf.b_ref_m,
+                k_max,
+                choice: format!("{form}, {n} lags, tail weight (k_case/k)^{exponent}"),
+                holdout_error: Some(holdout),
+                fit,
+            };
+            let rejected = if holdout.is_nan() || holdout > HOLDOUT_LIMIT {
+                Some(format!(
+                    "hold-out error {:.1} % > {:.0} %",
+                    100.0 * holdout,
+                    100.0 * HOLDOUT_LIMIT
+                ))
+            } else {
+                check(&aero).err()
+            };
+            attempts.push(FitAttempt {
+                form: form.into(),
+                n_lags: n,
+                tail_exponent: exponent,
+                fit_error: aero.worst_error(),
+                holdout_error: holdout,
+                rejected: rejected.clone(),
+            });
+            if rejected.is_none() {
+                return Ok((aero, attempts));
+            }
+        }
+        let tried: Vec<String> = attempts
+            .iter()
+            .map(|a| {
+                format!(
+                    "{} {} lags: {}",
+                    a.form,
+                    a.n_lags,
+                    a.rejected.as_deref().unwrap_or("kept")
+                )
+            })
+            .collect();
+        Err(crate::aero::error::invalid(
+            "loop.aero_lags",
+            settings.n_lags,
+            format!(
+                "loop aero model (RFA of Q_mm over k <= {k_max:.3}): no fit passed ({}); try loop.aero_lags = {}, \
+                 a higher first speed in flutter.velocity_range_m_s (the k the high modes reach falls with it), \
+                 or more chordwise boxes (aero.surfaces n_chord) so the DLM holds at high k",
+                tried.join("; "),
+                (settings.n_lags + 2).min(20)
+            ),
+        ))
     }
 
     pub fn matrices(&self) -> AeroMatrices {
@@ -154,3 +337,52 @@ impl LoopAero {
 /// then within 0.1 % of the exact frequency-domain one for 2-5 points (tests/dwt_linear_loop.rs); with
 /// p = 0-2 it was several times worse while this was tuned.
 pub const TAIL_EXPONENT: f64 = 4.0;
+
+/// Worst element error of `fit` at the geometric midpoints of the nonzero k (points it was not fitted
+/// on), against the cubic spline of the table, weighted and scaled like the fit report (k weights
+/// interpolated, element scale max_k w_k |Q_ij| over the table, significant elements only).
+pub fn holdout_error(fit: &MinimumStateFit, table: &GafTable, spline: &crate::flutter::gaf_spline::GafSpline) -> f64 {
+    let scale = table.element_scale();
+    let sig = &fit.report.significant;
+    let wk = table.k_weights.clone().unwrap_or_else(|| vec![1.0; table.k.len()]);
+    let mut worst: f64 = 0.0;
+    for i in 1..table.k.len().saturating_sub(1) {
+        let k = (table.k[i] * table.k[i + 1]).sqrt();
+        let w = (wk[i] * wk[i + 1]).sqrt();
+        let (q, f) = (spline.value(k), fit.eval(k));
+        for r in 0..q.nrows() {
+            for c in 0..q.ncols() {
+                if sig[r][c] {
+                    let e = w * (f[(r, c)] - q[(r, c)]).norm() / scale[(r, c)].max(f64::MIN_POSITIVE);
+                    worst = if e.is_nan() { f64::NAN } else { worst.max(e) };
+                }
+            }
+        }
+    }
+    worst
+}
+
+/// Roger's fit as a minimum-state model: D = [A_3 … A_{n+2}] (m × m n), E = [I; …; I], every lag root
+/// repeated for the m states of its matrix (exactly the same Q̃(p)).
+fn roger_as_minimum_state(r: &crate::aero::rfa::RogerFit, table: &GafTable, settings: &RfaSettings) -> MinimumStateFit {
+    let m = table.n();
+    let nl = r.lags.len();
+    let mut d = DMatrix::zeros(m, m * nl);
+    let mut e = DMatrix::zeros(m * nl, m);
+    let mut lags = Vec::with_capacity(m * nl);
+    for (l, a) in r.a_lag.iter().enumerate() {
+        d.view_mut((0, l * m), (m, m)).copy_from(&from_real_rows(a));
+        e.view_mut((l * m, 0), (m, m)).fill_with_identity();
+        lags.extend(std::iter::repeat_n(r.lags[l], m));
+    }
+    let report = crate::aero::rfa::report("roger", &r.lags, table, settings.significance, 0, |k| r.eval(k));
+    MinimumStateFit {
+        lags,
+        a0: r.a0.clone(),
+        a1: r.a1.clone(),
+        a2: r.a2.clone(),
+        d: crate::aero::gaf::real_rows(&d),
+        e: crate::aero::gaf::real_rows(&e),
+        report,
+    }
+}

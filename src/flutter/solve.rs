@@ -287,6 +287,24 @@ fn velocity_sweep(
         .collect();
     let aero_free = classify(free, &mut br, &mut cr, &mut unstable_at_start);
     common_warnings(method, &br, &cr, &unstable_at_start, v, &mut warnings);
+    // The state-space roots use the RFA, which was fitted (and checked) only over the k list: a crossing
+    // beyond it is the fit's extrapolation, not the aerodynamics, so it is listed but not the flutter point.
+    let mut flutter_crossings = cr.clone();
+    if method == Method::StateSpace {
+        flutter_crossings.retain(|c| c.k_in_list);
+        for c in cr.iter().filter(|c| !c.k_in_list && c.becomes_unstable) {
+            warnings.push(format!(
+                "state_space: the crossing of mode {} at {:.2} m/s ({:.2} Hz) has k = {:.3}, beyond the k list the RFA \
+                 was fitted over: not reported as flutter (the RFA is extrapolated there); to solve it, extend \
+                 aero.reduced_frequencies up to k = {:.2}",
+                c.mode,
+                c.velocity_m_s,
+                c.frequency_hz,
+                c.reduced_frequency,
+                1.25 * c.reduced_frequency
+            ));
+        }
+    }
     let unconverged: usize = br
         .iter()
         .map(|b| b.points.iter().filter(|p| !p.converged).count())
@@ -301,7 +319,7 @@ fn velocity_sweep(
         mach,
         atmosphere: *atm,
         velocity_range_m_s: [v[0], v[v.len() - 1]],
-        flutter: first_flutter(&cr),
+        flutter: first_flutter(&flutter_crossings),
         branches: br,
         crossings: cr,
         divergence: None,

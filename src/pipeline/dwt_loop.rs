@@ -140,6 +140,89 @@ impl LoopSetup {
         )?)
     }
 
+    /// The loop's aero model for the points of `spec`: the ladder of `LoopAero::fit_checked`, each rung
+    /// checked on the ideal loop of these points (no delay), which must be stable at the lowest speed of the
+    /// range and halfway to the exact frequency-domain onset (the spilled high modes see the fit's high-k
+    /// tail there). When the exact loop itself is unstable at the lowest speed no rung can pass, so the first
+    /// accurate one is kept and the loop reports that instability.
+    pub fn loop_aero_for(
+        &self,
+        spec: &crate::dwt_flutter::LoopSpec,
+    ) -> Result<crate::closed_loop::LoopAero, LoopError> {
+        let mut rfa = self.rfa.clone();
+        rfa.n_lags = self.section.aero_lags;
+        rfa.lags = None;
+        rfa.max_iterations = rfa.max_iterations.max(LOOP_FIT_ITERATIONS);
+        let nominal = crate::dwt_flutter::LoopSpec {
+            delay_s: 0.0,
+            shape_noise: 0.0,
+            ..spec.clone()
+        };
+        let eq = crate::dwt_flutter::loops::equivalence(&self.truth, &self.candidates, &nominal)
+            .map_err(|e| LoopError::Stage(e.to_string()))?;
+        let v = &self.truth.settings.velocities_m_s;
+        let v_lo = v.first().cloned().unwrap_or(1.0);
+        let exact =
+            crate::closed_loop::frequency::onset(&self.truth, &eq, &crate::closed_loop::SignalPath::delay(0.0), None)
+                .map(|p| p.velocity_m_s);
+        let mut speeds = vec![v_lo];
+        if let Some(vf) = exact.filter(|vf| *vf > v_lo) {
+            speeds.push(v_lo + 0.5 * (vf - v_lo));
+        }
+        let first_accurate = std::cell::RefCell::new(None);
+        let check = |aero: &crate::closed_loop::LoopAero| -> Result<(), String> {
+            first_accurate.borrow_mut().get_or_insert_with(|| aero.clone());
+            let lin = crate::closed_loop::ideal(
+                &self.truth,
+                &self.candidates,
+                &nominal,
+                aero,
+                crate::closed_loop::SignalPath::delay(0.0),
+            )
+            .map_err(|e| e.to_string())?;
+            for &vc in &speeds {
+                let a = lin.abscissa(vc)?;
+                if a.growth_rate_1_s > 0.0 {
+                    return Err(format!(
+                        "the loop is unstable at {vc:.1} m/s (root at {:.2} Hz growing at {:.3e} 1/s)",
+                        a.frequency_hz, a.growth_rate_1_s
+                    ));
+                }
+            }
+            Ok(())
+        };
+        match crate::closed_loop::LoopAero::fit_checked(
+            &self.truth.gaf,
+            self.truth.mach,
+            &spec.aero_mode_indices(),
+            &rfa,
+            self.case_k_max,
+            &check,
+        ) {
+            Ok((aero, attempts)) => {
+                if attempts.len() > 1 {
+                    eprintln!(
+                        "loop aero model: {} (hold-out error {:.2} %), after {} rung(s) of the fit ladder were set aside: {}",
+                        aero.choice,
+                        100.0 * aero.holdout_error.unwrap_or(f64::NAN),
+                        attempts.len() - 1,
+                        attempts
+                            .iter()
+                            .filter_map(|a| a.rejected.as_ref().map(|r| format!("{} {} lags: {r}", a.form, a.n_lags)))
+                            .collect::<Vec<_>>()
+                            .join("; ")
+                    );
+                }
+                Ok(aero)
+            }
+            // exact-loop instability at the lowest speed: no fit can remove it; the loop reports it
+            Err(e) => match (first_accurate.into_inner(), exact) {
+                (Some(a), None) => Ok(a),
+                _ => Err(e.into()),
+            },
+        }
+    }
+
     /// The rig of the loop's points (the case's exciter defaults at each) and the H∞ force controller
     /// designed for it with the case's [control] spec.
     pub fn loop_controller(

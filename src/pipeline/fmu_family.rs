@@ -153,7 +153,7 @@ pub fn family_of(s: &LoopSetup) -> Result<FmuFamily, LoopError> {
         seed: sec.seed,
         aero_mode_list: sec.aero_mode_list.clone(),
     };
-    let aero = s.loop_aero_in(&spec.aero_mode_indices())?;
+    let aero = s.loop_aero_for(&spec)?;
     let (rig, cdesign) = s.loop_controller(&spec)?;
     family_from(s, &spec, &aero, &rig, &cdesign)
 }

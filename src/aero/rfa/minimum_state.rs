@@ -322,7 +322,25 @@ pub fn choose_lags(table: &GafTable, settings: &RfaSettings) -> Result<Vec<f64>,
 }
 
 impl MinimumStateFit {
+    /// The fit with the smallest worst-element error over the reweighting passes. A pass whose
+    /// alternating least squares does not converge ends the reweighting and the best earlier pass is
+    /// kept; only a first pass that does not converge is an error.
     pub fn fit(table: &GafTable, lags: &[f64], settings: &RfaSettings) -> Result<MinimumStateFit, AeroError> {
+        Self::fit_passes(table, lags, settings, true)
+    }
+
+    /// As `fit`, but an unconverged first pass is kept too (its report says how good it is): the loop's
+    /// aero model judges a fit by its errors, not by whether the iteration met its tolerance.
+    pub fn fit_lenient(table: &GafTable, lags: &[f64], settings: &RfaSettings) -> Result<MinimumStateFit, AeroError> {
+        Self::fit_passes(table, lags, settings, false)
+    }
+
+    fn fit_passes(
+        table: &GafTable,
+        lags: &[f64],
+        settings: &RfaSettings,
+        need_convergence: bool,
+    ) -> Result<MinimumStateFit, AeroError> {
         table.check(2 + lags.len())?;
         let base = table.weights(settings.weighting, settings.significance);
         let mut w = base.clone();
@@ -333,15 +351,22 @@ impl MinimumStateFit {
         for _pass in 0..=settings.reweight_passes {
             let (d, e, iterations, _cost, converged, change) =
                 als(table, lags, settings, &w, settings.max_iterations, settings.tolerance)?;
-            if !converged {
+            if !converged && best.is_some() {
+                break;
+            }
+            if !converged && need_convergence {
                 return Err(AeroError::NoConvergence {
-                    what: "minimum-state RFA (alternating least squares)".into(),
+                    what: format!("minimum-state RFA with {} lags (alternating least squares)", lags.len()),
                     iterations,
                     change,
                     tolerance: settings.tolerance,
                 });
             }
             let fit = Self::finish(table, lags, settings, d, e, iterations);
+            if !converged {
+                // lenient: the unconverged first pass is the fit; reweighting it would not converge either
+                return Ok(fit);
+            }
             let err = crate::aero::gaf::from_real_rows(&fit.report.max_rel_error);
             let sig = fit.report.significant.clone();
             let (mut sum, mut count) = (0.0, 0.0);
