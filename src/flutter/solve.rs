@@ -292,6 +292,26 @@ fn velocity_sweep(
     let mut flutter_crossings = cr.clone();
     if method == Method::StateSpace {
         flutter_crossings.retain(|c| c.k_in_list);
+        // a branch unstable only where its k is beyond the list is the fit's extrapolation too
+        for b in br.iter().filter(|b| !b.aero_free) {
+            let beyond: Vec<&super::result::VgPoint> = b
+                .points
+                .iter()
+                .filter(|p| p.real_part_1_s > 0.0 && !p.k_in_list)
+                .collect();
+            if let (Some(first), Some(last)) = (beyond.first(), beyond.last()) {
+                let k_top = beyond.iter().map(|p| p.reduced_frequency).fold(0.0, f64::max);
+                warnings.push(format!(
+                    "state_space: the branch of mode {} is unstable at {:.0}-{:.0} m/s where its k (up to {k_top:.3}) lies beyond \
+                     the k list the RFA was fitted over: that is the RFA's extrapolation, not flutter; to solve it, \
+                     extend aero.reduced_frequencies up to k = {:.2}",
+                    b.mode,
+                    first.velocity_m_s,
+                    last.velocity_m_s,
+                    1.25 * k_top
+                ));
+            }
+        }
         for c in cr.iter().filter(|c| !c.k_in_list && c.becomes_unstable) {
             warnings.push(format!(
                 "state_space: the crossing of mode {} at {:.2} m/s ({:.2} Hz) has k = {:.3}, beyond the k list the RFA \

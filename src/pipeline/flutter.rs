@@ -38,14 +38,23 @@ pub struct FlutterRun {
 /// (the first `aero.n_modes`).
 pub fn flutter(lc: &LoadedCase, progress: &(dyn Fn(&str, usize, usize) + Sync)) -> Result<FlutterRun, CaseError> {
     use std::time::Instant;
-    let settings = flutter_settings(lc)?;
+    let mut settings = flutter_settings(lc)?;
     let t0 = Instant::now();
     let modal = modal_model(lc)?;
     let t1 = Instant::now();
     let gaf = gaf_set_for(lc, &modal)?;
     let rfa = if settings.methods.contains(&crate::flutter::Method::StateSpace) {
         let a = aero_section(lc)?;
-        Some(crate::aero::rfa::fit_gaf_set(&gaf, &a.rfa).map_err(|e| crate::case::aero_section::case_error(lc, e))?)
+        match crate::aero::rfa::fit_gaf_set(&gaf, &a.rfa).map_err(|e| crate::case::aero_section::case_error(lc, e)) {
+            Ok(r) => Some(r),
+            // a failed RFA costs the state-space method only: p-k and k need no RFA
+            Err(e) if settings.methods.len() > 1 => {
+                eprintln!("warning: flutter method state_space left out, its RFA failed: {e}");
+                settings.methods.retain(|m| *m != crate::flutter::Method::StateSpace);
+                None
+            }
+            Err(e) => return Err(e),
+        }
     } else {
         None
     };

@@ -184,7 +184,16 @@ pub fn family_from(
     for d in DELAY_STUDY_S {
         let mut l = lin.clone();
         l.path = SignalPath::delay(d);
-        let o = if d == 0.0 { controlled_onset } else { onset(&l)? };
+        // a delay can destabilise the spilled high modes below the range (paper Fig. 14): that entry is
+        // left empty with a warning instead of failing the whole family
+        let o = if d == 0.0 {
+            controlled_onset
+        } else {
+            onset(&l).unwrap_or_else(|e| {
+                eprintln!("warning: delay study at {:.1} ms: {e}; its entry is left empty", 1e3 * d);
+                None
+            })
+        };
         delay_study.push(DelayPoint {
             delay_s: d,
             controlled_loop_flutter_speed_m_s: o.map(|o| o.velocity_m_s),
