@@ -190,7 +190,10 @@ pub fn family_from(
             controlled_onset
         } else {
             onset(&l).unwrap_or_else(|e| {
-                eprintln!("warning: delay study at {:.1} ms: {e}; its entry is left empty", 1e3 * d);
+                eprintln!(
+                    "warning: delay study at {:.1} ms: {e}; its entry is left empty",
+                    1e3 * d
+                );
                 None
             })
         };
