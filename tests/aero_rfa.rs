@@ -131,3 +131,22 @@ fn rfa_needs_k_zero_and_enough_frequencies() {
     let e = RogerFit::fit(&t, &[0.1, 0.2, 0.3, 0.4], &s).unwrap_err().to_string();
     assert!(e.contains("too few"), "{e}");
 }
+
+/// The loop's aero model judges a fit by its errors: `fit_lenient` keeps the first pass that `fit` refuses
+/// for want of convergence, and its report says how good it is (the same fit, one pass, 1 iteration).
+#[test]
+fn lenient_fit_keeps_an_unconverged_first_pass_with_its_report() {
+    let (g, mut s) = paper_plate_gaf();
+    s.max_iterations = 1;
+    s.tolerance = 1e-15;
+    let lags = [0.2, 0.4, 0.7, 1.0];
+    assert!(MinimumStateFit::fit(&table(&g), &lags, &s).is_err());
+    let f = MinimumStateFit::fit_lenient(&table(&g), &lags, &s).unwrap();
+    assert_eq!(f.report.iterations, 1);
+    assert!(f.report.worst_max_rel_error.is_finite() && f.report.worst_max_rel_error > 0.0);
+    // with room to converge the strict fit succeeds and is at least as good
+    s.max_iterations = 20_000;
+    s.tolerance = 1e-7;
+    let c = MinimumStateFit::fit(&table(&g), &lags, &s).unwrap();
+    assert!(c.report.worst_max_rel_error <= f.report.worst_max_rel_error);
+}

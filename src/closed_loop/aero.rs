@@ -386,3 +386,48 @@ fn roger_as_minimum_state(r: &crate::aero::rfa::RogerFit, table: &GafTable, sett
         report,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::rfa::RogerFit;
+    use crate::aero::C64;
+
+    /// Q(ik) of a known 2 × 2 Roger model (two lags), tabulated: Roger's fit with the same lags recovers it,
+    /// and its minimum-state form (m states per lag) must give the same Q̃ at any k, on and off the table.
+    #[test]
+    fn roger_as_minimum_state_is_the_same_model() {
+        let lags = [0.3, 1.1];
+        let a = |s: f64| DMatrix::from_row_slice(2, 2, &[1.0 * s, -0.4 * s, 0.25 * s, 0.8 * s]);
+        let q = |k: f64| {
+            let p = C64::new(0.0, k);
+            let c = |m: DMatrix<f64>| m.map(|v| C64::new(v, 0.0));
+            c(a(-0.5))
+                + c(a(0.7)) * p
+                + c(a(0.2)) * (p * p)
+                + c(a(1.3)) * (p / (p + lags[0]))
+                + c(a(-0.6)) * (p / (p + lags[1]))
+        };
+        let k: Vec<f64> = vec![0.0, 0.05, 0.1, 0.2, 0.4, 0.7, 1.0, 1.5, 2.0];
+        let table = GafTable {
+            q: k.iter().map(|&k| q(k)).collect(),
+            k,
+            k_weights: None,
+        };
+        let settings = RfaSettings::default();
+        let roger = RogerFit::fit(&table, &lags, &settings).unwrap();
+        let ms = roger_as_minimum_state(&roger, &table, &settings);
+        assert_eq!(ms.lags.len(), 4);
+        for kv in [0.0, 0.03, 0.33, 1.7, 5.0] {
+            let (r, m, exact) = (roger.eval(kv), ms.eval(kv), q(kv));
+            assert!(
+                (&r - &m).norm() <= 1e-12 * exact.norm().max(1.0),
+                "k {kv}: {r} against {m}"
+            );
+            assert!(
+                (&m - &exact).norm() <= 1e-8 * exact.norm().max(1.0),
+                "k {kv}: {m} against {exact}"
+            );
+        }
+    }
+}
