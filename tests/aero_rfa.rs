@@ -150,3 +150,28 @@ fn lenient_fit_keeps_an_unconverged_first_pass_with_its_report() {
     let c = MinimumStateFit::fit(&table(&g), &lags, &s).unwrap();
     assert!(c.report.worst_max_rel_error <= f.report.worst_max_rel_error);
 }
+
+/// The state-space reference never reports as flutter what only its RFA's extrapolation shows: on the paper
+/// plate (RFA fitted to k ≤ 0.6) the branch of mode 6 is unstable from the first speed at k up to about 3.9,
+/// which the run must name as beyond the k list, while its flutter point stays the p-k one (within 0.5 %).
+#[test]
+fn state_space_names_branches_unstable_beyond_its_fit() {
+    let lc = dwt::case::load("paper-plate", &[r#"flutter.methods=["pk","state_space"]"#.to_string()]).unwrap();
+    let run = dwt::pipeline::flutter(&lc, &|_, _, _| {}).unwrap();
+    let r = &run.report.results;
+    let (pk, ss) = (r[0].flutter.as_ref().unwrap(), r[1].flutter.as_ref().unwrap());
+    assert!(ss.k_in_list && ss.reduced_frequency <= 0.6);
+    assert!(
+        (ss.velocity_m_s / pk.velocity_m_s - 1.0).abs() < 0.005,
+        "{} against {}",
+        ss.velocity_m_s,
+        pk.velocity_m_s
+    );
+    assert!(
+        r[1].warnings
+            .iter()
+            .any(|w| w.contains("branch of mode 6") && w.contains("extrapolation, not flutter")),
+        "{:?}",
+        r[1].warnings
+    );
+}
