@@ -131,3 +131,47 @@ fn rfa_needs_k_zero_and_enough_frequencies() {
     let e = RogerFit::fit(&t, &[0.1, 0.2, 0.3, 0.4], &s).unwrap_err().to_string();
     assert!(e.contains("too few"), "{e}");
 }
+
+/// The loop's aero model judges a fit by its errors: `fit_lenient` keeps the first pass that `fit` refuses
+/// for want of convergence, and its report says how good it is (the same fit, one pass, 1 iteration).
+#[test]
+fn lenient_fit_keeps_an_unconverged_first_pass_with_its_report() {
+    let (g, mut s) = paper_plate_gaf();
+    s.max_iterations = 1;
+    s.tolerance = 1e-15;
+    let lags = [0.2, 0.4, 0.7, 1.0];
+    assert!(MinimumStateFit::fit(&table(&g), &lags, &s).is_err());
+    let f = MinimumStateFit::fit_lenient(&table(&g), &lags, &s).unwrap();
+    assert_eq!(f.report.iterations, 1);
+    assert!(f.report.worst_max_rel_error.is_finite() && f.report.worst_max_rel_error > 0.0);
+    // with room to converge the strict fit succeeds and is at least as good
+    s.max_iterations = 20_000;
+    s.tolerance = 1e-7;
+    let c = MinimumStateFit::fit(&table(&g), &lags, &s).unwrap();
+    assert!(c.report.worst_max_rel_error <= f.report.worst_max_rel_error);
+}
+
+/// The state-space reference never reports as flutter what only its RFA's extrapolation shows: on the paper
+/// plate (RFA fitted to k ≤ 0.6) the branch of mode 6 is unstable from the first speed at k up to about 3.9,
+/// which the run must name as beyond the k list, while its flutter point stays the p-k one (within 0.5 %).
+#[test]
+fn state_space_names_branches_unstable_beyond_its_fit() {
+    let lc = dwt::case::load("paper-plate", &[r#"flutter.methods=["pk","state_space"]"#.to_string()]).unwrap();
+    let run = dwt::pipeline::flutter(&lc, &|_, _, _| {}).unwrap();
+    let r = &run.report.results;
+    let (pk, ss) = (r[0].flutter.as_ref().unwrap(), r[1].flutter.as_ref().unwrap());
+    assert!(ss.k_in_list && ss.reduced_frequency <= 0.6);
+    assert!(
+        (ss.velocity_m_s / pk.velocity_m_s - 1.0).abs() < 0.005,
+        "{} against {}",
+        ss.velocity_m_s,
+        pk.velocity_m_s
+    );
+    assert!(
+        r[1].warnings
+            .iter()
+            .any(|w| w.contains("branch of mode 6") && w.contains("extrapolation, not flutter")),
+        "{:?}",
+        r[1].warnings
+    );
+}

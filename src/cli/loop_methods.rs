@@ -192,7 +192,7 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
         }
     };
     let eigen = (|| -> Result<(LoopAero, LinearLoop, Scan)> {
-        let aero = s.loop_aero_in(&spec.aero_mode_indices()).map_err(|e| anyhow!("{e}"))?;
+        let aero = s.loop_aero_for(spec).map_err(|e| anyhow!("{e}"))?;
         let lin = linear(s, spec, &aero, o.path, ctl.as_ref())?;
         let scan = lin.scan(v_lo, v_hi, SCAN_POINTS).map_err(|e| anyhow!("{e}"))?;
         Ok((aero, lin, scan))
@@ -214,6 +214,7 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
     ans.details["aero_fit"] = json!({
         "lags": aero.fit.lags, "k_max": aero.k_max, "worst_weighted_error": aero.worst_error(),
         "tail_exponent": closed_loop::aero::TAIL_EXPONENT,
+        "choice": aero.choice, "holdout_error": aero.holdout_error,
     });
     ans.details["loop_states"] = json!(lin.abscissa(v_lo).map_err(|e| anyhow!("{e}"))?.n_states);
     ans.details["growth_tolerance_1_s"] = json!(lin.growth_tolerance_1_s(0.0).map_err(|e| anyhow!("{e}"))?);
