@@ -1,4 +1,4 @@
-//! The doublet-lattice method against PanelAero's numbers (DESIGN.md §5): AR-4 rectangular
+//! The doublet-lattice method against PanelAero's numbers (docs/references.md): AR-4 rectangular
 //! wing, c = 1, full span, 20 spanwise × 10 chordwise boxes, M 0.5, pitch about c/4.
 
 use dwt::aero::coefficients::rigid_coefficients;
@@ -30,7 +30,7 @@ fn steady_lift_slope_matches_panelaero() {
 #[test]
 fn parabolic_dlm_matches_panelaero_reference_numbers() {
     let m = ar4();
-    // CL: DESIGN.md §5. CM about c/4 (nose up, per unit α, forces at the 1/4-chord load points):
+    // CL: docs/references.md. CM about c/4 (nose up, per unit α, forces at the 1/4-chord load points):
     // PanelAero 2025.8 calc_Qjj on the same mesh, run by tests/python/test_aero_panelaero.py.
     for (k, cl, cm) in [
         (0.0, [4.0444, 0.0], [0.082242, 0.0]),

@@ -1,6 +1,6 @@
 //! Theodorsen's closed forms as references: a high-aspect-ratio wing's midspan section tends to
 //! them; strip theory reproduces them on rigid modes; the Hodges & Pierce typical section flutters
-//! at U_F/(b ω_θ) = 2.184, ω_F/ω_θ = 0.649 (DESIGN.md §5).
+//! at U_F/(b ω_θ) = 2.184, ω_F/ω_θ = 0.649 (docs/references.md).
 
 use dwt::aero::coefficients::rigid_pressures;
 use dwt::aero::dlm::{Aic, DlmKernel};

@@ -1,5 +1,5 @@
 //! The Goland wing (built-in case `goland-wing`, examples/cases/goland-wing.toml) against its
-//! published numbers (DESIGN.md §5) and against the exact solution of its data.
+//! published numbers (docs/references.md) and against the exact solution of its data.
 //!
 //! Data (Goland 1945; Bisplinghoff, Ashley & Halfman 1955, Sect. 9-3): semispan L = 6.096 m, chord
 //! 1.8288 m, elastic axis at 33 % chord, CG at 43 % (d = 0.18288 m aft of it), EI = 9.77e6 N m²,
@@ -16,10 +16,10 @@
 //!
 //! Flutter at sea level (ρ = 1.225 kg/m³), no structural damping, through `dwt flutter`:
 //! - strip theory (Theodorsen; the case's `method = "strip"`): Goland's 137.2 m/s at 70.7 rad/s
-//!   (DESIGN.md §5), within 2 % for every method (p-k, k, state space);
+//!   (docs/references.md), within 2 % for every method (p-k, k, state space);
 //! - the same strips' static divergence against the closed form q_D = π² GJ / (4 L² c e a₀) with
 //!   e = 0.08 c (aerodynamic centre at c/4, elastic axis at 0.33 c) and a₀ = 2π, within 1 %;
-//! - 3-D doublet lattice (`--set aero.method=dlm`, wall at the root): DESIGN.md §5's "about 155 m/s",
+//! - 3-D doublet lattice (`--set aero.method=dlm`, wall at the root): docs/references.md's "about 155 m/s",
 //!   within 5 %, at M 0 and at M 0.45 (the Mach number of 155 m/s at sea level).
 
 use std::process::Command;
@@ -219,7 +219,7 @@ fn chordwise_arms_are_rigid_in_every_mode() {
 /// Goland's strip-theory flutter point at sea level.
 const STRIP_FLUTTER_M_S: f64 = 137.2;
 const STRIP_FLUTTER_RAD_S: f64 = 70.7;
-/// DESIGN.md §5: the 3-D doublet lattice gives about 155 m/s at ρ = 1.225.
+/// docs/references.md: the 3-D doublet lattice gives about 155 m/s at ρ = 1.225.
 const DLM_FLUTTER_M_S: f64 = 155.0;
 
 fn flutter_json(sets: &[&str]) -> serde_json::Value {

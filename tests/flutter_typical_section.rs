@@ -1,5 +1,5 @@
 //! The Hodges & Pierce typical section (Introduction to Structural Dynamics and Aeroelasticity,
-//! 2nd ed., §5.5; DESIGN.md §5) with Theodorsen aerodynamics flutters at U_F/(b ω_θ) = 2.184,
+//! 2nd ed., §5.5; docs/references.md) with Theodorsen aerodynamics flutters at U_F/(b ω_θ) = 2.184,
 //! ω_F/ω_θ = 0.649: a = −1/5, e = −1/10 (x_θ = e − a = 0.1), μ = 20, r² = 6/25, ω_h/ω_θ = 0.4.
 //! All three methods must give it within 0.5 %.
 

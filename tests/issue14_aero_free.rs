@@ -2,7 +2,7 @@
 //! structural damping) is "neutral, aero-free", and the round-off sign changes of its damping are
 //! no flutter onset, in p-k, k and state space.
 //!
-//! 1. The Hodges & Pierce typical section (U_F/(b ω_θ) = 2.184, DESIGN.md §5) with a third,
+//! 1. The Hodges & Pierce typical section (U_F/(b ω_θ) = 2.184, docs/references.md) with a third,
 //!    uncoupled mode whose Q₃₃ is manufactured to give it aerodynamic damping changing sign at
 //!    70 m/s, far below the real onset (109.2 m/s). At 1e-12 of the largest Q element that is
 //!    round-off and the onset stays Hodges & Pierce's; at 1e-6 it is weak but real coupling, and

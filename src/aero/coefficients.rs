@@ -1,5 +1,5 @@
 //! Rigid-body lift and moment coefficients of a mesh in harmonic pitch and plunge: the numbers a
-//! panel code is checked against (DESIGN.md §5; PanelAero live in tests/python).
+//! panel code is checked against (docs/references.md; PanelAero live in tests/python).
 //!
 //! Pitch: amplitude α (rad, nose up) about x = x_ref: d = −(x − x_ref) α, so
 //! w = α [1 + i (k/b)(x − x_ref)]. Plunge: d = h (m, up), w = −i (k/b) h/b per unit h/b.

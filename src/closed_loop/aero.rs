@@ -1,7 +1,7 @@
 //! The loop's aerodynamic model: a minimum-state RFA of the m × m block Q_mm of the truth's GAFs (the
 //! modes the loop estimates and forces), with the flow velocity a run-time input.
 //!
-//! Time domain (DESIGN.md §2, paper eq 21), driven by the estimates of eq 27:
+//! Time domain (docs/physics.md, paper eq 21), driven by the estimates of eq 27:
 //!   ẋ_a = −(V/b) diag(γ) x_a + E q̂̇,   f̄ = q∞ [A0 q̂ + (b/V) A1 q̂̇ + (b/V)² A2 q̂̈ + D x_a],
 //! and the point forces of eq 28, f_ref = (Φ̂_jᵀ)⁺ f̄. Only scalars depend on V, so a run can ramp it.
 //! The lags γ > 0 make the aero block stable at every V; the fit covers the k list of the truth, which

@@ -1,6 +1,6 @@
 //! A designed loop as plain data: everything the time-domain loop needs (the linear loop's blocks, the
 //! discrete force controller, the loop rate), with no design work left, so it can be written to an FMU's
-//! resources by `fmu-build` and loaded by `fmi2Instantiate` (DESIGN.md §1: the FMU never redoes design work).
+//! resources by `fmu-build` and loaded by `fmi2Instantiate` (docs/physics.md: the FMU never redoes design work).
 
 use super::linear::LinearLoop;
 use super::time_domain::TimeLoop;

@@ -1,4 +1,4 @@
-//! The DWT loop as a dynamic system (DESIGN.md §1, "loop"): sensors → estimator (eq 27) → minimum-state
+//! The DWT loop as a dynamic system (docs/physics.md, "loop"): sensors → estimator (eq 27) → minimum-state
 //! aerodynamics → force mapping (eq 28) → band limit → delay → force controller → exciters → structure.
 //!
 //! `linear` closes it in continuous time (eigenvalues over velocity), `time_domain` steps it at the loop

@@ -1,4 +1,4 @@
-//! Generalised-force equivalence (paper eqs 27-28, DESIGN.md §2).
+//! Generalised-force equivalence (paper eqs 27-28, docs/physics.md).
 //!
 //! The loop measures the structure at j points, U = Φ_j q (Φ_j: j points × n truth modes), estimates the m
 //! modal coordinates its aerodynamic model carries, q̂ = Φ̂_j⁺ U (eq 27, Φ̂_j: j × m, the shapes the loop

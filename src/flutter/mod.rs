@@ -1,4 +1,4 @@
-//! Flutter solutions on the full model (DESIGN.md §1, "flutter"): the p-k method, the k method and
+//! Flutter solutions on the full model (docs/physics.md, "flutter"): the p-k method, the k method and
 //! the state-space eigen-sweep on the minimum-state RFA, with refined flutter onsets, static
 //! divergence and V-g / V-f tables. Plain data in (`StructuralMatrices`, `GafSet`, `RfaSet`,
 //! `FlutterSettings`), plain data out (`FlutterReport`).

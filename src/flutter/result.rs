@@ -13,7 +13,7 @@ pub enum Method {
     Pk,
     /// The k method (V-g method): artificial structural damping for harmonic motion.
     K,
-    /// Eigenvalues of the structure + minimum-state aero lag states (DESIGN.md §2).
+    /// Eigenvalues of the structure + minimum-state aero lag states (docs/physics.md).
     StateSpace,
 }
 

@@ -1,4 +1,4 @@
-//! The state-space flutter model (DESIGN.md §2): structure plus the minimum-state RFA's lag states,
+//! The state-space flutter model (docs/physics.md): structure plus the minimum-state RFA's lag states,
 //!   M q̈ + C q̇ + K q = q∞ [A0 q + (b/V) A1 q̇ + (b/V)² A2 q̈ + D x_a],  ẋ_a = −(V/b) diag(γ) x_a + E q̇,
 //! whose eigenvalues at each V are the aeroelastic roots. Tracking uses the same Newton
 //! continuation as p-k on the equivalent T(s) = M s² + C s + K − q∞ Q̃(s b/V), which is

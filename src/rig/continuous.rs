@@ -1,5 +1,5 @@
 //! Continuous state space of the coupled plate-exciter rig (paper eqs 13-17, corrected forms of
-//! DESIGN.md §2).
+//! docs/physics.md).
 //!
 //! States x = [q̇ (n); q (n); I (j)], inputs u = amplifier voltages V (j),
 //! outputs y = [point displacement; point velocity; point acceleration; exciter force; coil current]

@@ -2,7 +2,7 @@
 
 The reference is built from the case TOML and the modal JSON the case names, never from the FMU's
 ``resources/`` (which hold the Rust side's designed rig: reading them would test the FMU against
-itself).  Physics (DESIGN.md §2), m, c, k, K_f, R, L, G_V diagonal over the j exciters::
+itself).  Physics (docs/physics.md), m, c, k, K_f, R, L, G_V diagonal over the j exciters::
 
     M̃ q̈ + C̃ q̇ + K̃ q = Φ_mᵀ K_f I       M̃ = M̄ + Φ_mᵀ m Φ_m,  C̃ = C̄ + Φ_mᵀ c Φ_m,  K̃ = K̄ + Φ_mᵀ k Φ_m
     L İ = −R I − K_f Φ_m q̇ + G_V V

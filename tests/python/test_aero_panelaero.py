@@ -5,7 +5,7 @@ within 0.5 % on three configurations (rectangular; swept and tapered; nonplanar 
 a tail above the wing), two Mach numbers, both kernels
 (parabolic: PanelAero's default; quartic) and three reduced frequencies. A half-span model with
 our symmetry flag is compared with PanelAero on the full-span mesh (PanelAero's own xz_symmetry
-option is wrong for its DLM, DESIGN.md §5)."""
+option is wrong for its DLM, docs/references.md)."""
 import json
 import os
 import subprocess
@@ -37,7 +37,7 @@ def surface(root_le, root_chord, tip_chord, span, tip_le_offset, n_chord, n_span
 
 
 PLANFORMS = {
-    # DESIGN.md §5: AR 4, c = 1, full span, 20 x 10 boxes
+    # docs/references.md: AR 4, c = 1, full span, 20 x 10 boxes
     "rectangle-ar4": dict(
         c_ref=1.0,
         x_ref=0.25,
@@ -126,7 +126,7 @@ def test_cl_cm_match_panelaero(tmp_path, planform, mach, kernel):
 
 
 def test_design_reference_numbers_reproduced_by_panelaero(tmp_path):
-    """DESIGN.md §5 (PanelAero, parabolic): CLa 4.0444; k 0.1: 3.9551 + 0.3577i; k 0.5: 3.5004 + 2.5469i."""
+    """docs/references.md (PanelAero, parabolic): CLa 4.0444; k 0.1: 3.9551 + 0.3577i; k 0.5: 3.5004 + 2.5469i."""
     ours = run_dwt(write_case(tmp_path, "ref", "rectangle-ar4", 0.5, "parabolic"), 0.25)
     want = {0.0: 4.0444, 0.1: 3.9551 + 0.3577j, 0.5: 3.5004 + 2.5469j}
     for c in ours["coefficients"]:

@@ -329,7 +329,7 @@ def test_model_exchange_and_empty_name_are_refused(extracted):
 
 def test_resource_uri_forms(extracted, scratch):
     """file:/p, file:///p, file:////p, file://localhost/p, a bare path and percent escapes all
-    name the same directory (DESIGN.md §4)."""
+    name the same directory (docs/fmu.md)."""
     unzip, md = extracted(CASE)
     spaced = scratch / "dir with space"
     escaped = scratch / "odd%dir ü"

@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 #[serde(rename_all = "lowercase")]
 pub enum DlmKernel {
     /// Rodden, Giesing & Kálmán 1971: parabola through 3 points, Laschka's integrals (PanelAero's
-    /// default, the reference numbers of DESIGN.md §5).
+    /// default, the reference numbers of docs/references.md).
     Parabolic,
     /// Rodden, Taylor & McIntosh 1998: quartic through 5 points, Desmarais' integrals; accurate
     /// for boxes of larger aspect ratio.

@@ -7,7 +7,7 @@
 //! solve per row (column). The start is Roger's fit with the same lags, each lag matrix split by
 //! its leading singular pair.
 //!
-//! Time domain (DESIGN.md §2): ẋ_a = (V/b) R x_a + E q̇,
+//! Time domain (docs/physics.md): ẋ_a = (V/b) R x_a + E q̇,
 //!   f̄ = q∞ [A0 q + (b/V) A1 q̇ + (b/V)² A2 q̈ + D x_a].
 
 use super::roger::RogerFit;

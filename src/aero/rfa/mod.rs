@@ -1,5 +1,5 @@
 //! Rational function approximations of Q(ik) in the Laplace variable p = s b / V (paper eq 21;
-//! DESIGN.md §2): Roger's (one lag matrix per lag root) and Karpel's minimum-state
+//! docs/physics.md): Roger's (one lag matrix per lag root) and Karpel's minimum-state
 //! (Q ≈ A0 + A1 p + A2 p² + D (pI − R)⁻¹ E p, R = −diag(γ)). Both fit A0 = Q(0) exactly, so the
 //! k list must start at 0. Errors are reported per element over the k list, relative to the
 //! element's largest magnitude max_k |Q_ij(ik)| (a pointwise relative error is meaningless where

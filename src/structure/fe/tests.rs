@@ -1,4 +1,4 @@
-//! FE tests against independent references (DESIGN.md §5, Euler-Bernoulli beam theory).
+//! FE tests against independent references (docs/references.md, Euler-Bernoulli beam theory).
 
 use super::error::FeError;
 use super::generators::TrapezoidMesh;
@@ -7,7 +7,7 @@ use super::mesh::{Beam, BeamSection, Constraint, FeModel, FeNode, PointMass, She
 use super::modal::{modal_analysis, ModalSettings};
 use crate::structure::modal_model::Component;
 
-/// Square cantilever λ = ω L² √(ρh/D), ν = 0.3 (converged Ritz, DESIGN.md §5).
+/// Square cantilever λ = ω L² √(ρh/D), ν = 0.3 (converged Ritz, docs/references.md).
 const SQUARE: [f64; 5] = [3.4710, 8.5064, 21.284, 27.199, 30.955];
 /// L/W = 2 (L clamped edge to free edge).
 const TWO_TO_ONE: [f64; 4] = [3.4393, 14.802, 21.434, 48.178];
