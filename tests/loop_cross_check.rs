@@ -29,6 +29,20 @@ fn run_json(args: &[&str]) -> (Value, String) {
     (serde_json::from_slice(&out.stdout).unwrap(), err)
 }
 
+/// The swept plate, 3 points, controlled by exciters of 5 kg moving mass each (far heavier than the plate's modes).
+const HEAVY: [&str; 10] = [
+    "loop",
+    SWEPT,
+    "--points",
+    "3",
+    "--set",
+    "flutter.velocity_range_m_s=[40.0,200.0]",
+    "--actuation",
+    "controlled",
+    "--set",
+    "exciter_defaults.mass_kg=5.0",
+];
+
 fn warnings(v: &Value) -> Vec<String> {
     v["warnings"]
         .as_array()
@@ -61,8 +75,9 @@ fn should_warn(cc: &Value) -> bool {
 
 #[test]
 fn methods_that_disagree_are_said_on_stderr_and_in_the_json() {
-    // the in-plane wing, damped: frequency domain 179.4 m/s at 17.6 Hz, eigen 182.0 m/s at 16.3 Hz as filed
-    let (v, err) = run_json(&["loop", INPLANE, "--set", "fe.damping_ratio=0.02"]);
+    // the swept plate under 5 kg exciters (controlled): the frequency domain follows the structural branch
+    // at 70.6 m/s, 10.1 Hz; the eigenvalues find the exciter-dominated root at 51.9 m/s, 2.5 Hz
+    let (v, err) = run_json(&HEAVY);
     let cc = &v["cross_check"];
     assert_eq!(cc["asked"], "frequency");
     let names: Vec<&str> = cc["methods"]
@@ -75,12 +90,12 @@ fn methods_that_disagree_are_said_on_stderr_and_in_the_json() {
     // the frequency entry is the headline; the eigen entry is what `--method eigen` answers alone
     let m = cc["methods"].as_array().unwrap();
     assert_eq!(m[0]["speed_m_s"], v["flutter_speed_m_s"]);
-    let (e, _) = run_json(&["loop", INPLANE, "--set", "fe.damping_ratio=0.02", "--method", "eigen"]);
+    let (e, _) = run_json(&[&HEAVY[..], &["--method", "eigen"]].concat());
     assert_eq!(m[1]["speed_m_s"], e["flutter_speed_m_s"]);
     assert_eq!(e["cross_check"]["asked"], "eigen");
     assert!(
         should_warn(cc),
-        "premise: the methods disagree on this held-out wing: {cc}"
+        "premise: the methods disagree on this held-out loop: {cc}"
     );
     let w = warnings(&v);
     let line = w
@@ -145,8 +160,19 @@ fn a_method_that_fails_where_another_answers_is_said_with_what_it_saw() {
 fn roundoff_growth_of_an_undamped_mode_is_not_flutter() {
     // the in-plane wing as filed has ζ = 0: its in-plane modes are neutral up to round-off (the eigenvalues
     // saw +1e-10 1/s at 206 Hz and refused at 20 m/s); damped at 2 % it flutters near 180 m/s
-    let (u, err) = run_json(&["loop", INPLANE, "--method", "eigen"]);
-    let (d, _) = run_json(&["loop", INPLANE, "--method", "eigen", "--set", "fe.damping_ratio=0.02"]);
+    // 8 lags: with the default 6 the loop's aero fit misses its hold-out check on this wing and eigen refuses
+    let lags = "loop.aero_lags=8";
+    let (u, err) = run_json(&["loop", INPLANE, "--method", "eigen", "--set", lags]);
+    let (d, _) = run_json(&[
+        "loop",
+        INPLANE,
+        "--method",
+        "eigen",
+        "--set",
+        lags,
+        "--set",
+        "fe.damping_ratio=0.02",
+    ]);
     let (vu, vd) = (
         u["flutter_speed_m_s"].as_f64().unwrap(),
         d["flutter_speed_m_s"].as_f64().unwrap(),

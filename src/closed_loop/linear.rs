@@ -178,7 +178,7 @@ impl LinearLoop {
     }
 
     /// Whether a root counts as growing (above the round-off tolerance at its frequency).
-    fn grows(&self, a: &Abscissa) -> Result<bool, String> {
+    pub fn grows(&self, a: &Abscissa) -> Result<bool, String> {
         let tol = self.growth_tolerance_1_s(2.0 * std::f64::consts::PI * a.frequency_hz)?;
         Ok(a.growth_rate_1_s > tol)
     }

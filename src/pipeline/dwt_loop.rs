@@ -182,7 +182,8 @@ impl LoopSetup {
             .map_err(|e| e.to_string())?;
             for &vc in &speeds {
                 let a = lin.abscissa(vc)?;
-                if a.growth_rate_1_s > 0.0 {
+                // the same round-off tolerance as the loop's own scan: a neutral undamped mode is not unstable
+                if lin.grows(&a)? {
                     return Err(format!(
                         "the loop is unstable at {vc:.1} m/s (root at {:.2} Hz growing at {:.3e} 1/s)",
                         a.frequency_hz, a.growth_rate_1_s
