@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DwtAero" guid="{7a018d90-09c0-c7e1-a716-c188ebb0b58b}" description="DWT aero 'experimental-plate': point motions at [44, 48] and flow velocity in, force references out (estimator eq 27, minimum-state aero in 2 modes, force mapping eq 28)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DwtAero" guid="{20b8fe1b-c972-1805-e1ee-783e14dd3c1c}" description="DWT aero 'experimental-plate': point motions at [44, 48] and flow velocity in, force references out (estimator eq 27, minimum-state aero in 2 modes, force mapping eq 28)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DwtAero" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s">

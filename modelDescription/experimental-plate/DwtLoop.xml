@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DwtLoop" guid="{93591105-f258-7048-3305-2450782f0f26}" description="DWT loop 'experimental-plate': 8 truth modes, 2 points [44, 48], aero model in 2 modes, H-infinity controlled exciter actuation at 0.0001 s; flow velocity in, point motions, forces and damping estimate out" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DwtLoop" guid="{6dc258e5-e11b-259d-943a-25b42a281746}" description="DWT loop 'experimental-plate': 8 truth modes, 2 points [44, 48], aero model in 2 modes, H-infinity controlled exciter actuation at 0.0001 s; flow velocity in, point motions, forces and damping estimate out" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DwtLoop" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s">

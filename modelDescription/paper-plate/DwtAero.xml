@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DwtAero" guid="{cdda58b1-1da8-95c4-cdfc-38b3d04d4b89}" description="DWT aero 'paper-plate': point motions at [50, 51, 91, 100] and flow velocity in, force references out (estimator eq 27, minimum-state aero in 4 modes, force mapping eq 28)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DwtAero" guid="{97577d6c-5755-b6a9-b4ca-299af67988b7}" description="DWT aero 'paper-plate': point motions at [50, 51, 91, 100] and flow velocity in, force references out (estimator eq 27, minimum-state aero in 4 modes, force mapping eq 28)" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DwtAero" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s">
