@@ -541,32 +541,14 @@ fn a_1000_m_plate_is_not_blamed_on_rust_debug_text() {
 #[test]
 fn noisy_speeds_do_not_depend_on_the_order_of_the_nodes() {
     // issue 19: the same seed gave 250.44 and 251.62 m/s for these two listings of one set
-    let speed = |nodes: &str| {
-        let dir = tempfile::tempdir().unwrap();
-        let out = dwt(&[
-            "loop",
-            "paper-plate",
-            "--nodes",
-            nodes,
-            "--noise-percent",
-            "10",
-            "--seed",
-            "3",
-            "--json",
-            "-o",
-            dir.path().to_str().unwrap(),
-        ]);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        v["flutter_speed_m_s"].as_f64().unwrap_or_else(|| panic!("{v}"))
-    };
-    let (a, b) = (speed("91,100,21"), speed("21,91,100"));
+    let (a, b) = (noisy_speed("91,100,21", "3"), noisy_speed("21,91,100", "3"));
     assert!((a - b).abs() <= 1e-9 * a, "{a} vs {b}");
     // and the noise does act: another seed moves it
-    assert!((a - speed_with_seed("91,100,21", "4")).abs() > 1e-6 * a);
+    assert!((a - noisy_speed("91,100,21", "4")).abs() > 1e-6 * a);
 }
 
-fn speed_with_seed(nodes: &str, seed: &str) -> f64 {
+/// `dwt loop paper-plate` at 10 % shape noise on these nodes with this seed: the DWT flutter speed.
+fn noisy_speed(nodes: &str, seed: &str) -> f64 {
     let dir = tempfile::tempdir().unwrap();
     let out = dwt(&[
         "loop",
@@ -581,6 +563,7 @@ fn speed_with_seed(nodes: &str, seed: &str) -> f64 {
         "-o",
         dir.path().to_str().unwrap(),
     ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    v["flutter_speed_m_s"].as_f64().unwrap()
+    v["flutter_speed_m_s"].as_f64().unwrap_or_else(|| panic!("{v}"))
 }

@@ -507,26 +507,7 @@ fn the_logger_runs_with_the_hosts_floating_point_mode_even_inside_do_step() {
     assert_eq!(mxcsr() & FTZ_DAZ, 0, "the test thread starts without FTZ/DAZ");
     let fd = fmu_dir("paper-plate", &[]);
     let sink = MxcsrSink::default();
-    let cb = fmi2CallbackFunctions {
-        // SAFETY: the logger takes the one argument the FMU passes after "%s" (see tests/common).
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(
-                    fmi2ComponentEnvironment,
-                    fmi2String,
-                    fmi2Status,
-                    fmi2String,
-                    fmi2String,
-                    fmi2String,
-                ),
-                unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
-            >(mxcsr_logger)
-        }),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: &sink as *const MxcsrSink as *mut libc::c_void,
-    };
+    let cb = common::callbacks_with(mxcsr_logger, &sink as *const MxcsrSink as *mut libc::c_void);
     let name = std::ffi::CString::new("mxcsr").unwrap();
     let guid = std::ffi::CString::new(fd.guid.clone()).unwrap();
     let uri = fd.resource_uri();

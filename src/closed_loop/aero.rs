@@ -86,19 +86,7 @@ impl LoopAero {
         k_full_weight: f64,
     ) -> Result<LoopAero, AeroError> {
         let m = modes.len();
-        settings.validate()?;
-        let mi = gaf
-            .mach
-            .iter()
-            .position(|x| (x - mach).abs() < 1e-12)
-            .ok_or_else(|| crate::aero::error::invalid("mach", mach, "not in the GAF set's Mach list"))?;
-        if m == 0 || modes.iter().any(|&i| i >= gaf.n_modes) {
-            return Err(crate::aero::error::invalid(
-                "loop.modes",
-                format!("{modes:?}"),
-                format!("the GAF set carries {} modes", gaf.n_modes),
-            ));
-        }
+        let mi = Self::mach_index(gaf, mach, modes, settings)?;
         let table = Self::table(gaf, mi, modes, k_full_weight, TAIL_EXPONENT);
         table.check(2 + settings.n_lags)?;
         let lags = minimum_state::choose_lags(&table, settings)?;
@@ -113,6 +101,24 @@ impl LoopAero {
             choice: String::new(),
             holdout_error: None,
         })
+    }
+
+    /// Where `mach` sits in the GAF set, after checking the settings and that `modes` are modes of the set.
+    fn mach_index(gaf: &GafSet, mach: f64, modes: &[usize], settings: &RfaSettings) -> Result<usize, AeroError> {
+        settings.validate()?;
+        let mi = gaf
+            .mach
+            .iter()
+            .position(|x| (x - mach).abs() < 1e-12)
+            .ok_or_else(|| crate::aero::error::invalid("mach", mach, "not in the GAF set's Mach list"))?;
+        if modes.is_empty() || modes.iter().any(|&i| i >= gaf.n_modes) {
+            return Err(crate::aero::error::invalid(
+                "loop.modes",
+                format!("{modes:?}"),
+                format!("the GAF set carries {} modes", gaf.n_modes),
+            ));
+        }
+        Ok(mi)
     }
 
     /// Q_mm of `gaf` at Mach index `mi` with the tail weight (k_full_weight / k)^exponent above k_full_weight.
@@ -156,26 +162,9 @@ impl LoopAero {
         check: &dyn Fn(&LoopAero) -> Result<(), String>,
     ) -> Result<(LoopAero, Vec<FitAttempt>), AeroError> {
         let m = modes.len();
-        settings.validate()?;
-        let mi = gaf
-            .mach
-            .iter()
-            .position(|x| (x - mach).abs() < 1e-12)
-            .ok_or_else(|| crate::aero::error::invalid("mach", mach, "not in the GAF set's Mach list"))?;
-        if m == 0 || modes.iter().any(|&i| i >= gaf.n_modes) {
-            return Err(crate::aero::error::invalid(
-                "loop.modes",
-                format!("{modes:?}"),
-                format!("the GAF set carries {} modes", gaf.n_modes),
-            ));
-        }
+        let mi = Self::mach_index(gaf, mach, modes, settings)?;
         let k_max = gaf.k.iter().cloned().fold(0.0, f64::max);
-        let q_mm: Vec<DMatrix<crate::aero::C64>> = (0..gaf.k.len())
-            .map(|i| {
-                let q = gaf.q_matrix(mi, i);
-                DMatrix::from_fn(m, m, |r, c| q[(modes[r], modes[c])])
-            })
-            .collect();
+        let q_mm = Self::table(gaf, mi, modes, k_full_weight, TAIL_EXPONENT).q;
         let spline = crate::flutter::gaf_spline::GafSpline::new(&gaf.k, &q_mm)
             .map_err(|e| crate::aero::error::invalid("reduced_frequencies", format!("{:?}", gaf.k), e.to_string()))?;
         let mut rungs: Vec<(&'static str, usize, f64)> = Vec::new();

@@ -116,25 +116,27 @@ pub fn instantiate_raw(fd: &FmuDir, sink: &LogSink, name: &str, guid: &str) -> f
 }
 
 pub fn callbacks(sink: &LogSink) -> fmi2CallbackFunctions {
+    callbacks_with(record, sink as *const LogSink as *mut libc::c_void)
+}
+
+/// A logger that reads the one argument the FMU passes after its "%s" format, as a fixed-arity function.
+pub type FixedLogger =
+    unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, fmi2String);
+
+/// Callbacks with `logger` (called with `env`) and no memory functions.
+pub fn callbacks_with(logger: FixedLogger, env: *mut libc::c_void) -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {
-        // SAFETY: see `record`.
+        // SAFETY: see `record`: the FMU always logs with format "%s" and one string argument.
         logger: Some(unsafe {
             std::mem::transmute::<
-                unsafe extern "C" fn(
-                    fmi2ComponentEnvironment,
-                    fmi2String,
-                    fmi2Status,
-                    fmi2String,
-                    fmi2String,
-                    fmi2String,
-                ),
+                FixedLogger,
                 unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
-            >(record)
+            >(logger)
         }),
         allocate_memory: None,
         free_memory: None,
         step_finished: None,
-        component_environment: sink as *const LogSink as *mut libc::c_void,
+        component_environment: env,
     }
 }
 
