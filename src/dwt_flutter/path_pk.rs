@@ -17,6 +17,7 @@ use crate::aero::C64;
 use crate::equivalence::Equivalence;
 use crate::flutter::atmosphere::Atmosphere;
 use crate::flutter::crossings::crossings;
+use crate::flutter::pk::quadratic;
 use crate::flutter::result::{first_flutter, Crossing};
 use crate::flutter::roots::{null_vector, quadratic_roots};
 use crate::flutter::structure::Structure;
@@ -55,12 +56,6 @@ impl PathPk<'_> {
     fn k_of(&self, v: f64, s: C64) -> f64 {
         s.im.abs() * self.truth.gaf.b_ref_m / v
     }
-}
-
-fn quadratic(m: &DMatrix<f64>, c: &DMatrix<f64>, k: &DMatrix<f64>, s: C64) -> DMatrix<C64> {
-    DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| {
-        C64::from(m[(i, j)]) * s * s + C64::from(c[(i, j)]) * s + C64::from(k[(i, j)])
-    })
 }
 
 impl RootProblem for PathPk<'_> {

@@ -70,7 +70,8 @@ impl<'a> PkProblem<'a> {
     }
 }
 
-fn quadratic(m: &DMatrix<f64>, c: &DMatrix<f64>, k: &DMatrix<f64>, s: C64) -> DMatrix<C64> {
+/// The quadratic eigenproblem's matrix M s² + C s + K at s.
+pub(crate) fn quadratic(m: &DMatrix<f64>, c: &DMatrix<f64>, k: &DMatrix<f64>, s: C64) -> DMatrix<C64> {
     DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| {
         C64::from(m[(i, j)]) * s * s + C64::from(c[(i, j)]) * s + C64::from(k[(i, j)])
     })
