@@ -1,5 +1,6 @@
 //! Issue 19: the loop's methods check each other and never fail silently. `dwt loop` runs the cheap methods
-//! (frequency domain, eigenvalues) beside the one asked for and says on stderr and in the JSON where they
+//! (frequency domain, eigenvalues, the sampled loop's eigenvalues) beside the one asked for and says on
+//! stderr and in the JSON where they
 //! differ by more than 1 % in speed or 2 % in frequency, or where one fails and another answers; the time
 //! method names the key to change when it grows everywhere; round-off growth of an undamped mode is not
 //! flutter; an unmet H∞ spec and heavy exciters are said. Held-out cases: the swept plate of the corpus and
@@ -63,14 +64,20 @@ fn spread(x: &[f64]) -> f64 {
     }
 }
 
-/// The cross-check's verdict recomputed from its per-method numbers: disagreement beyond 1 % / 2 %, or a
-/// method without an answer where another has one.
+/// The cross-check's verdict recomputed from its per-method numbers: within the continuous methods
+/// (frequency, eigen) or within the sampled ones (the sampled loop's eigenvalues, time), disagreement
+/// beyond 1 % / 2 %; or a method without an answer where another has one.
 fn should_warn(cc: &Value) -> bool {
     let m = cc["methods"].as_array().unwrap();
-    let speeds: Vec<f64> = m.iter().filter_map(|x| x["speed_m_s"].as_f64()).collect();
-    let freqs: Vec<f64> = m.iter().filter_map(|x| x["frequency_hz"].as_f64()).collect();
+    let group = |sampled: bool| -> bool {
+        let g: Vec<&Value> = m.iter().filter(|x| x["sampled"] == sampled).collect();
+        let speeds: Vec<f64> = g.iter().filter_map(|x| x["speed_m_s"].as_f64()).collect();
+        let freqs: Vec<f64> = g.iter().filter_map(|x| x["frequency_hz"].as_f64()).collect();
+        spread(&speeds) > 0.01 || spread(&freqs) > 0.02
+    };
+    let any = m.iter().any(|x| x["speed_m_s"].is_f64());
     let missing = m.iter().any(|x| x["speed_m_s"].is_null());
-    spread(&speeds) > 0.01 || spread(&freqs) > 0.02 || (missing && !speeds.is_empty())
+    group(false) || group(true) || (missing && any)
 }
 
 #[test]
@@ -86,7 +93,7 @@ fn methods_that_disagree_are_said_on_stderr_and_in_the_json() {
         .iter()
         .map(|m| m["method"].as_str().unwrap())
         .collect();
-    assert_eq!(names, ["frequency", "eigen"]);
+    assert_eq!(names, ["frequency", "eigen", "sampled"]);
     // the frequency entry is the headline; the eigen entry is what `--method eigen` answers alone
     let m = cc["methods"].as_array().unwrap();
     assert_eq!(m[0]["speed_m_s"], v["flutter_speed_m_s"]);
@@ -274,11 +281,40 @@ fn crossings_within_roundoff_of_zero_are_dropped_relative_to_the_structures_damp
 
 #[test]
 fn the_time_method_never_answers_none_silently() {
-    // swept plate, 2 points: the time-domain loop's state blows up (it answered "none", exit 0, before)
+    // swept plate, 2 points: the time-domain loop grew at every speed and answered "none", exit 0, before.
+    // It is the loop as sampled at 10 kHz, whose transition matrix turns unstable on a ~130 Hz spillover
+    // root at about 51 m/s, far below the continuous loop's 72.5 m/s: the time method answers that, within
+    // 1 % of the sampled loop's eigenvalues, and says why it is not the continuous answer
+    let (v, err) = run_json(&["loop", SWEPT, "--points", "2", "--method", "time"]);
+    let m = v["cross_check"]["methods"].as_array().unwrap();
+    let speed = |name: &str| {
+        m.iter()
+            .find(|x| x["method"] == name)
+            .and_then(|x| x["speed_m_s"].as_f64())
+            .unwrap_or_else(|| panic!("{name}: {m:?}"))
+    };
+    let (vt, vs, ve) = (speed("time"), speed("sampled"), speed("eigen"));
+    assert!((vt / vs - 1.0).abs() < 0.01, "time {vt} against sampled {vs}");
+    assert!(
+        vs < 0.9 * ve,
+        "premise: the sampling moves the onset ({vs} against {ve})"
+    );
+    let w = warnings(&v);
+    let line = w
+        .iter()
+        .find(|w| w.starts_with("sampling:"))
+        .expect("a sampling warning");
+    for want in [format!("{vs:.2} m/s"), format!("{ve:.2} m/s"), "--points".to_string()] {
+        assert!(line.contains(&want), "{want}: {line}");
+    }
+    assert!(err.contains(line.as_str()), "{err}");
+    // thin plate, 2 points: the sampled loop is unstable from the start of the range, so there is nothing to
+    // bisect for: one error line with the root it saw, nothing on stdout
     let dir = tempfile::tempdir().unwrap();
+    let thin = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/corpus/thin-plate.toml");
     let out = dwt(&[
         "loop",
-        SWEPT,
+        thin,
         "--points",
         "2",
         "--method",
@@ -288,22 +324,19 @@ fn the_time_method_never_answers_none_silently() {
     ]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "{err}");
-    assert!(
-        err.contains("not finite") || err.contains("grows at every speed tried"),
-        "{err}"
-    );
-    // the speeds it ran, what the other methods answer, and the keys to change
+    assert!(out.stdout.is_empty());
+    let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("dwt: error:")).collect();
+    assert_eq!(errors.len(), 1, "{err}");
     for want in [
         "time:",
-        "m/s:",
+        "as sampled every 0.1 ms",
+        "unstable already",
+        "Hz growing at",
         "eigen answers",
-        "loop.aero_lags",
-        "structure.n_modes",
-        "--modes",
+        "--points",
     ] {
-        assert!(err.contains(want), "{want}: {err}");
+        assert!(errors[0].contains(want), "{want}: {err}");
     }
-    assert_eq!(err.trim().lines().count(), 1, "{err}");
     // with 4 points it finds the onset: every rate it measured below the answer decays, every one above grows
     let (v, _) = run_json(&["loop", SWEPT, "--points", "4", "--method", "time"]);
     let t = &v["time"];
@@ -314,11 +347,12 @@ fn the_time_method_never_answers_none_silently() {
     let tol = v["growth_tolerance_1_s"].as_f64().unwrap();
     assert_eq!(rates.len() as u64, t["runs"].as_u64().unwrap());
     for r in rates {
-        let (s, g) = (r[0].as_f64().unwrap(), r[1].as_f64().unwrap());
-        assert!(g.is_finite());
+        // a run that blew up (not finite) is written as null: it grew
+        let (s, g) = (r[0].as_f64().unwrap(), r[1].as_f64().unwrap_or(f64::INFINITY));
         assert!((s < vf) == (g <= tol), "{s} m/s: {g} 1/s against the onset {vf}");
     }
-    // and it agrees with the frequency domain within 1 % (it is in the cross-check beside it)
+    // and it agrees with the frequency domain within 1 % (it is in the cross-check beside it, with the
+    // sampled loop's answer)
     let m = v["cross_check"]["methods"].as_array().unwrap();
     let vfreq = m[0]["speed_m_s"].as_f64().unwrap();
     assert!((vf / vfreq - 1.0).abs() < 0.01, "{vf} vs {vfreq}");

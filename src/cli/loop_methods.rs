@@ -3,10 +3,11 @@
 //! velocity, and the time-domain detection (bisection on the measured growth rate, and a velocity ramp).
 
 use super::dwt_loop::LoopSetup;
-use super::loop_checks::{cross_check, unstable_at_start, MethodAnswer};
+use super::loop_checks::{cross_check, sampling_warning, spillover_remedy, unstable_at_start, MethodAnswer};
 use anyhow::{anyhow, Result};
 use dwt::closed_loop::detect::{self, DetectSettings, NoOnset};
 use dwt::closed_loop::linear::Scan;
+use dwt::closed_loop::sampled::{self, SampledScan};
 use dwt::closed_loop::time_domain::{TimeLoop, TimeSettings};
 use dwt::closed_loop::{self, LinearLoop, LoopAero, SignalPath};
 use dwt::control::ControllerDesign;
@@ -17,6 +18,8 @@ use serde_json::{json, Value};
 const SCAN_POINTS: usize = 80;
 /// Loop rate of the time-domain method (s): the controller's sample time when controlled.
 const LOOP_STEP_S: f64 = 1e-4;
+/// Relative bracket of the sampled loop's onset.
+const SAMPLED_REL_TOL: f64 = 1e-6;
 
 #[derive(Copy, Clone, PartialEq, Eq, Debug)]
 pub enum Method {
@@ -245,6 +248,49 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
             error: None,
         });
     }
+    // the loop as the real-time computer runs it: the sampled loop's own eigenvalues (exact for the time
+    // loop), beside the continuous ones
+    let mut tl =
+        TimeLoop::new(&lin, ctl.as_ref().map(|(_, d)| &d.discrete), LOOP_STEP_S).map_err(|e| anyhow!("{e}"))?;
+    let mut sampled_refusal = None;
+    let mut sampled_guess = None;
+    if !matches!(scan, Scan::UnstableAtStart(_)) {
+        let sampled_scan = sampled::scan(&mut tl, &lin, v_lo, v_hi, SCAN_POINTS, SAMPLED_REL_TOL);
+        let (sampled_onset, sampled_error) = match &sampled_scan {
+            Ok(SampledScan::Onset(x)) => (Some(*x), None),
+            Ok(SampledScan::Stable) => (None, None),
+            Ok(SampledScan::UnstableAtStart(a)) => {
+                let why = format!(
+                    "the loop as sampled every {} ms is unstable already at {v_lo} m/s (root at {:.2} Hz growing at {:.3e} 1/s, from the sampled loop's transition matrix)",
+                    LOOP_STEP_S * 1e3,
+                    a.frequency_hz,
+                    a.growth_rate_1_s
+                );
+                sampled_refusal = Some(format!("{why}: {}", spillover_remedy(o.path.band_limit_hz)));
+                (None, Some(why))
+            }
+            Err(e) => (None, Some(format!("failed: {e}"))),
+        };
+        ans.details["sampled"] = json!({
+            "step_s": LOOP_STEP_S,
+            "speed_m_s": sampled_onset.map(|o| o.velocity_m_s),
+            "frequency_hz": sampled_onset.map(|o| o.frequency_hz),
+            "error": sampled_error,
+        });
+        warnings.extend(sampling_warning(
+            LOOP_STEP_S,
+            onset.as_ref(),
+            sampled_onset.as_ref(),
+            o.path.band_limit_hz,
+        ));
+        sampled_guess = sampled_onset.map(|o| o.velocity_m_s);
+        answers.push(MethodAnswer {
+            name: "sampled",
+            speed_m_s: sampled_onset.map(|o| o.velocity_m_s),
+            frequency_hz: sampled_onset.map(|o| o.frequency_hz),
+            error: sampled_error,
+        });
+    }
     if o.method == Method::Frequency {
         finish(&mut ans, &answers, "frequency", warnings);
         return Ok(ans);
@@ -262,9 +308,11 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
         finish(&mut ans, &answers, "eigen", warnings);
         return Ok(ans);
     }
-    // the time method: a pluck at each speed, bisection on the measured growth rate
-    let mut tl =
-        TimeLoop::new(&lin, ctl.as_ref().map(|(_, d)| &d.discrete), LOOP_STEP_S).map_err(|e| anyhow!("{e}"))?;
+    // the time method: a pluck at each speed, bisection on the measured growth rate; a sampled loop that
+    // is unstable from the start of the range has no onset to bisect for, and is said so
+    if let Some(why) = sampled_refusal {
+        return Err(anyhow!("time: {why}{}", others(&answers)));
+    }
     let ts = TimeSettings {
         step_s: LOOP_STEP_S,
         sensor_noise: o.sensor_noise,
@@ -275,8 +323,10 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
         growth_tol_1_s: lin.growth_tolerance_1_s(0.0).map_err(|e| anyhow!("{e}"))?,
         ..DetectSettings::default()
     };
-    // the bracket starts at the truth's reference, not at the eigenvalue answer: an independent search
-    let det = detect::bisect_outcome(&mut tl, s.truth.start.velocity_m_s, &ts, &ds);
+    // the bracket starts at the sampled loop's onset (the runs measure their own growth, so a wrong guess
+    // shows as a bracket with no sign change), or at the truth's reference without one
+    let guess = sampled_guess.unwrap_or(s.truth.start.velocity_m_s);
+    let det = detect::bisect_outcome(&mut tl, guess, &ts, &ds);
     let tried = match &det {
         Ok(d) => d.tried.clone(),
         Err(n) => n.tried().to_vec(),
@@ -288,7 +338,6 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
             Ok(_) => "onset",
             Err(NoOnset::GrowsEverywhere { .. }) => "grows_everywhere",
             Err(NoOnset::DecaysEverywhere { .. }) => "decays_everywhere",
-            Err(NoOnset::NotFinite { .. }) => "not_finite",
         },
         "flops_per_step": tl.flops_per_step(),
     });
@@ -304,13 +353,6 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
         Err(NoOnset::GrowsEverywhere { tried }) => {
             return Err(anyhow!(
                 "time: the time-domain loop grows at every speed tried ({}): it is unstable below any flutter the bracket could find{}; {advice}",
-                detect::describe_tried(tried),
-                others(&answers)
-            ))
-        }
-        Err(NoOnset::NotFinite { velocity_m_s, tried }) => {
-            return Err(anyhow!(
-                "time: the time-domain loop's state is not finite within the run at {velocity_m_s:.2} m/s (speeds tried: {}){}; {advice}",
                 detect::describe_tried(tried),
                 others(&answers)
             ))

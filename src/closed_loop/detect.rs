@@ -100,7 +100,8 @@ pub struct Detection {
     pub runs: usize,
 }
 
-/// What a bisection saw when it found no onset: the speeds it ran and the growth rates measured there.
+/// What a bisection saw when it found no onset: the speeds it ran and the growth rates measured there (a
+/// run whose response blew up, not finite, is listed at +∞: it grew).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum NoOnset {
@@ -108,25 +109,28 @@ pub enum NoOnset {
     GrowsEverywhere { tried: Vec<(f64, f64)> },
     /// Every run decayed: no instability within the bracket.
     DecaysEverywhere { tried: Vec<(f64, f64)> },
-    /// A run's response was not finite (the loop blew up within the run) at this speed.
-    NotFinite { velocity_m_s: f64, tried: Vec<(f64, f64)> },
 }
 
 impl NoOnset {
     pub fn tried(&self) -> &[(f64, f64)] {
         match self {
             NoOnset::GrowsEverywhere { tried } | NoOnset::DecaysEverywhere { tried } => tried,
-            NoOnset::NotFinite { tried, .. } => tried,
         }
     }
 }
 
-/// "20.0 m/s: +457 1/s, 30.0 m/s: −3.1 1/s", in the order run.
+/// "20.00 m/s: +4.570e2 1/s, 30.00 m/s: blew up (not finite)", in order of speed.
 pub fn describe_tried(tried: &[(f64, f64)]) -> String {
     let mut t = tried.to_vec();
     t.sort_by(|a, b| a.0.total_cmp(&b.0));
     t.iter()
-        .map(|(v, r)| format!("{v:.2} m/s: {r:+.3e} 1/s"))
+        .map(|(v, r)| {
+            if r.is_finite() {
+                format!("{v:.2} m/s: {r:+.3e} 1/s")
+            } else {
+                format!("{v:.2} m/s: blew up (not finite)")
+            }
+        })
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -148,25 +152,21 @@ pub fn bisect_outcome(
     let n = (s.run_s / lp.step_s()).round() as usize;
     let tol = s.growth_tol_1_s.max(0.0);
     let mut tried = Vec::new();
-    // a non-finite response is reported, never read as a growth rate (ln of NaN clamps to a "decay")
-    let rate = |lp: &mut TimeLoop, v: f64, tried: &mut Vec<(f64, f64)>| -> Result<f64, f64> {
+    // a response that is not finite blew up within the run: it grew (never read as a growth rate: ln of
+    // NaN clamps to a "decay"); it counts as +∞ and stays out of the final interpolation. The default
+    // settings' runs hold dozens of windows, so a NaN slope is never a record too short to fit.
+    let rate = |lp: &mut TimeLoop, v: f64, tried: &mut Vec<(f64, f64)>| -> f64 {
         let rec = lp.run(Velocity::Constant(v), n, time);
         let finite = rec.displacement_m.iter().all(|x| x.is_finite());
-        let r = if finite { growth_rate(&rec, s) } else { f64::NAN };
+        let r = if finite { growth_rate(&rec, s) } else { f64::INFINITY };
+        // a record that is finite but whose mean square overflows has no finite slope: it blew up too
+        let r = if r.is_nan() { f64::INFINITY } else { r };
         tried.push((v, r));
-        if r.is_finite() {
-            Ok(r - tol)
-        } else {
-            Err(v)
-        }
-    };
-    let not_finite = |v: f64, tried: &Vec<(f64, f64)>| NoOnset::NotFinite {
-        velocity_m_s: v,
-        tried: tried.clone(),
+        r - tol
     };
     let (mut lo, mut hi) = (0.9 * guess_m_s, 1.1 * guess_m_s);
-    let mut r_lo = rate(lp, lo, &mut tried).map_err(|v| not_finite(v, &tried))?;
-    let mut r_hi = rate(lp, hi, &mut tried).map_err(|v| not_finite(v, &tried))?;
+    let mut r_lo = rate(lp, lo, &mut tried);
+    let mut r_hi = rate(lp, hi, &mut tried);
     for _ in 0..6 {
         if r_lo <= 0.0 && r_hi > 0.0 {
             break;
@@ -175,12 +175,12 @@ pub fn bisect_outcome(
             hi = lo;
             r_hi = r_lo;
             lo *= 0.9;
-            r_lo = rate(lp, lo, &mut tried).map_err(|v| not_finite(v, &tried))?;
+            r_lo = rate(lp, lo, &mut tried);
         } else {
             lo = hi;
             r_lo = r_hi;
             hi *= 1.1;
-            r_hi = rate(lp, hi, &mut tried).map_err(|v| not_finite(v, &tried))?;
+            r_hi = rate(lp, hi, &mut tried);
         }
     }
     if !(r_lo <= 0.0 && r_hi > 0.0) {
@@ -192,7 +192,7 @@ pub fn bisect_outcome(
     }
     while hi - lo > s.rel_tol * hi {
         let mid = 0.5 * (lo + hi);
-        let r = rate(lp, mid, &mut tried).map_err(|v| not_finite(v, &tried))?;
+        let r = rate(lp, mid, &mut tried);
         if r > 0.0 {
             hi = mid;
             r_hi = r;
@@ -201,7 +201,12 @@ pub fn bisect_outcome(
             r_lo = r;
         }
     }
-    let v = lo + (hi - lo) * r_lo / (r_lo - r_hi);
+    // linear in the last bracket; a blown-up end gives the bracket's low end
+    let v = if r_hi.is_finite() {
+        lo + (hi - lo) * r_lo / (r_lo - r_hi)
+    } else {
+        lo
+    };
     let runs = tried.len();
     Ok(Detection {
         velocity_m_s: v,

@@ -10,8 +10,10 @@ pub mod aero_step;
 pub mod blocks;
 pub mod design;
 pub mod detect;
+mod direct;
 pub mod frequency;
 pub mod linear;
+pub mod sampled;
 pub mod stepper;
 pub mod time_domain;
 

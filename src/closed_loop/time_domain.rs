@@ -6,8 +6,10 @@
 //!   controller on e = f_ref − f_measured → held over [t_k, t_k+1) by the ZOH structure or rig.
 //!
 //! The structure (or rig) is discretised exactly (ZOH); the aero lags exactly for the held q̂̇ at the
-//! current V (V may change every step: a ramp). The acceleration sampled at t_k sees the input held over
-//! the previous step (the sensor cannot see the force being computed from it).
+//! current V (V may change every step: a ramp). Real exciters (the rig) feed nothing through to the
+//! sensors, which see the state at t_k. An ideal force does (Ü = C x + D f): the acceleration at t_k carries
+//! the force held over [t_k, t_k+1), solved with it when the path has no delay (module `direct`), the
+//! delayed force known already otherwise.
 //!
 //! Timing (`SignalPath::latency_s`): with zero latency the sample at t_k drives the plant over
 //! [t_k, t_k+1) (the computer is infinitely fast). With a one-sample latency the computer publishes at
@@ -18,6 +20,7 @@
 //! fmpy's SSP runner, and one that does, give the same run), and it acts on the samples from t_1 on.
 
 use super::aero_step::AeroStep;
+use super::direct::Direct;
 use super::linear::{Actuation, LinearLoop};
 use super::stepper::LtiStepper;
 use super::LoopError;
@@ -111,6 +114,8 @@ pub struct TimeLoop {
     latency: bool,
     /// Estimator, minimum-state aero and force mapping, with the lag states.
     aero: AeroStep,
+    /// The ideal force's feed-through into the sensors (None for real exciters: their coils lag).
+    direct: Option<Direct>,
     /// The released static deflection at unit disturbance (physical state, largest point displacement 1).
     pluck: Vec<f64>,
     w: Work,
@@ -182,6 +187,7 @@ impl TimeLoop {
             j,
         )
         .map_err(|e| LoopError::Numerical(format!("the loop's disturbance: {e}")))?;
+        let direct = if ctl.is_none() { Direct::new(j, &dm) } else { None };
         let zd = crate::rig::discrete::zoh(&a, &b, &c, step_s).map_err(|e| LoopError::Numerical(e.to_string()))?;
         let plant = LtiStepper::new(&crate::lti::StateSpace {
             a: zd.ad,
@@ -224,6 +230,7 @@ impl TimeLoop {
             aero,
             w: work,
             pluck,
+            direct,
         })
     }
 
@@ -390,10 +397,21 @@ impl TimeLoop {
     /// once.
     pub fn prepare(&mut self, v: f64, noise_sd: Option<&[f64]>) {
         let j = self.j;
+        let line = self.line();
+        // the computer's inputs: zero in its first frame when it publishes late (armed at the release)
+        let idle = self.latency && self.w.sample == 0;
         let w = &mut self.w;
         w.v = v;
-        // sensors at t_k (and the measured force), seeing the input held over the last step
-        self.plant.output(&w.u_prev, &mut w.y);
+        // the force the sensors see: with an ideal force behind a delay or a latency, the one held over the
+        // coming step (already known); otherwise the last step's (solved below for the ideal force)
+        if self.direct.is_some() && line > 0 {
+            let slot = (w.head + 1) % (line + 1);
+            w.u_sense.copy_from_slice(&w.ring[slot * j..(slot + 1) * j]);
+        } else {
+            w.u_sense.copy_from_slice(&w.u_prev);
+        }
+        // sensors at t_k (and the measured force)
+        self.plant.output(&w.u_sense, &mut w.y);
         w.y_clean.copy_from_slice(&w.y[..3 * j]);
         if let Some(sd) = noise_sd {
             if w.noise_for != Some(w.sample) {
@@ -406,27 +424,12 @@ impl TimeLoop {
                 *yi += s * nz;
             }
         }
-        // the computer's inputs: zero in its first frame when it publishes late (armed at the release)
-        let idle = self.latency && w.sample == 0;
-        match &self.comp {
-            _ if idle => w.yc.iter_mut().for_each(|x| *x = 0.0),
-            Some(c) => matvec(&mut w.yc, c, &w.y[..3 * j]),
-            None => w.yc.copy_from_slice(&w.y[..3 * j]),
+        self.force_path(v, idle);
+        if line == 0 {
+            self.solve_direct(v);
         }
-        // estimator (eq 27), aero forces from the lag states at t_k, force mapping (eq 28)
-        self.aero.forces(&w.yc, v);
-        let fref = &self.aero.fref;
-        if let Some(b) = self.band.as_mut() {
-            for ((filter, fr), out) in b.iter_mut().zip(fref).zip(w.fb.iter_mut()) {
-                let mut o = [0.0];
-                filter.output(&[*fr], &mut o);
-                *out = o[0];
-            }
-        } else {
-            w.fb.copy_from_slice(fref);
-        }
+        let w = &mut self.w;
         // shift register: what was written `ago` samples before this one (0: this sample's reference)
-        let line = self.delay_samples + self.latency as usize;
         let ago = |w: &Work, m: usize| -> std::ops::Range<usize> {
             let slot = (w.head + line + 1 - m) % (line + 1);
             slot * j..(slot + 1) * j
@@ -457,6 +460,67 @@ impl TimeLoop {
             w.u.copy_from_slice(delayed);
             w.f_applied.copy_from_slice(&w.u);
         }
+    }
+
+    /// Estimator (eq 27), aero forces from the lag states at t_k, force mapping (eq 28) and band limit, from
+    /// the sensors now (`w.y`) into `w.fb`; no state changes.
+    fn force_path(&mut self, v: f64, idle: bool) {
+        let j = self.j;
+        let w = &mut self.w;
+        match &self.comp {
+            _ if idle => w.yc.iter_mut().for_each(|x| *x = 0.0),
+            Some(c) => matvec(&mut w.yc, c, &w.y[..3 * j]),
+            None => w.yc.copy_from_slice(&w.y[..3 * j]),
+        }
+        self.aero.forces(&w.yc, v);
+        let fref = &self.aero.fref;
+        if let Some(b) = self.band.as_mut() {
+            for ((filter, fr), out) in b.iter_mut().zip(fref).zip(w.fb.iter_mut()) {
+                let mut o = [0.0];
+                filter.output(&[*fr], &mut o);
+                *out = o[0];
+            }
+        } else {
+            w.fb.copy_from_slice(fref);
+        }
+    }
+
+    /// The ideal force with no delay: solve the sample's algebraic loop f = f₀ + M f through the sensors'
+    /// feed-through (module `direct`), then read the sensors and the force path with the solved force.
+    fn solve_direct(&mut self, v: f64) {
+        let Some(mut d) = self.direct.take() else {
+            return;
+        };
+        let j = self.j;
+        d.y0.copy_from_slice(&self.w.y[..3 * j]);
+        d.base.copy_from_slice(&self.w.fb);
+        for i in 0..j {
+            for (k, yk) in self.w.y[..3 * j].iter_mut().enumerate() {
+                *yk = d.y0[k] + d.column(i)[k];
+            }
+            self.force_path(v, false);
+            for r in 0..j {
+                d.m[r * j + i] = self.w.fb[r] - d.base[r];
+            }
+        }
+        let w = &mut self.w;
+        for r in 0..j {
+            let mu: f64 = (0..j).map(|c| d.m[r * j + c] * w.u_sense[c]).sum();
+            w.u_star[r] = d.base[r] - mu;
+        }
+        // a singular I − M leaves the sample as read (with the step before's force)
+        let solved = d.solve(&mut w.u_star);
+        for k in 0..3 * j {
+            let dy: f64 = if solved {
+                (0..j).map(|i| d.column(i)[k] * (w.u_star[i] - w.u_sense[i])).sum()
+            } else {
+                0.0
+            };
+            w.y[k] = d.y0[k] + dy;
+            w.y_clean[k] += dy;
+        }
+        self.direct = Some(d);
+        self.force_path(v, false);
     }
 
     /// The second half: the lags, the filters, the delay line and the controller take their step, and the
@@ -636,6 +700,9 @@ struct Work {
     e: Vec<f64>,
     u: Vec<f64>,
     u_prev: Vec<f64>,
+    /// The force the sensors see at this sample, and the solved force of the ideal loop without delay.
+    u_sense: Vec<f64>,
+    u_star: Vec<f64>,
     /// With latency: the voltages computed at this sample (published at the next), the ones computed at
     /// the last sample (the drive now), and the estimate published now.
     u_next: Vec<f64>,
@@ -664,6 +731,8 @@ impl Work {
             e: vec![0.0; j],
             u: vec![0.0; j],
             u_prev: vec![0.0; j],
+            u_sense: vec![0.0; j],
+            u_star: vec![0.0; j],
             u_next: vec![0.0; j],
             u_latched: vec![0.0; j],
             qh_pub: vec![0.0; m],
