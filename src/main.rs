@@ -27,6 +27,7 @@ fn quiet_on_broken_pipe() {
 fn main() -> ExitCode {
     quiet_on_broken_pipe();
     let cli = Cli::parse();
+    cli::output::set_quiet(cli.quiet);
     let result = match &cli.command {
         Command::Demo(a) => cli::demo::run(a),
         Command::Sweep(a) => cli::sweep::run(a),

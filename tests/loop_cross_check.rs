@@ -152,7 +152,7 @@ fn a_method_that_fails_where_another_answers_is_said_with_what_it_saw() {
         }
         assert!(err.contains("loop.aero_lags") || err.contains("[control]"), "{err}");
         assert!(!err.contains("lower the speed range"), "{err}");
-        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert_eq!(message_lines(&err), 1, "{err}");
     }
 }
 
@@ -303,7 +303,7 @@ fn the_time_method_never_answers_none_silently() {
     ] {
         assert!(err.contains(want), "{want}: {err}");
     }
-    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert_eq!(message_lines(&err), 1, "{err}");
     // with 4 points it finds the onset: every rate it measured below the answer decays, every one above grows
     let (v, _) = run_json(&["loop", SWEPT, "--points", "4", "--method", "time"]);
     let t = &v["time"];
@@ -425,4 +425,11 @@ fn flutter_methods_that_disagree_are_warned() {
         .expect("warned");
     assert!(err.contains(line.as_str()), "{err}");
     assert!(line.contains("state_space") && line.contains("pk"), "{line}");
+}
+
+/// Lines of stderr other than progress ("dwt: <stage>" lines when stderr is not a terminal).
+fn message_lines(err: &str) -> usize {
+    let progress =
+        |l: &&str| l.starts_with("dwt: ") && !l.starts_with("dwt: error:") && !l.starts_with("dwt: warning:");
+    err.trim().lines().filter(|l| !progress(l)).count()
 }

@@ -18,7 +18,7 @@ pub struct AeroCoeffArgs {
     #[command(flatten)]
     pub case: CaseArgs,
     /// Pitch axis x position (m); default: a quarter of the reference chord behind x = 0.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub x_ref: Option<f64>,
     /// Also print every box's corners.
     #[arg(long)]
@@ -34,7 +34,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
     let t1 = Instant::now();
     let rfa = fit_gaf_set(&gaf, &a.rfa).map_err(|e| dwt::case::aero_section::case_error(&lc, e))?;
     let rfa_s = t1.elapsed().as_secs_f64();
-    let dir = out_dir(&args.out, &lc.case.case.name)?;
+    let dir = out_dir(&args.out, &lc.case.case.name, "aero")?;
     let gaf_path = dir.join("gaf.json");
     let rfa_path = dir.join("rfa.json");
     write_json(&gaf_path, &serde_json::to_value(&gaf)?)?;

@@ -187,7 +187,7 @@ pub fn summary(d: &ControllerDesign, step_us: f64) -> serde_json::Value {
 pub fn run(args: &ControllerArgs) -> Result<()> {
     let lc = args.case.load()?;
     let (d, spec) = synthesise_with_spec(&lc)?;
-    let dir = out_dir(&args.case.out, &d.name)?;
+    let dir = out_dir(&args.case.out, &d.name, "controller")?;
     let step_us = step_time_us(&d);
     let mut files = write_bode(&dir, &d)?;
     let design_json = serde_json::to_value(&d)?;

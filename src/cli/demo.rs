@@ -27,9 +27,6 @@ use std::time::Instant;
 pub struct DemoArgs {
     #[command(flatten)]
     pub case: CaseArgs,
-    /// No progress and no text on stdout (the report is still written; errors go to stderr).
-    #[arg(long)]
-    pub quiet: bool,
     /// Seeded mode-shape draws per noisy cell of Table 2 and the delay study.
     #[arg(long, default_value_t = 8)]
     pub seeds: usize,
@@ -70,10 +67,10 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         return Err(anyhow!("--seeds {}: must be in 1..=1000", a.seeds));
     }
     let t_all = Instant::now();
-    let quiet = a.quiet || a.case.json;
+    let quiet = super::output::quiet() || a.case.json;
     let lc = a.case.load()?;
     let name = lc.case.case.name.clone();
-    let dir = out_dir(&a.case.out, &name)?;
+    let dir = out_dir(&a.case.out, &name, "demo")?;
     let mut st = Stages {
         quiet,
         done: Vec::new(),
@@ -579,7 +576,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     write_json(&dir.join("demo.json"), &summary)?;
     if a.case.json {
         print_json(&summary);
-    } else if !a.quiet {
+    } else if !super::output::quiet() {
         println!(
             "{name}: reference flutter {} m/s (`dwt flutter`), DWT truth {v_truth:.2} m/s; DWT with {} points {:?}: {} m/s ({:+.2} % against the truth), with H∞ exciters {} m/s",
             f2(ref_speed),

@@ -66,12 +66,12 @@ pub struct LoopArgs {
     #[arg(long, value_delimiter = ',')]
     pub aero_modes: Option<Vec<usize>>,
     /// Relative noise level ε in percent [default: loop.noise_percent, 0].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub noise_percent: Option<f64>,
     #[arg(long, value_enum, default_value_t = NoiseModel::Shape)]
     pub noise_model: NoiseModel,
     /// Pure delay between measurement and applied force, ms [default: loop.delay_ms, 0].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub delay_ms: Option<f64>,
     #[arg(long, value_enum, default_value_t = Actuation::Ideal)]
     pub actuation: Actuation,
@@ -81,17 +81,17 @@ pub struct LoopArgs {
     #[arg(long)]
     pub seed: Option<u64>,
     /// Second-order Butterworth low-pass on the force references, Hz (none by default).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub band_limit_hz: Option<f64>,
     /// Compensate the delay by extrapolating the measured motion τ ahead (U + τU̇ + τ²Ü/2).
     #[arg(long)]
     pub compensate: bool,
     /// Time method: the two speeds of the free-decay plot, m/s [default: loop.decay_speeds_m_s, else ±2 % of
     /// the detected speed].
-    #[arg(long, value_delimiter = ',', num_args = 2)]
+    #[arg(long, allow_negative_numbers = true, value_delimiter = ',', num_args = 2)]
     pub decays: Option<Vec<f64>>,
     /// Time method: also ramp the velocity at this rate (m/s²) from 97 % of the detected speed.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub ramp_rate: Option<f64>,
 }
 
@@ -99,7 +99,10 @@ pub use dwt::pipeline::dwt_loop::{loop_setup as setup_lib, LoopSetup};
 
 /// The loop setup of a case (truth, candidates, the case's loop inputs).
 pub fn setup(lc: &dwt::case::LoadedCase) -> Result<LoopSetup> {
-    setup_lib(lc).map_err(|e| anyhow!("{e}"))
+    let pb = output::spinner("the DWT truth (modes, GAFs over the loop's k range, reference flutter)");
+    let s = setup_lib(lc).map_err(|e| anyhow!("{e}"));
+    pb.finish_and_clear();
+    s
 }
 
 impl From<PlacementKind> for dwt::case::loop_section::PlacementChoice {
@@ -111,6 +114,18 @@ impl From<PlacementKind> for dwt::case::loop_section::PlacementChoice {
     }
 }
 
+/// The remark on j points beyond the structure's n modes: Φ_j (j × n) has rank at most n, so the loop
+/// estimates no more than n modal coordinates and the extra points (each a sensor and an exciter) only
+/// average measurement noise.
+pub fn points_remark(j: usize, n_modes: usize) -> Option<String> {
+    (j > n_modes).then(|| {
+        format!(
+            "points = {j}: more points than the {n_modes} modes of the structure model; the loop estimates at most {n_modes} modal coordinates, so {} of the {j} sensors and exciters add no modal information",
+            j - n_modes
+        )
+    })
+}
+
 /// The points of a loop command: by hand, EfI, or the spillover-aware search seeded from EfI.
 pub fn choose_points(
     s: &LoopSetup,
@@ -119,7 +134,14 @@ pub fn choose_points(
     m: usize,
     kind: PlacementKind,
 ) -> Result<Placement> {
-    dwt::pipeline::dwt_loop::choose_points(s, nodes, j, m, kind.into()).map_err(|e| anyhow!("{e}"))
+    // the spillover-aware search runs a loop per exchange and seed: tens of seconds
+    let pb = (nodes.is_none() && kind == PlacementKind::Spillover)
+        .then(|| output::spinner(&format!("spillover-aware placement of {j} points")));
+    let p = dwt::pipeline::dwt_loop::choose_points(s, nodes, j, m, kind.into()).map_err(|e| anyhow!("{e}"));
+    if let Some(pb) = pb {
+        pb.finish_and_clear();
+    }
+    p
 }
 
 pub fn run(args: &LoopArgs) -> Result<()> {
@@ -163,7 +185,12 @@ pub fn run(args: &LoopArgs) -> Result<()> {
     let s = setup(&lc)?;
     // flags win over the case's [loop] section
     let sec = &s.section;
-    let nodes = args.nodes.clone().or_else(|| sec.nodes.clone());
+    // a --points or --placement flag wins over the case's nodes too: they ask for placed points
+    let placed_by_flag = args.points.is_some() || args.placement.is_some();
+    let nodes = args
+        .nodes
+        .clone()
+        .or_else(|| sec.nodes.clone().filter(|_| !placed_by_flag));
     let j = nodes.as_ref().map_or(args.points.unwrap_or(sec.points), |n| n.len());
     let mode_list = args.aero_modes.clone().or_else(|| sec.aero_mode_list.clone());
     let m = mode_list
@@ -207,7 +234,8 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         seed,
         ramp_rate_m_s2: args.ramp_rate,
     };
-    let ans = compute(&s, &spec, &opts)?;
+    let mut ans = compute(&s, &spec, &opts)?;
+    ans.warnings.extend(points_remark(spec.points.len(), s.truth.n_modes()));
     let v_ref = s.truth.start.velocity_m_s;
     let speed = ans.speed_m_s;
     let method_name = ["frequency", "eigen", "time"][args.method as usize];
@@ -244,7 +272,7 @@ pub fn run(args: &LoopArgs) -> Result<()> {
             o.insert(k.clone(), v.clone());
         }
     }
-    let dir = output::out_dir(&args.case.out, &s.name)?;
+    let dir = output::out_dir(&args.case.out, &s.name, "loop")?;
     let mut files = vec!["loop.json".to_string()];
     if let (Some(mut tl), Some(v)) = (ans.time_loop, speed) {
         let decays = args.decays.clone().or_else(|| sec.decay_speeds_m_s.map(|d| d.to_vec()));
@@ -255,6 +283,7 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         }
     }
     out["files"] = json!(files);
+    out["output_dir"] = json!(dir.display().to_string());
     output::write_json(&dir.join("loop.json"), &out)?;
     for w in &ans.warnings {
         eprintln!("dwt: warning: {w}");
@@ -318,8 +347,9 @@ pub fn run(args: &LoopArgs) -> Result<()> {
             ),
         }
     }
-    if let Some(d) = out["divergence_speed_m_s"].as_f64() {
-        println!("loop static divergence: {d:.1} m/s");
+    match out["divergence_speed_m_s"].as_f64() {
+        Some(d) => println!("loop static divergence: {d:.1} m/s"),
+        None => println!("loop static divergence: none"),
     }
     println!(
         "first instability: {}; files in {}: {}",

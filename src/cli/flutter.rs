@@ -1,7 +1,7 @@
 //! `dwt flutter`: the reference flutter solution of a case (p-k, k, state space at each Mach
 //! number of `[flutter]`), its V-g / V-f tables (CSV, JSON) and diagrams (PNG).
 
-use super::output::{out_dir, print_json, progress_bar, write_csv, write_json};
+use super::output::{out_dir, print_json, progress_bar, write_csv_cells, write_json, Cell};
 use super::plot::{panels, Panel, RefLine, Series};
 use super::CaseArgs;
 use anyhow::Result;
@@ -69,7 +69,7 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
     if let Some((_, pb)) = bar.lock().unwrap_or_else(|e| e.into_inner()).take() {
         pb.finish_and_clear();
     }
-    let dir = out_dir(&args.case.out, &lc.case.case.name)?;
+    let dir = out_dir(&args.case.out, &lc.case.case.name, "flutter")?;
     let report = &run.report;
     write_json(&dir.join("flutter.json"), &serde_json::to_value(report)?)?;
     // the inputs it was solved from, so another code can repeat the solution
@@ -309,19 +309,19 @@ fn write_table(path: &std::path::Path, r: &MethodResult) -> Result<()> {
     let rows = r.branches.iter().flat_map(|b| {
         b.points.iter().map(move |p| {
             vec![
-                b.mode as f64,
-                p.velocity_m_s,
-                p.damping_g.unwrap_or(f64::NAN),
-                p.frequency_hz,
-                p.reduced_frequency,
-                p.real_part_1_s,
-                p.density_kg_m3,
-                p.converged as u8 as f64,
-                p.k_in_list as u8 as f64,
+                Cell::from(b.mode),
+                p.velocity_m_s.into(),
+                p.damping_g.into(),
+                p.frequency_hz.into(),
+                p.reduced_frequency.into(),
+                p.real_part_1_s.into(),
+                p.density_kg_m3.into(),
+                Cell::from(if p.converged { "true" } else { "false" }),
+                Cell::from(if p.k_in_list { "true" } else { "false" }),
             ]
         })
     });
-    write_csv(path, &header, rows)
+    write_csv_cells(path, &header, rows)
 }
 
 pub(super) fn write_diagram(path: &std::path::Path, r: &MethodResult, case: &str) -> Result<()> {
@@ -430,8 +430,9 @@ fn print_text(case: &str, run: &dwt::pipeline::FlutterRun, dir: &std::path::Path
         for e in &r.aero_free {
             println!("    {}", dwt::flutter::aero_free::describe(e));
         }
-        if let Some(d) = &r.divergence {
-            match d.velocity_m_s {
+        match &r.divergence {
+            None => println!("    static divergence: none"),
+            Some(d) => match d.velocity_m_s {
                 Some(v) => println!(
                     "    static divergence at {v:.1} m/s (q∞ {:.0} Pa)",
                     d.dynamic_pressure_pa
@@ -440,7 +441,7 @@ fn print_text(case: &str, run: &dwt::pipeline::FlutterRun, dir: &std::path::Path
                     "    static divergence at q∞ {:.0} Pa (beyond the atmosphere)",
                     d.dynamic_pressure_pa
                 ),
-            }
+            },
         }
     }
     println!("files in {}: {}", dir.display(), files.join(", "));
@@ -452,7 +453,7 @@ fn write_summary(dir: &std::path::Path, results: &[MethodResult], plots: bool, c
     let methods = [Method::Pk, Method::K, Method::StateSpace];
     let header: Vec<String> = [
         "mach",
-        "method (0 pk, 1 k, 2 state_space)",
+        "method",
         "flutter_speed_m_s",
         "flutter_frequency_hz",
         "reduced_frequency",
@@ -465,16 +466,16 @@ fn write_summary(dir: &std::path::Path, results: &[MethodResult], plots: bool, c
     let rows = results.iter().map(|r| {
         let f = r.flutter.as_ref();
         vec![
-            r.mach,
-            methods.iter().position(|m| *m == r.method).unwrap_or(0) as f64,
-            f.map_or(f64::NAN, |f| f.velocity_m_s),
-            f.map_or(f64::NAN, |f| f.frequency_hz),
-            f.map_or(f64::NAN, |f| f.reduced_frequency),
-            f.map_or(f64::NAN, |f| f.density_kg_m3),
-            f.map_or(f64::NAN, |f| f.mode as f64),
+            Cell::from(r.mach),
+            Cell::from(r.method.name()),
+            f.map(|f| f.velocity_m_s).into(),
+            f.map(|f| f.frequency_hz).into(),
+            f.map(|f| f.reduced_frequency).into(),
+            f.map(|f| f.density_kg_m3).into(),
+            f.map_or(Cell::None, |f| Cell::from(f.mode)),
         ]
     });
-    write_csv(&dir.join("flutter_summary.csv"), &header, rows)?;
+    write_csv_cells(&dir.join("flutter_summary.csv"), &header, rows)?;
     let mut files = vec!["flutter_summary.csv".to_string()];
     let mut machs: Vec<f64> = results.iter().map(|r| r.mach).collect();
     machs.dedup();

@@ -2,7 +2,7 @@
 //! frequency domain with ideal actuation, Monte Carlo over seeded mode-shape errors, in parallel over seeds.
 
 use super::dwt_loop::{choose_points, setup, LoopSetup, PlacementKind};
-use super::output::{out_dir, print_json, progress_bar, write_csv, write_json};
+use super::output::{out_dir, print_json, progress_bar, write_csv_cells, write_json, Cell};
 use super::plot::{lines, panels, Panel, Series};
 use super::CaseArgs;
 use anyhow::{anyhow, Result};
@@ -25,7 +25,7 @@ pub struct LoopStudyArgs {
     #[arg(long, value_delimiter = ',', default_value = "2,3,4,5")]
     pub points: Vec<usize>,
     /// Noise levels (percent).
-    #[arg(long, value_delimiter = ',', default_value = "0,5,10")]
+    #[arg(long, allow_negative_numbers = true, value_delimiter = ',', default_value = "0,5,10")]
     pub noise_percent: Vec<f64>,
 }
 
@@ -34,13 +34,18 @@ pub struct DelayStudyArgs {
     #[command(flatten)]
     pub study: LoopStudyArgs,
     /// Delays (ms).
-    #[arg(long, value_delimiter = ',', default_value = "0,0.5,1,2,3,5,8,12")]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_delimiter = ',',
+        default_value = "0,0.5,1,2,3,5,8,12"
+    )]
     pub delay_ms: Vec<f64>,
     /// Points of the loop.
     #[arg(long, default_value_t = 4)]
     pub n_points: usize,
     /// Cut-off of the band limit (second-order Butterworth on the force references) in the remedies panel, Hz.
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 60.0)]
     pub band_limit_hz: f64,
 }
 
@@ -71,28 +76,31 @@ fn validate(a: &LoopStudyArgs) -> Result<()> {
 }
 
 fn rows(s: &LoopSetup, a: &LoopStudyArgs, placements: &[(PlacementKind, &'static str)]) -> Result<Vec<Row>> {
-    let total = (a.points.len() * placements.len()) as u64;
-    let pb = progress_bar(total, "loops");
-    let mut out = Vec::new();
+    // the placements first (each spillover-aware search shows its own stage), then the Monte Carlo
+    let mut sets = Vec::new();
     for &j in &a.points {
         let m = j.min(s.case_aero_modes);
         for &(kind, name) in placements {
-            let pl = choose_points(s, None, j, m, kind)?;
-            let base = LoopSpec::nominal(pl.node_ids(), m);
-            // evaluation seeds start at 1000, away from the 0..24 the spillover search trains on
-            let cells = a
-                .noise_percent
-                .iter()
-                .map(|&e| monte_carlo(&s.truth, &s.candidates, &base, e, a.seeds, 1000))
-                .collect();
-            out.push(Row {
-                placement: name,
-                nodes: pl.node_ids(),
-                cond: pl.cond_phi_j,
-                cells,
-            });
-            pb.inc(1);
+            sets.push((m, name, choose_points(s, None, j, m, kind)?));
         }
+    }
+    let pb = progress_bar(sets.len() as u64, "noise draws");
+    let mut out = Vec::new();
+    for (m, name, pl) in sets {
+        let base = LoopSpec::nominal(pl.node_ids(), m);
+        // evaluation seeds start at 1000, away from the 0..24 the spillover search trains on
+        let cells = a
+            .noise_percent
+            .iter()
+            .map(|&e| monte_carlo(&s.truth, &s.candidates, &base, e, a.seeds, 1000))
+            .collect();
+        out.push(Row {
+            placement: name,
+            nodes: pl.node_ids(),
+            cond: pl.cond_phi_j,
+            cells,
+        });
+        pb.inc(1);
     }
     pb.finish_and_clear();
     Ok(out)
@@ -123,7 +131,7 @@ pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
     let lc = a.case.load()?;
     let s = setup(&lc)?;
     let rows = rows(&s, a, &PLACEMENTS)?;
-    let dir = out_dir(&a.case.out, &s.name)?;
+    let dir = out_dir(&a.case.out, &s.name, "study/table2")?;
     let v_ref = s.truth.start.velocity_m_s;
     let mut md = String::new();
     let _ = writeln!(
@@ -165,27 +173,23 @@ pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
     let mut header = vec!["points".to_string(), "placement".into(), "cond_phi_hat".into()];
     for e in &a.noise_percent {
         header.extend([
-            format!("speed_m_s_{e}pct"),
-            format!("mean_error_pct_{e}pct"),
-            format!("sd_error_pct_{e}pct"),
-            format!("mean_abs_error_pct_{e}pct"),
+            format!("speed_m_s_at_{e}_percent"),
+            format!("mean_error_percent_at_{e}_percent"),
+            format!("sd_error_percent_at_{e}_percent"),
+            format!("mean_abs_error_percent_at_{e}_percent"),
         ]);
     }
-    write_csv(
+    write_csv_cells(
         &dir.join("table2.csv"),
         &header,
         rows.iter().map(|r| {
-            let mut v = vec![
-                r.nodes.len() as f64,
-                if r.placement == "efi" { 0.0 } else { 1.0 },
-                r.cond,
-            ];
+            let mut v = vec![Cell::from(r.nodes.len()), Cell::from(r.placement), r.cond.into()];
             for c in &r.cells {
                 v.extend([
-                    c.mean_speed_m_s,
-                    c.mean_error_percent,
-                    c.sd_error_percent,
-                    c.mean_abs_error_percent,
+                    c.mean_speed_m_s.into(),
+                    c.mean_error_percent.into(),
+                    c.sd_error_percent.into(),
+                    c.mean_abs_error_percent.into(),
                 ]);
             }
             v
@@ -265,7 +269,7 @@ pub fn run_points(a: &LoopStudyArgs) -> Result<()> {
     let rows = rows(&s, a, &PLACEMENTS)?;
     let rich_n = 2 * s.truth.n_modes();
     let rich = richer_truth(&lc, rich_n)?;
-    let dir = out_dir(&a.case.out, &s.name)?;
+    let dir = out_dir(&a.case.out, &s.name, "study/points")?;
     let mut table = Vec::new();
     for r in &rows {
         let m = r.nodes.len().min(s.case_aero_modes);
@@ -456,10 +460,10 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
         }
     }
     pb.finish_and_clear();
-    let dir = out_dir(&a.study.case.out, &s.name)?;
+    let dir = out_dir(&a.study.case.out, &s.name, "study/delay")?;
     {
         // text columns: written by hand
-        let mut text = String::from("remedy,delay_ms,speed_m_s,frequency_hz,error_pct,kind\n");
+        let mut text = String::from("remedy,delay_ms,speed_m_s,frequency_hz,error_percent,kind\n");
         for r in &remedy_rows {
             text += &format!(
                 "{},{},{},{},{},{}\n",
@@ -510,24 +514,24 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
     });
     panel.h_lines.push(super::plot::RefLine::default());
     panels(&dir.join("delay_remedies.png"), 1100, &[620], &[panel]).map_err(|e| anyhow!("delay_remedies.png: {e}"))?;
-    write_csv(
+    write_csv_cells(
         &dir.join("delay.csv"),
         &[
             "noise_percent".into(),
             "delay_ms".into(),
             "mean_speed_m_s".into(),
-            "mean_error_pct".into(),
-            "sd_error_pct".into(),
+            "mean_error_percent".into(),
+            "sd_error_percent".into(),
             "failures".into(),
         ],
         cells.iter().map(|c| {
             vec![
-                c.noise_percent,
-                c.delay_s * 1e3,
-                c.mean_speed_m_s,
-                c.mean_error_percent,
-                c.sd_error_percent,
-                c.failures as f64,
+                c.noise_percent.into(),
+                (c.delay_s * 1e3).into(),
+                c.mean_speed_m_s.into(),
+                c.mean_error_percent.into(),
+                c.sd_error_percent.into(),
+                Cell::from(c.failures),
             ]
         }),
     )?;
@@ -652,7 +656,12 @@ pub struct MachStudyArgs {
     #[command(flatten)]
     pub case: CaseArgs,
     /// Mach numbers (each gets its own GAFs and reference).
-    #[arg(long, value_delimiter = ',', default_value = "0.5,0.6,0.7,0.8")]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_delimiter = ',',
+        default_value = "0.5,0.6,0.7,0.8"
+    )]
     pub mach: Vec<f64>,
     /// Points of the loop (the paper's Fig. 7 uses five).
     #[arg(long, default_value_t = 5)]
@@ -667,9 +676,13 @@ pub fn run_mach(a: &MachStudyArgs) -> Result<()> {
     }
     let t0 = Instant::now();
     let lc = a.case.load()?;
-    let pb = progress_bar(a.mach.len() as u64, "Mach");
     let mut rows = Vec::new();
-    for &mach in &a.mach {
+    for (i, &mach) in a.mach.iter().enumerate() {
+        let pb = super::output::spinner(&format!(
+            "Mach {mach} ({} of {}): truth, placements, loops",
+            i + 1,
+            a.mach.len()
+        ));
         let mut lm = lc.clone();
         if let Some(aero) = lm.case.aero.as_mut() {
             aero.mach = vec![mach];
@@ -677,13 +690,13 @@ pub fn run_mach(a: &MachStudyArgs) -> Result<()> {
         if let Some(f) = lm.case.flutter.as_mut() {
             f.mach = Some(vec![mach]);
         }
-        let s = setup(&lm)?;
+        let s = super::dwt_loop::setup_lib(&lm).map_err(|e| anyhow!("{e}"))?;
         let j = a.n_points;
         let m = j.min(s.case_aero_modes);
         let mut row = json!({"mach": mach, "reference_speed_m_s": s.truth.start.velocity_m_s,
             "reference_frequency_hz": s.truth.start.frequency_hz()});
         for (kind, name) in PLACEMENTS {
-            let pl = choose_points(&s, None, j, m, kind)?;
+            let pl = dwt::pipeline::dwt_loop::choose_points(&s, None, j, m, kind.into()).map_err(|e| anyhow!("{e}"))?;
             let spec = LoopSpec::nominal(pl.node_ids(), m);
             let r = loops::solve(&s.truth, &s.candidates, &spec).map_err(|e| anyhow!("{e}"))?;
             row[format!("{name}_nodes")] = json!(pl.node_ids());
@@ -691,32 +704,24 @@ pub fn run_mach(a: &MachStudyArgs) -> Result<()> {
             row[format!("{name}_error_percent")] = json!(r.error_percent);
         }
         rows.push(row);
-        pb.inc(1);
+        pb.finish_and_clear();
     }
-    pb.finish_and_clear();
     let name = lc.case.case.name.clone();
-    let dir = out_dir(&a.case.out, &name)?;
+    let dir = out_dir(&a.case.out, &name, "study/mach")?;
     let col = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap_or(f64::NAN);
-    write_csv(
+    let keys = [
+        "mach",
+        "reference_speed_m_s",
+        "efi_speed_m_s",
+        "efi_error_percent",
+        "spillover_speed_m_s",
+        "spillover_error_percent",
+    ];
+    write_csv_cells(
         &dir.join("mach.csv"),
-        &[
-            "mach".into(),
-            "reference_speed_m_s".into(),
-            "efi_speed_m_s".into(),
-            "efi_error_pct".into(),
-            "spillover_speed_m_s".into(),
-            "spillover_error_pct".into(),
-        ],
-        rows.iter().map(|r| {
-            vec![
-                col(r, "mach"),
-                col(r, "reference_speed_m_s"),
-                col(r, "efi_speed_m_s"),
-                col(r, "efi_error_percent"),
-                col(r, "spillover_speed_m_s"),
-                col(r, "spillover_error_percent"),
-            ]
-        }),
+        &keys.map(String::from),
+        rows.iter()
+            .map(|r| keys.iter().map(|k| Cell::from(r[*k].as_f64())).collect()),
     )?;
     let series = |k: &str, label: &str, markers: bool, colour: usize| Series {
         name: label.into(),

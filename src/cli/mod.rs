@@ -34,6 +34,9 @@ use std::path::PathBuf;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// No progress on stderr (warnings and errors still print); `demo` also prints no summary on stdout.
+    #[arg(long, global = true)]
+    pub quiet: bool,
 }
 
 #[derive(Subcommand)]
@@ -87,7 +90,7 @@ pub struct CaseArgs {
     /// Print one JSON object on stdout (progress and logs stay on stderr).
     #[arg(long)]
     pub json: bool,
-    /// Output directory for CSV, JSON and PNG files (default dwt-out/<case>).
+    /// Output directory for CSV, JSON and PNG files (default dwt-out/<case>/<command>).
     #[arg(short, long)]
     pub out: Option<PathBuf>,
 }
@@ -123,7 +126,7 @@ pub fn rig(args: &CaseArgs) -> Result<()> {
     let design = dwt::pipeline::rig_design(&lc)?;
     let ss = dwt::rig::RigStateSpace::from_design(&design)?;
     let summary = rig_report::summary(&design, &ss)?;
-    let dir = output::out_dir(&args.out, &design.name)?;
+    let dir = output::out_dir(&args.out, &design.name, "rig")?;
     let mut files = rig_report::write_force_frf(&dir, &design, &ss, 0, &[])?;
     files.push(rig_report::write_summary(&dir, &summary)?);
     if args.json {

@@ -3,6 +3,7 @@
 //! contour of tz per mode, and with `--export-matrices DIR` the constrained K and M in Matrix
 //! Market form with their DOF map.
 
+use super::output::Cell;
 use anyhow::{Context, Result};
 use clap::Args;
 use plotters::prelude::*;
@@ -36,7 +37,7 @@ pub fn run(args: &ModesArgs) -> Result<()> {
         lc.set_by_flag("structure.n_modes", format!("--n-modes {n}"));
     }
     let name = lc.case.case.name.clone();
-    let dir = output::out_dir(&args.case.out, &name)?;
+    let dir = output::out_dir(&args.case.out, &name, "modes")?;
     let mut files = Vec::new();
     let mut report = serde_json::json!({ "case": name });
     let (modal, fe) = if lc.case.fe.is_some() {
@@ -92,7 +93,7 @@ pub fn run(args: &ModesArgs) -> Result<()> {
     files.push(path.display().to_string());
     let path = dir.join("frequencies.csv");
     let eff = fe.as_ref().map(|(_, m)| m.effective_mass_kg.clone());
-    output::write_csv(
+    output::write_csv_cells(
         &path,
         &[
             "mode",
@@ -105,20 +106,33 @@ pub fn run(args: &ModesArgs) -> Result<()> {
         .map(String::from),
         modal.modes.iter().enumerate().map(|(r, m)| {
             let e = eff.as_ref().map(|e| e[r]).unwrap_or([f64::NAN; 3]);
-            vec![(r + 1) as f64, m.frequency_hz, m.modal_mass_kg, e[0], e[1], e[2]]
+            vec![
+                Cell::from(r + 1),
+                m.frequency_hz.into(),
+                m.modal_mass_kg.into(),
+                e[0].into(),
+                e[1].into(),
+                e[2].into(),
+            ]
         }),
     )?;
     files.push(path.display().to_string());
     let path = dir.join("shapes.csv");
     let mut header: Vec<String> = ["mode", "node_id", "x_m", "y_m", "z_m"].map(String::from).to_vec();
     header.extend(modal.components.iter().map(|c| c.name().to_string()));
-    output::write_csv(
+    output::write_csv_cells(
         &path,
         &header,
         modal.modes.iter().enumerate().flat_map(|(r, m)| {
             modal.nodes.iter().zip(&m.shape).map(move |(n, s)| {
-                let mut row = vec![(r + 1) as f64, n.id as f64, n.x_m, n.y_m, n.z_m];
-                row.extend(s.iter().copied());
+                let mut row = vec![
+                    Cell::from(r + 1),
+                    Cell::from(n.id),
+                    n.x_m.into(),
+                    n.y_m.into(),
+                    n.z_m.into(),
+                ];
+                row.extend(s.iter().map(|&v| Cell::from(v)));
                 row
             })
         }),

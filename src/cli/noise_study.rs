@@ -23,7 +23,7 @@ pub struct NoiseStudyArgs {
     #[arg(long, default_value_t = 4)]
     pub n_points: usize,
     /// Noise levels ε (percent).
-    #[arg(long, value_delimiter = ',', default_value = "5,10")]
+    #[arg(long, allow_negative_numbers = true, value_delimiter = ',', default_value = "5,10")]
     pub noise_percent: Vec<f64>,
     /// Seeds per cell.
     #[arg(long, default_value_t = 8)]
@@ -49,6 +49,7 @@ pub fn run(a: &NoiseStudyArgs) -> Result<()> {
     let j = a.n_points;
     let m = j.min(s.case_aero_modes);
     let pl = choose_points(&s, None, j, m, PlacementKind::Efi)?;
+    let pb = super::output::spinner("the loop's aero model and the noise-free time-domain loop");
     let aero = super::loop_methods::loop_aero(&s, m)?;
     let v_ref = s.truth.start.velocity_m_s;
     let detect = DetectSettings::default();
@@ -70,6 +71,7 @@ pub fn run(a: &NoiseStudyArgs) -> Result<()> {
     };
     let clean = speed(0.0, 0.0, 0)?
         .ok_or_else(|| anyhow!("the noise-free time-domain loop shows no flutter near the reference"))?;
+    pb.finish_and_clear();
     let cells: Vec<(&str, f64)> = MODELS
         .iter()
         .flat_map(|(name, _, _)| a.noise_percent.iter().map(move |e| (*name, *e)))
@@ -102,9 +104,9 @@ pub fn run(a: &NoiseStudyArgs) -> Result<()> {
         }));
     }
     pb.finish_and_clear();
-    let dir = out_dir(&a.case.out, &s.name)?;
+    let dir = out_dir(&a.case.out, &s.name, "study/noise")?;
     let mut csv =
-        String::from("model,noise_percent,mean_error_pct,sd_error_pct,mean_abs_error_pct,bias_vs_clean_pct,failures\n");
+        String::from("model,noise_percent,mean_error_percent,sd_error_percent,mean_abs_error_percent,bias_against_noise_free_percent,failures\n");
     for r in &rows {
         csv += &format!(
             "{},{},{:.4},{:.4},{:.4},{:.4},{}\n",

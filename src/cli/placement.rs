@@ -1,9 +1,11 @@
 //! `dwt place CASE`: where the j sensors/exciters go (effective independence, or points given by hand),
 //! with the planform plot, the EfI values and the condition number of Φ_j.
 
+use super::dwt_loop::PlacementKind;
 use super::{output, plot, CaseArgs};
 use anyhow::{anyhow, Result};
 use clap::Args;
+use dwt::case::loop_section::PlacementChoice;
 use dwt::placement::{by_hand, efi_placement, Candidates, Placement};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -13,25 +15,42 @@ use std::path::Path;
 pub struct PlaceArgs {
     #[command(flatten)]
     pub case: CaseArgs,
-    /// Number of points j (sensors = exciters).
-    #[arg(long, default_value_t = 4)]
-    pub points: usize,
-    /// Target modes EfI resolves (the first M modes; default min(j, aero.n_modes or all modes)).
+    /// Number of points j (sensors = exciters) [default: loop.points, 4].
+    #[arg(long)]
+    pub points: Option<usize>,
+    /// Target modes EfI resolves (the first M modes) [default: loop.modes, else min(j, aero.n_modes or all modes)].
     #[arg(long)]
     pub modes: Option<usize>,
-    /// Points by hand: comma-separated node ids (overrides --points).
+    /// Points by hand: comma-separated node ids (overrides --points and --placement) [default: loop.nodes].
     #[arg(long, value_delimiter = ',')]
     pub nodes: Option<Vec<u32>>,
+    /// [default: loop.placement, efi]
+    #[arg(long, value_enum)]
+    pub placement: Option<PlacementKind>,
     /// Skip the PNG.
     #[arg(long)]
     pub no_plots: bool,
 }
 
 pub fn run(args: &PlaceArgs) -> Result<()> {
+    if args.points == Some(0) {
+        return Err(anyhow!("--points 0: at least one point"));
+    }
     let lc = args.case.load()?;
+    // flags win over the case's [loop] section, as in `dwt loop` (docs/case-file.md)
+    let sec = &lc.case.dwt_loop;
+    // a --points or --placement flag wins over the case's nodes too: they ask for placed points
+    let placed_by_flag = args.points.is_some() || args.placement.is_some();
+    let nodes = args
+        .nodes
+        .clone()
+        .or_else(|| sec.nodes.clone().filter(|_| !placed_by_flag));
+    let j = nodes.as_ref().map_or(args.points.unwrap_or(sec.points), |n| n.len());
+    let kind = args.placement.unwrap_or(match sec.placement {
+        PlacementChoice::Efi => PlacementKind::Efi,
+        PlacementChoice::Spillover => PlacementKind::Spillover,
+    });
     let model = dwt::pipeline::modal_model(&lc)?;
-    let candidates = Candidates::out_of_plane(&model, None)?;
-    let j = args.nodes.as_ref().map_or(args.points, |n| n.len());
     let available = lc
         .case
         .aero
@@ -39,19 +58,32 @@ pub fn run(args: &PlaceArgs) -> Result<()> {
         .and_then(|a| a.n_modes)
         .unwrap_or(model.n_modes())
         .min(model.n_modes());
-    let target_modes = args.modes.unwrap_or(j.min(available));
+    let target_modes = args.modes.or(sec.modes).unwrap_or(j.min(available));
     if target_modes > model.n_modes() {
         return Err(anyhow!(
             "--modes {target_modes}: the structure has only {} modes",
             model.n_modes()
         ));
     }
-    let placement = match &args.nodes {
-        Some(nodes) => by_hand(&candidates, nodes, target_modes),
-        None => efi_placement(&candidates, j, target_modes),
+    let mut warnings: Vec<String> = super::dwt_loop::points_remark(j, model.n_modes()).into_iter().collect();
+    let (candidates, placement) = if nodes.is_none() && kind == PlacementKind::Spillover {
+        // the search scores sets by the DWT loop's flutter speed: it needs the loop's truth
+        let s = super::dwt_loop::setup(&lc)?;
+        let p = super::dwt_loop::choose_points(&s, None, j, target_modes, kind)?;
+        (s.candidates, p)
+    } else {
+        let candidates = Candidates::out_of_plane(&model, None)?;
+        let p = match &nodes {
+            Some(nodes) => by_hand(&candidates, nodes, target_modes),
+            None => efi_placement(&candidates, j, target_modes),
+        }
+        .map_err(|e| anyhow!("{e}"))?;
+        (candidates, p)
+    };
+    for w in &warnings {
+        eprintln!("dwt: warning: {w}");
     }
-    .map_err(|e| anyhow!("{e}"))?;
-    let dir = output::out_dir(&args.case.out, &lc.case.case.name)?;
+    let dir = output::out_dir(&args.case.out, &lc.case.case.name, "place")?;
     let mut files = vec![];
     let json = serde_json::to_value(&placement)?;
     output::write_json(&dir.join("placement.json"), &json)?;
@@ -72,6 +104,7 @@ pub fn run(args: &PlaceArgs) -> Result<()> {
     if args.case.json {
         let mut v = json;
         v["n_candidates"] = candidates.len().into();
+        v["warnings"] = std::mem::take(&mut warnings).into();
         v["output_dir"] = dir.display().to_string().into();
         v["files"] = files.into();
         output::print_json(&v);

@@ -3,7 +3,7 @@
 //! of the control index ∫|e| dt, eq 29) with the controller the case designs.
 
 use super::controller::synthesise;
-use super::output::{out_dir, print_json, progress_bar, write_csv, write_json};
+use super::output::{out_dir, print_json, progress_bar, write_csv_cells, write_json, Cell};
 use super::plot::{lines, Series};
 use super::CaseArgs;
 use anyhow::{anyhow, Result};
@@ -51,7 +51,7 @@ fn run_tracking(args: &CaseArgs) -> Result<()> {
     let lc = args.load()?;
     let t = lc.tracking_section();
     let d = synthesise(&lc)?;
-    let dir = out_dir(&args.out, &d.name)?;
+    let dir = out_dir(&args.out, &d.name, "study/tracking")?;
     let spec = tracking::TrackingSpec {
         drive_channels: t.drive_channels.iter().map(|c| c - 1).collect(),
         frequencies_hz: t.frequencies_hz.clone(),
@@ -81,19 +81,19 @@ fn run_tracking(args: &CaseArgs) -> Result<()> {
         "rms_error".into(),
     ];
     header.extend((1..=p).map(|j| format!("amplitude_ratio_{j}")));
-    write_csv(
+    write_csv_cells(
         &dir.join("tracking.csv"),
         &header,
         res.runs.iter().map(|r| {
             let mut v = vec![
-                (r.drive_channel + 1) as f64,
-                r.frequency_hz,
-                r.amplitude_error,
-                r.phase_error_deg,
-                r.max_leakage,
-                r.rms_error,
+                Cell::from(r.drive_channel + 1),
+                r.frequency_hz.into(),
+                r.amplitude_error.into(),
+                r.phase_error_deg.into(),
+                r.max_leakage.into(),
+                r.rms_error.into(),
             ];
-            v.extend(&r.amplitude_ratio);
+            v.extend(r.amplitude_ratio.iter().map(|&a| Cell::from(a)));
             v
         }),
     )?;
@@ -203,7 +203,7 @@ fn run_sensitivity(args: &CaseArgs) -> Result<()> {
     let s = lc.sensitivity_section();
     let d = synthesise(&lc)?;
     let rig = dwt::pipeline::rig_design(&lc)?;
-    let dir = out_dir(&args.out, &d.name)?;
+    let dir = out_dir(&args.out, &d.name, "study/sensitivity")?;
     let spec = sensitivity::SensitivitySpec {
         perturbation: s.perturbation,
         drive_channel: s.drive_channel - 1,
@@ -217,10 +217,11 @@ fn run_sensitivity(args: &CaseArgs) -> Result<()> {
     let res =
         sensitivity::study(&rig, &d.discrete, &spec, || pb.inc(1)).map_err(|e| anyhow!("sensitivity study: {e}"))?;
     pb.finish_and_clear();
-    write_csv(
+    write_csv_cells(
         &dir.join("sensitivity.csv"),
         &[
             "rank".into(),
+            "parameter".into(),
             "index_minus_n_s".into(),
             "index_plus_n_s".into(),
             "relative_change".into(),
@@ -228,11 +229,12 @@ fn run_sensitivity(args: &CaseArgs) -> Result<()> {
         ],
         res.parameters.iter().enumerate().map(|(i, p)| {
             vec![
-                (i + 1) as f64,
-                p.index_minus,
-                p.index_plus,
-                p.relative_change,
-                p.normalised_slope,
+                Cell::from(i + 1),
+                Cell::from(p.symbol.as_str()),
+                p.index_minus.into(),
+                p.index_plus.into(),
+                p.relative_change.into(),
+                p.normalised_slope.into(),
             ]
         }),
     )?;

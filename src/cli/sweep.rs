@@ -15,7 +15,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
     let lc = args.load()?;
     let design = dwt::pipeline::rig_design(&lc)?;
     let ss = RigStateSpace::from_design(&design)?;
-    let dir = out_dir(&args.out, &design.name)?;
+    let dir = out_dir(&args.out, &design.name, "sweep")?;
     let summary = rig_report::summary(&design, &ss)?;
     let demo = &lc.case.demo;
     let spec = sweep::SweepSpec {
@@ -102,9 +102,9 @@ pub fn run(args: &CaseArgs) -> Result<()> {
         "reference": "ZOH-sampled FRF of the coupled model, C (zI - A_d)^-1 B_d",
         "frequencies_hz": [f_lo, f_hi],
         "n_frequencies": freqs.len(),
-        "max_amplitude_error_pct": amp_err,
+        "max_amplitude_error_percent": amp_err,
         "max_phase_error_deg": phase_err,
-        "max_amplitude_error_vs_continuous_pct": cont_amp_err,
+        "max_amplitude_error_vs_continuous_percent": cont_amp_err,
     });
     let result = json!({
         "case": design.name,

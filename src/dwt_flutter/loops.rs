@@ -112,7 +112,10 @@ pub fn equivalence(truth: &Truth, c: &Candidates, spec: &LoopSpec) -> Result<Equ
     Ok(eq)
 }
 
-/// Static divergence of the loop: the lowest q∞ > 0 where K − q∞ Re Q_dwt(0) is singular, as a speed.
+/// Static divergence of the loop: the lowest q∞ > 0 where K − q∞ Re Q_dwt(0) is singular, as a speed;
+/// None when there is none. Q_dwt(0) has rank j < n, so most eigenvalues of K⁻¹ Q_dwt(0) are zero up to
+/// round-off: only those above 1e-12 of the largest count (as `flutter::crossings::divergence` does),
+/// else a round-off eigenvalue of 1e-22 reads as a divergence at 5.5e10 m/s.
 pub fn divergence_speed(truth: &Truth, eq: &Equivalence) -> Option<f64> {
     let q0 = truth.spline.value(0.0).map(|z| z.re);
     let qd = &eq.p * eq.q_mm(&q0) * &eq.t;
@@ -121,7 +124,7 @@ pub fn divergence_speed(truth: &Truth, eq: &Equivalence) -> Option<f64> {
     let scale = mu.iter().map(|z| z.norm()).fold(0.0, f64::max);
     let max_real = mu
         .iter()
-        .filter(|z| z.re > 0.0 && z.im.abs() <= 1e-9 * scale.max(1e-300))
+        .filter(|z| z.re > 1e-12 * scale && z.im.abs() <= 1e-9 * scale.max(1e-300))
         .map(|z| z.re)
         .fold(0.0, f64::max);
     (max_real > 0.0).then(|| (2.0 / (max_real * truth.reference.density_kg_m3)).sqrt())

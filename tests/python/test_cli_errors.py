@@ -120,7 +120,7 @@ def test_sweep_matches_reference(case, drive, extra, reference, tmp_path):
     assert sweep["drive"] == drive - 1  # 0-based in the JSON
     h = sweep["communication_step_s"]
     check = d["fig16_self_consistency"]
-    assert max(check["max_amplitude_error_pct"]) < 1.0
+    assert max(check["max_amplitude_error_percent"]) < 1.0
     assert max(check["max_phase_error_deg"]) < 1.0
     for name in d["files"]:
         assert (out / name).is_file(), name
