@@ -28,7 +28,7 @@ fn ok(out: &Output) -> (String, String) {
 const TABLE2: [&str; 10] = [
     "study",
     "table2",
-    "paper-plate",
+    "experimental-plate",
     "--points",
     "2",
     "--noise-percent",

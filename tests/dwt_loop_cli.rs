@@ -240,6 +240,6 @@ fn loop_method_misuse_is_one_clear_line() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "{args:?} succeeded");
         assert!(err.contains(want), "{args:?}: {err}");
-        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert_eq!(common::message_lines(&err), 1, "{args:?}: {err}");
     }
 }

@@ -140,11 +140,20 @@ pub fn callbacks_with(logger: FixedLogger, env: *mut libc::c_void) -> fmi2Callba
     }
 }
 
-/// A failed command printed exactly one line on stderr, containing every needle, and nothing on stdout.
+/// Lines of stderr other than progress (the "dwt: <stage>" line each stage prints when stderr is not
+/// a terminal): errors and warnings.
+pub fn message_lines(err: &str) -> usize {
+    let progress =
+        |l: &&str| l.starts_with("dwt: ") && !l.starts_with("dwt: error:") && !l.starts_with("dwt: warning:");
+    err.trim_end().lines().filter(|l| !progress(l)).count()
+}
+
+/// A failed command printed exactly one line on stderr (besides progress), containing every needle, and
+/// nothing on stdout.
 pub fn assert_one_line_error(out: &std::process::Output, needles: &[&str]) {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert_eq!(message_lines(&err), 1, "one line: {err}");
     for n in needles {
         assert!(err.contains(n), "expected '{n}' in: {err}");
     }

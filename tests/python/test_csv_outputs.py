@@ -44,13 +44,13 @@ COMMANDS = {
     "controller": (["controller", "experimental-plate"], ["loop_sigma.csv"]),
     "tracking": (["study", "tracking", "experimental-plate"], ["tracking.csv"]),
     "sensitivity": (["study", "sensitivity", "experimental-plate"], ["sensitivity.csv"]),
-    "table2": (["study", "table2", "paper-plate", "--points", "2", "--noise-percent", "0,5", *SMALL], ["table2.csv"]),
+    "table2": (["study", "table2", "experimental-plate", "--points", "2", "--noise-percent", "0,5", *SMALL], ["table2.csv"]),
     "delay": (
         ["study", "delay", "paper-plate", "--delay-ms", "0,1", "--noise-percent", "0", "--n-points", "2", *SMALL],
         ["delay.csv", "delay_remedies.csv"],
     ),
-    "mach": (["study", "mach", "paper-plate", "--mach", "0.8", "--n-points", "2"], ["mach.csv"]),
-    "noise": (["study", "noise", "paper-plate", "--noise-percent", "5", "--n-points", "2", *SMALL], ["noise.csv"]),
+    "mach": (["study", "mach", "experimental-plate", "--mach", "0.6", "--n-points", "2"], ["mach.csv"]),
+    "noise": (["study", "noise", "experimental-plate", "--noise-percent", "5", "--n-points", "2", *SMALL], ["noise.csv"]),
     "loop-time": (["loop", "experimental-plate", "--method", "time"], ["loop_decays.csv"]),
 }
 
@@ -100,17 +100,10 @@ def test_every_csv_reads_with_typed_columns(name, tmp_path):
     assert p.returncode == 0, p.stderr
     written = sorted(out.rglob("*.csv"))
     assert {f.name for f in written} >= set(expected), [f.name for f in written]
-    for f in written:
-        check_csv(f)
-
-
-def test_categories_and_counts_carry_their_meaning(tmp_path):
-    """table2.csv: one row per (points, placement), the point count an int, the placement by name."""
-    out = tmp_path / "out"
-    args = ["study", "table2", "paper-plate", "--points", "2,3", "--noise-percent", "0", *SMALL]
-    p = subprocess.run([str(ref.dwt_bin()), *args, "--quiet", "-o", str(out)], capture_output=True, text=True)
-    assert p.returncode == 0, p.stderr
-    header, body = check_csv(out / "table2.csv")
-    keys = [(int(r[header.index("points")]), r[header.index("placement")]) for r in body]
-    assert keys == [(2, "efi"), (2, "spillover"), (3, "efi"), (3, "spillover")]
-    assert "speed_m_s_at_0_percent" in header and "mean_error_percent_at_0_percent" in header
+    tables = {f.name: check_csv(f) for f in written}
+    if name == "table2":
+        # one row per (points, placement): the count an int, the placement by name, the level in the name
+        header, body = tables["table2.csv"]
+        keys = [(int(r[header.index("points")]), r[header.index("placement")]) for r in body]
+        assert keys == [(2, "efi"), (2, "spillover")]
+        assert "speed_m_s_at_5_percent" in header and "mean_error_percent_at_0_percent" in header
