@@ -192,3 +192,12 @@ pub fn rfa_fit(
         &out,
     )
 }
+
+/// Vertical error bars (x, y, half-width) as two-point line series of one colour, without legend entries.
+pub fn error_bars(points: &[(f64, f64, f64)], colour: usize) -> Vec<Series> {
+    points
+        .iter()
+        .filter(|p| p.0.is_finite() && p.1.is_finite() && p.2.is_finite() && p.2 > 0.0)
+        .map(|&(x, y, h)| series("", vec![(x, y - h), (x, y + h)], false, colour))
+        .collect()
+}

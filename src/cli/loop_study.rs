@@ -7,7 +7,9 @@ use super::plot::{lines, panels, Panel, Series};
 use super::CaseArgs;
 use anyhow::{anyhow, Result};
 use clap::Args;
-use dwt::dwt_flutter::study::{monte_carlo, NoiseCell, PAPER_TABLE2};
+use dwt::dwt_flutter::study::{
+    monte_carlo, table2_cells, NoiseCell, Statistic, Stop, StopRule, FIRST_SEED, PAPER_TABLE2,
+};
 use dwt::dwt_flutter::{loops, LoopSpec, Truth};
 use dwt::placement::Candidates;
 use serde_json::json;
@@ -18,9 +20,13 @@ use std::time::Instant;
 pub struct LoopStudyArgs {
     #[command(flatten)]
     pub case: CaseArgs,
-    /// Seeds per noisy cell.
-    #[arg(long, default_value_t = 20)]
+    /// Most draws per noisy cell: draws are added in batches of 16 (antithetic pairs) until the standard
+    /// error of the mean error is at most --se-target-pp, or this cap (then the output says so).
+    #[arg(long, default_value_t = 1024)]
     pub seeds: usize,
+    /// Target standard error of a noisy cell's mean error (percentage points).
+    #[arg(long, default_value_t = 0.25)]
+    pub se_target_pp: f64,
     /// Point counts studied.
     #[arg(long, value_delimiter = ',', default_value = "2,3,4,5")]
     pub points: Vec<usize>,
@@ -44,7 +50,8 @@ pub struct DelayStudyArgs {
     pub band_limit_hz: f64,
 }
 
-const PLACEMENTS: [(PlacementKind, &str); 2] = [(PlacementKind::Efi, "efi"), (PlacementKind::Spillover, "spillover")];
+pub const PLACEMENTS: [(PlacementKind, &str); 2] =
+    [(PlacementKind::Efi, "efi"), (PlacementKind::Spillover, "spillover")];
 
 struct Row {
     placement: &'static str,
@@ -53,9 +60,24 @@ struct Row {
     cells: Vec<NoiseCell>,
 }
 
+/// The stop rule of the noisy cells (Table 2's, watching `statistic`).
+fn rule(a: &LoopStudyArgs, statistic: Statistic) -> StopRule {
+    StopRule {
+        target_se_percent: a.se_target_pp,
+        statistic,
+        ..StopRule::table2(a.seeds)
+    }
+}
+
 fn validate(a: &LoopStudyArgs) -> Result<()> {
-    if a.seeds == 0 {
-        return Err(anyhow!("--seeds 0: at least one seed per noisy cell"));
+    if a.seeds == 0 || a.seeds > 100_000 {
+        return Err(anyhow!(
+            "--seeds {}: the cap on draws per noisy cell must be in 1..=100000",
+            a.seeds
+        ));
+    }
+    if !(a.se_target_pp.is_finite() && a.se_target_pp > 0.0) {
+        return Err(anyhow!("--se-target-pp {}: must be finite and > 0", a.se_target_pp));
     }
     if let Some(e) = a
         .noise_percent
@@ -71,31 +93,95 @@ fn validate(a: &LoopStudyArgs) -> Result<()> {
 }
 
 fn rows(s: &LoopSetup, a: &LoopStudyArgs, placements: &[(PlacementKind, &'static str)]) -> Result<Vec<Row>> {
-    let total = (a.points.len() * placements.len()) as u64;
-    let pb = progress_bar(total, "loops");
-    let mut out = Vec::new();
+    let mut sets = Vec::new();
     for &j in &a.points {
         let m = j.min(s.case_aero_modes);
         for &(kind, name) in placements {
             let pl = choose_points(s, None, j, m, kind)?;
-            let base = LoopSpec::nominal(pl.node_ids(), m);
-            // evaluation seeds start at 1000, away from the 0..24 the spillover search trains on
-            let cells = a
-                .noise_percent
-                .iter()
-                .map(|&e| monte_carlo(&s.truth, &s.candidates, &base, e, a.seeds, 1000))
-                .collect();
-            out.push(Row {
-                placement: name,
-                nodes: pl.node_ids(),
-                cond: pl.cond_phi_j,
-                cells,
-            });
-            pb.inc(1);
+            sets.push((name, pl.node_ids(), m, pl.cond_phi_j));
         }
     }
+    let pb = progress_bar((sets.len() * a.noise_percent.len()) as u64, "cells");
+    let nodes: Vec<(Vec<u32>, usize)> = sets.iter().map(|t| (t.1.clone(), t.2)).collect();
+    let cells = table2_cells(
+        &s.truth,
+        &s.candidates,
+        &nodes,
+        &a.noise_percent,
+        &rule(a, Statistic::Branch),
+        &|| pb.inc(1),
+    );
     pb.finish_and_clear();
-    Ok(out)
+    Ok(sets
+        .into_iter()
+        .zip(cells)
+        .map(|((placement, nodes, _, cond), cells)| Row {
+            placement,
+            nodes,
+            cond,
+            cells,
+        })
+        .collect())
+}
+
+/// One line per draw of every noisy cell: what the statistics are taken over, to check them from outside.
+fn draws_csv(rows: &[Row]) -> String {
+    let o = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
+    let mut t = String::from("points,placement,noise_percent,seed,sign,first_onset,branch_speed_m_s,branch_error_percent,first_speed_m_s,first_error_percent,divergence_speed_m_s\n");
+    for r in rows {
+        for c in &r.cells {
+            for d in &c.draws {
+                t += &format!(
+                    "{},{},{},{},{},{},{},{},{},{},{}\n",
+                    c.points,
+                    r.placement,
+                    c.noise_percent,
+                    d.seed,
+                    d.sign,
+                    serde_json::to_value(d.first)
+                        .ok()
+                        .and_then(|v| v.as_str().map(String::from))
+                        .unwrap_or_default(),
+                    o(d.branch_speed_m_s),
+                    o(d.branch_error_percent),
+                    o(d.first_speed_m_s),
+                    o(d.first_error_percent),
+                    o(d.divergence_speed_m_s)
+                );
+            }
+        }
+    }
+    t
+}
+
+/// "+1.23 ± 0.21 (SE; sd 4.1), 2 other-branch / 1 divergence first of 96, cap" for a table.
+fn cell_text(c: &NoiseCell) -> String {
+    if c.stop == Stop::Deterministic {
+        return format!("{:+.2} ({})", c.mean_error_percent, onset_word(c));
+    }
+    format!(
+        "{:+.2} ± {:.2} (sd {:.2}; {} draws, {} other branch / {} divergence first{})",
+        c.mean_error_percent,
+        c.se_error_percent,
+        c.sd_error_percent,
+        c.seeds,
+        c.other_branch_first,
+        c.divergence_first,
+        if c.se_met() {
+            ""
+        } else {
+            "; cap reached, SE target not met"
+        }
+    )
+}
+
+fn onset_word(c: &NoiseCell) -> &'static str {
+    match c.draws.first().map(|d| d.first) {
+        Some(dwt::dwt_flutter::study::FirstOnset::Branch) => "branch first",
+        Some(dwt::dwt_flutter::study::FirstOnset::OtherBranch) => "another branch first",
+        Some(dwt::dwt_flutter::study::FirstOnset::Divergence) => "divergence first",
+        _ => "no instability",
+    }
 }
 
 fn cells_json(rows: &[Row]) -> serde_json::Value {
@@ -117,27 +203,39 @@ fn richer_truth(lc: &dwt::case::LoadedCase, n: usize) -> Result<Option<(Truth, C
     Ok(Some((s.truth, s.candidates)))
 }
 
-pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
-    validate(a)?;
-    let t0 = Instant::now();
-    let lc = a.case.load()?;
-    let s = setup(&lc)?;
-    let rows = rows(&s, a, &PLACEMENTS)?;
-    let dir = out_dir(&a.case.out, &s.name)?;
-    let v_ref = s.truth.start.velocity_m_s;
+/// table2.md: one row per point set, each noisy cell with its SE, its draws and what went first.
+fn table2_markdown(s: &LoopSetup, a: &LoopStudyArgs, rows: &[Row], paper: bool) -> String {
     let mut md = String::new();
+    let capped = rows.iter().flat_map(|r| &r.cells).filter(|c| !c.se_met()).count();
     let _ = writeln!(
         md,
-        "# Table 2 equivalent: {} (M {}, {}-mode truth, reference {:.2} m/s)\n\nDWT flutter speed with ideal actuation (frequency domain), mean over {} seeded mode-shape draws per noisy cell; error = mean of 100 (V_dwt/V_ref - 1) ± its standard deviation. The paper's Table 2 (reference 259 m/s by NASTRAN) beside.\n",
-        s.name, s.truth.mach, s.truth.n_modes(), v_ref, a.seeds
+        "# Table 2 equivalent: {} (M {}, {}-mode truth, reference {:.2} m/s)\n\nDWT flutter speed with ideal actuation (frequency domain). Error = 100 (V_dwt/V_ref - 1) of the branch that flutters in the truth, mean ± its standard error over the draws where that branch goes unstable first; draws that go unstable on another branch or diverge first (p-k sweep of each draw's loop over every branch, static divergence) are counted, not averaged. Draws are antithetic pairs of seeded mode-shape errors from seed {FIRST_SEED}, added 16 at a time until the SE is at most {} percentage points (at least 32, at most {} per cell). {}\n",
+        s.name,
+        s.truth.mach,
+        s.truth.n_modes(),
+        s.truth.start.velocity_m_s,
+        a.se_target_pp,
+        a.seeds,
+        if capped == 0 {
+            "Every noisy cell met the SE target.".to_string()
+        } else {
+            format!("**{capped} cells reached the cap before the SE target** (marked).")
+        }
     );
     let _ = write!(md, "| points | placement | nodes | cond |");
     for e in &a.noise_percent {
         let _ = write!(md, " {e} %: speed (m/s) | {e} %: error (%) |");
     }
-    let _ = writeln!(md, " paper speeds 0/5/10 % | paper errors (%) |");
-    let _ = writeln!(md, "|{}", "---|".repeat(4 + 2 * a.noise_percent.len() + 2));
-    for r in &rows {
+    if paper {
+        let _ = write!(md, " paper speeds 0/5/10 % | paper errors (%) |");
+    }
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "|{}",
+        "---|".repeat(4 + 2 * a.noise_percent.len() + if paper { 2 } else { 0 })
+    );
+    for r in rows {
         let _ = write!(
             md,
             "| {} | {} | {:?} | {:.2} |",
@@ -147,28 +245,44 @@ pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
             r.cond
         );
         for c in &r.cells {
-            let _ = write!(
-                md,
-                " {:.1} | {:+.2} ± {:.2} |",
-                c.mean_speed_m_s, c.mean_error_percent, c.sd_error_percent
-            );
+            let _ = write!(md, " {:.1} | {} |", c.mean_speed_m_s, cell_text(c));
         }
-        match PAPER_TABLE2.iter().find(|p| p.0 == r.nodes.len()) {
-            Some(p) => {
-                let _ = writeln!(md, " {:?} | {:?} |", p.1, p.2);
-            }
-            None => {
-                let _ = writeln!(md, " - | - |");
+        if paper {
+            match PAPER_TABLE2.iter().find(|p| p.0 == r.nodes.len()) {
+                Some(p) => {
+                    let _ = write!(md, " {:?} | {:?} |", p.1, p.2);
+                }
+                None => {
+                    let _ = write!(md, " - | - |");
+                }
             }
         }
+        let _ = writeln!(md);
     }
+    md
+}
+
+pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
+    validate(a)?;
+    let t0 = Instant::now();
+    let lc = a.case.load()?;
+    let s = setup(&lc)?;
+    let rows = rows(&s, a, &PLACEMENTS)?;
+    let dir = out_dir(&a.case.out, &s.name)?;
+    let v_ref = s.truth.start.velocity_m_s;
+    let paper = s.name == "paper-plate";
+    let md = table2_markdown(&s, a, &rows, paper);
     let mut header = vec!["points".to_string(), "placement".into(), "cond_phi_hat".into()];
     for e in &a.noise_percent {
         header.extend([
             format!("speed_m_s_{e}pct"),
             format!("mean_error_pct_{e}pct"),
             format!("sd_error_pct_{e}pct"),
+            format!("se_error_pct_{e}pct"),
             format!("mean_abs_error_pct_{e}pct"),
+            format!("draws_{e}pct"),
+            format!("other_branch_first_{e}pct"),
+            format!("divergence_first_{e}pct"),
         ]);
     }
     write_csv(
@@ -185,29 +299,44 @@ pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
                     c.mean_speed_m_s,
                     c.mean_error_percent,
                     c.sd_error_percent,
+                    c.se_error_percent,
                     c.mean_abs_error_percent,
+                    c.seeds as f64,
+                    c.other_branch_first as f64,
+                    c.divergence_first as f64,
                 ]);
             }
             v
         }),
     )?;
+    std::fs::write(dir.join("table2_draws.csv"), draws_csv(&rows))?;
     std::fs::write(dir.join("table2.md"), &md)?;
-    // One panel per placement, one colour per noise level; the paper's Table 2 (its EfI points)
-    // as markers of the same colour in both, so each panel compares with it directly.
+    // One panel per placement, one colour per noise level, bars ± 2 SE; the paper's Table 2 (its EfI
+    // points) as markers of the same colour in both, only for the paper's plate.
     let panel_series = |name: &str| {
         let mut series = Vec::new();
         for (ci, e) in a.noise_percent.iter().enumerate() {
+            let pts: Vec<(f64, f64, f64)> = rows
+                .iter()
+                .filter(|r| r.placement == name)
+                .map(|r| {
+                    let c = &r.cells[ci];
+                    (r.nodes.len() as f64, c.mean_error_percent, 2.0 * c.se_error_percent)
+                })
+                .filter(|p| p.1.is_finite() && p.2.is_finite())
+                .collect();
             series.push(Series {
                 name: format!("ours, {e} % noise"),
-                points: rows
-                    .iter()
-                    .filter(|r| r.placement == name)
-                    .map(|r| (r.nodes.len() as f64, r.cells[ci].mean_abs_error_percent))
-                    .collect(),
+                points: pts.iter().map(|p| (p.0, p.1)).collect(),
                 markers: false,
                 colour: Some(ci),
             });
-            if let Some(k) = [0.0, 5.0, 10.0].iter().position(|p| (p - e).abs() < 1e-9) {
+            series.extend(super::demo_plots::error_bars(&pts, ci));
+            if let Some(k) = [0.0, 5.0, 10.0]
+                .iter()
+                .position(|p| (p - e).abs() < 1e-9)
+                .filter(|_| paper)
+            {
                 series.push(Series {
                     name: format!("paper Table 2, {e} % noise"),
                     points: PAPER_TABLE2.iter().map(|p| (p.0 as f64, p.2[k])).collect(),
@@ -221,26 +350,31 @@ pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
     let efi = panel_series("efi");
     let spill = panel_series("spillover");
     let title = format!(
-        "{}: mean |DWT flutter-speed error| over {} seeds; top EfI points, bottom spillover-aware points",
-        s.name, a.seeds
+        "{}: mean DWT flutter-speed error (bars ± 2 SE); top EfI points, bottom spillover-aware points",
+        s.name
     );
-    let max_err = efi
+    let ys = efi
         .iter()
         .chain(&spill)
         .flat_map(|s| s.points.iter().map(|p| p.1))
-        .filter(|v| v.is_finite())
-        .fold(0.0f64, f64::max);
-    let mut top = Panel::new(&title, "points j", "EfI: mean |error| [%]", &efi);
-    let mut bottom = Panel::new("", "points j", "spillover-aware: mean |error| [%]", &spill);
-    // The same error scale in both panels, from 0.
-    top.y_range = Some((0.0, 1.05 * max_err.max(1e-3)));
+        .filter(|v| v.is_finite());
+    let (lo, hi) = ys.fold((0.0f64, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
+    let pad = 0.05 * (hi - lo).max(1e-3);
+    let mut top = Panel::new(&title, "points j", "EfI: mean error [%]", &efi);
+    let mut bottom = Panel::new("", "points j", "spillover-aware: mean error [%]", &spill);
+    // The same error scale in both panels, with zero in it.
+    top.y_range = Some((lo - pad, hi + pad));
     bottom.y_range = top.y_range;
+    top.h_lines.push(super::plot::RefLine::default());
+    bottom.h_lines.push(super::plot::RefLine::default());
     panels(&dir.join("table2.png"), 1100, &[450, 400], &[top, bottom]).map_err(|e| anyhow!("table2.png: {e}"))?;
     let elapsed = t0.elapsed().as_secs_f64();
     let out = json!({
-        "case": s.name, "reference_speed_m_s": v_ref, "truth_modes": s.truth.n_modes(), "seeds": a.seeds,
+        "case": s.name, "reference_speed_m_s": v_ref, "truth_modes": s.truth.n_modes(), "max_draws": a.seeds,
+        "se_target_pp": a.se_target_pp, "first_seed": FIRST_SEED,
+        "se_target_met": rows.iter().all(|r| r.cells.iter().all(|c| c.se_met())),
         "rows": cells_json(&rows), "elapsed_s": elapsed,
-        "files": ["table2.md", "table2.csv", "table2.png", "table2.json"],
+        "files": ["table2.md", "table2.csv", "table2_draws.csv", "table2.png", "table2.json"],
         "output_dir": dir.display().to_string(),
     });
     write_json(&dir.join("table2.json"), &out)?;
@@ -249,7 +383,7 @@ pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
     } else {
         print!("{md}");
         println!(
-            "\n{:.1} s; files in {}: table2.md, table2.csv, table2.png, table2.json",
+            "\n{:.1} s; files in {}: table2.md, table2.csv, table2_draws.csv, table2.png, table2.json",
             elapsed,
             dir.display()
         );
@@ -393,7 +527,14 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
                 delay_s: d * 1e-3,
                 ..LoopSpec::nominal(pl.node_ids(), m)
             };
-            cells.push(monte_carlo(&s.truth, &s.candidates, &base, e, a.study.seeds, 1000));
+            cells.push(monte_carlo(
+                &s.truth,
+                &s.candidates,
+                &base,
+                e,
+                &rule(&a.study, Statistic::First),
+                FIRST_SEED,
+            ));
             pb.inc(1);
         }
     }
@@ -659,6 +800,49 @@ pub struct MachStudyArgs {
     pub n_points: usize,
 }
 
+/// Fig. 7's rows: at each Mach number the truth's reference and the DWT loop's flutter speed for each
+/// placement of `n_points` points. A Mach number that cannot be done gets a row with its "error".
+pub fn mach_rows(
+    lc: &dwt::case::LoadedCase,
+    machs: &[f64],
+    n_points: usize,
+    placements: &[(PlacementKind, &'static str)],
+    progress: &dyn Fn(),
+) -> Vec<serde_json::Value> {
+    let one = |mach: f64| -> Result<serde_json::Value> {
+        let mut lm = lc.clone();
+        if let Some(aero) = lm.case.aero.as_mut() {
+            aero.mach = vec![mach];
+        }
+        if let Some(f) = lm.case.flutter.as_mut() {
+            f.mach = Some(vec![mach]);
+        }
+        let s = setup(&lm)?;
+        let j = n_points;
+        let m = j.min(s.case_aero_modes);
+        let mut row = json!({"mach": mach, "reference_speed_m_s": s.truth.start.velocity_m_s,
+            "reference_frequency_hz": s.truth.start.frequency_hz()});
+        for &(kind, name) in placements {
+            let pl = choose_points(&s, None, j, m, kind)?;
+            let spec = LoopSpec::nominal(pl.node_ids(), m);
+            let r = loops::solve(&s.truth, &s.candidates, &spec).map_err(|e| anyhow!("{e}"))?;
+            row[format!("{name}_nodes")] = json!(pl.node_ids());
+            row[format!("{name}_speed_m_s")] = json!(r.flutter_speed_m_s);
+            row[format!("{name}_frequency_hz")] = json!(r.flutter_frequency_hz);
+            row[format!("{name}_error_percent")] = json!(r.error_percent);
+        }
+        Ok(row)
+    };
+    machs
+        .iter()
+        .map(|&mach| {
+            let r = one(mach).unwrap_or_else(|e| json!({"mach": mach, "error": format!("M {mach}: {e:#}")}));
+            progress();
+            r
+        })
+        .collect()
+}
+
 pub fn run_mach(a: &MachStudyArgs) -> Result<()> {
     if let Some(m) = a.mach.iter().find(|m| !(m.is_finite() && (0.0..1.0).contains(*m))) {
         return Err(anyhow!(
@@ -668,32 +852,11 @@ pub fn run_mach(a: &MachStudyArgs) -> Result<()> {
     let t0 = Instant::now();
     let lc = a.case.load()?;
     let pb = progress_bar(a.mach.len() as u64, "Mach");
-    let mut rows = Vec::new();
-    for &mach in &a.mach {
-        let mut lm = lc.clone();
-        if let Some(aero) = lm.case.aero.as_mut() {
-            aero.mach = vec![mach];
-        }
-        if let Some(f) = lm.case.flutter.as_mut() {
-            f.mach = Some(vec![mach]);
-        }
-        let s = setup(&lm)?;
-        let j = a.n_points;
-        let m = j.min(s.case_aero_modes);
-        let mut row = json!({"mach": mach, "reference_speed_m_s": s.truth.start.velocity_m_s,
-            "reference_frequency_hz": s.truth.start.frequency_hz()});
-        for (kind, name) in PLACEMENTS {
-            let pl = choose_points(&s, None, j, m, kind)?;
-            let spec = LoopSpec::nominal(pl.node_ids(), m);
-            let r = loops::solve(&s.truth, &s.candidates, &spec).map_err(|e| anyhow!("{e}"))?;
-            row[format!("{name}_nodes")] = json!(pl.node_ids());
-            row[format!("{name}_speed_m_s")] = json!(r.flutter_speed_m_s);
-            row[format!("{name}_error_percent")] = json!(r.error_percent);
-        }
-        rows.push(row);
-        pb.inc(1);
-    }
+    let rows = mach_rows(&lc, &a.mach, a.n_points, &PLACEMENTS, &|| pb.inc(1));
     pb.finish_and_clear();
+    if let Some(e) = rows.iter().find_map(|r| r["error"].as_str()) {
+        return Err(anyhow!("{e}"));
+    }
     let name = lc.case.case.name.clone();
     let dir = out_dir(&a.case.out, &name)?;
     let col = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap_or(f64::NAN);

@@ -17,7 +17,7 @@ pub struct LoopSpec {
     pub aero_modes: usize,
     /// Pure delay between measurement and applied force (s).
     pub delay_s: f64,
-    /// Relative mode-shape error ε of Φ̂_j (0.1 = 10 %).
+    /// Relative mode-shape error ε of Φ̂_j (0.1 = 10 %; −0.1 is the antithetic draw of the same seed).
     pub shape_noise: f64,
     pub seed: u64,
     /// The truth modes (1-based) the aero model carries, when not the first `aero_modes`.
@@ -102,7 +102,8 @@ pub fn equivalence(truth: &Truth, c: &Candidates, spec: &LoopSpec) -> Result<Equ
         }
     }
     let hat = phi_j.select_columns(&idx);
-    let hat = if spec.shape_noise > 0.0 {
+    // a negative ε is the antithetic draw of the same seed, Φ ∘ (1 − |ε| N)
+    let hat = if spec.shape_noise != 0.0 {
         perturbed_shapes_at(&hat, &spec.points, spec.shape_noise, spec.seed)
     } else {
         hat

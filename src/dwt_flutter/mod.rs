@@ -5,7 +5,9 @@
 //! `loops` solves one loop, `study` the paper's tables and figures.
 
 pub mod actuation;
+pub mod delay_budget;
 pub mod loops;
+pub mod mc_stats;
 pub mod path_pk;
 pub mod point;
 pub mod study;

@@ -1,0 +1,65 @@
+//! Issue 19 item 7: `dwt demo` on cases it was not written for (the built-in Goland wing and the corpus's
+//! swept plate, tests/data/corpus/swept-plate.toml) writes a report with none of the paper plate's text or
+//! columns, no non-finite number, and a "Stages that failed" section naming each stage that failed (exit
+//! status 3), or none (status 0). Few draws per cell and one Mach number keep it short.
+
+use serde_json::Value;
+use std::process::Command;
+
+fn demo(case: &str, mach: &str) {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_dwt"))
+        .args(["demo", case, "--seeds", "16", "--mach", mach, "--json", "-o"])
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    let code = out.status.code();
+    assert!(matches!(code, Some(0) | Some(3)), "{case}: status {code:?}: {err}");
+    let js: Value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{case}: {e}: {err}"));
+    let report = std::fs::read_to_string(tmp.path().join("report.md")).unwrap();
+    for paper_only in ["259 m/s", "33 mm", "545 m/s", "paper 0 %", "NASTRAN", "ZONA6"] {
+        assert!(!report.contains(paper_only), "{case}: the report says \"{paper_only}\"");
+    }
+    // no non-finite number in the text (words such as "inflow" are not numbers)
+    for w in report.split(|c: char| !(c.is_alphanumeric() || c == '.' || c == '-' || c == '+')) {
+        let t = w.trim_matches(|c| c == '.' || c == '+' || c == '-').to_lowercase();
+        assert!(
+            t != "nan" && t != "inf" && t != "infinity",
+            "{case}: \"{w}\" in the report"
+        );
+    }
+    let failed = js["stages_failed"].as_array().unwrap();
+    if failed.is_empty() {
+        assert_eq!(code, Some(0), "{case}");
+        assert!(!report.contains("Stages that failed"));
+    } else {
+        assert_eq!(code, Some(3), "{case}: stages failed but status {code:?}");
+        assert!(report.contains("## Stages that failed"), "{case}");
+        assert!(err.contains("stage(s) failed"), "{case}: stderr {err}");
+        for f in failed {
+            let stage = f["stage"].as_str().unwrap();
+            assert!(report.contains(stage), "{case}: the report does not name {stage}");
+        }
+    }
+    // the claims about the built DwtLoop are the measured ones
+    if let Some(checks) = js["fmu_checks"].as_array() {
+        let g: Vec<f64> = checks.iter().map(|c| c["growth_rate_1_s"].as_f64().unwrap()).collect();
+        assert!(g.iter().all(|g| g.is_finite()), "{case}: {g:?}");
+        assert_eq!(report.contains("# decays"), g[0] < 0.0, "{case}: {g:?}");
+        assert_eq!(report.contains("# grows"), g[1] > 0.0, "{case}: {g:?}");
+    }
+}
+
+#[test]
+fn demo_on_the_goland_wing_writes_an_honest_report() {
+    demo("goland-wing", "0.0");
+}
+
+#[test]
+fn demo_on_the_swept_plate_writes_an_honest_report() {
+    demo(
+        &format!("{}/tests/data/corpus/swept-plate.toml", env!("CARGO_MANIFEST_DIR")),
+        "0.3",
+    );
+}
