@@ -61,7 +61,7 @@ fn spillover_placement_meets_the_targets_on_a_richer_truth_and_under_noise() {
         "points",
         "paper-plate",
         "--seeds",
-        "20",
+        "400",
         "--noise-percent",
         "0,10",
     ]);
