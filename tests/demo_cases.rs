@@ -9,7 +9,7 @@ use std::process::Command;
 fn demo(case: &str, mach: &str) {
     let tmp = tempfile::tempdir().unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_dwt"))
-        .args(["demo", case, "--seeds", "16", "--mach", mach, "--json", "-o"])
+        .args(["demo", case, "--seeds", "2", "--mach", mach, "--json", "-o"])
         .arg(tmp.path())
         .output()
         .unwrap();

@@ -106,6 +106,24 @@ fn f2(v: Option<f64>) -> String {
     v.filter(|v| v.is_finite()).map_or("none".into(), |v| format!("{v:.2}"))
 }
 
+/// A standard error, or why there is none (fewer than two seeds).
+fn se_text(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2}")
+    } else {
+        "n/a (one seed)".into()
+    }
+}
+
+/// A speed (m/s) to one decimal, or "none".
+fn f1(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.1}")
+    } else {
+        "none".into()
+    }
+}
+
 fn pct(v: f64) -> String {
     if v.is_finite() {
         format!("{v:+.2} %")
@@ -742,13 +760,13 @@ fn table2_section(
     let cell = |j: usize, e: f64| cells.iter().find(|c| c.points == j && c.noise_percent == e);
     let text = |c: &NoiseCell| {
         if c.stop == Stop::Deterministic {
-            format!("{:.1} ({})", c.mean_speed_m_s, pct(c.mean_error_percent))
+            format!("{} ({})", f1(c.mean_speed_m_s), pct(c.mean_error_percent))
         } else {
             format!(
-                "{:.1} ({} ± {:.2}; {} draws, {} other branch / {} divergence first{})",
-                c.mean_speed_m_s,
+                "{} ({} ± {}; {} draws, {} other branch / {} divergence first{})",
+                f1(c.mean_speed_m_s),
                 pct(c.mean_error_percent),
-                c.se_error_percent,
+                se_text(c.se_error_percent),
                 c.seeds,
                 c.other_branch_first,
                 c.divergence_first,
@@ -987,9 +1005,9 @@ fn delay_section(body: &mut Report, pk: &[(f64, Onset)], cells: &[NoiseCell], b:
                     .find(|c| c.delay_s == *d && c.noise_percent == *e)
                     .map_or("-".into(), |c| {
                         format!(
-                            "{} ± {:.2} ({} of {} draws another branch first{})",
+                            "{} ± {} ({} of {} draws another branch first{})",
                             pct(c.first_mean_error_percent),
-                            c.first_se_error_percent,
+                            se_text(c.first_se_error_percent),
                             c.other_branch_first,
                             c.seeds,
                             if c.se_met() { "" } else { "; **cap reached**" }

@@ -160,9 +160,13 @@ fn cell_text(c: &NoiseCell) -> String {
         return format!("{:+.2} ({})", c.mean_error_percent, onset_word(c));
     }
     format!(
-        "{:+.2} ± {:.2} (sd {:.2}; {} draws, {} other branch / {} divergence first{})",
+        "{:+.2} ± {} (sd {:.2}; {} draws, {} other branch / {} divergence first{})",
         c.mean_error_percent,
-        c.se_error_percent,
+        if c.se_error_percent.is_finite() {
+            format!("{:.2}", c.se_error_percent)
+        } else {
+            "n/a (one seed)".to_string()
+        },
         c.sd_error_percent,
         c.seeds,
         c.other_branch_first,
