@@ -8,6 +8,7 @@ pub mod exciters;
 pub mod flutter;
 pub mod fmi;
 pub mod fmu_package;
+pub mod identify;
 pub mod limits;
 pub mod linalg;
 pub mod lti;
