@@ -41,6 +41,8 @@ fn main() -> ExitCode {
         Command::Flutter(a) => cli::flutter::run(a),
         Command::Place(a) => cli::placement::run(a),
         Command::Loop(a) => cli::dwt_loop::run(a),
+        Command::Test(a) => cli::test_campaign::run(a),
+        Command::Identify(a) => cli::identify_csv::run(a),
         Command::AeroCoefficients(a) => cli::aero::coefficients(a),
     };
     match result {

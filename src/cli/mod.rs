@@ -6,6 +6,7 @@ pub mod demo;
 mod demo_plots;
 pub mod dwt_loop;
 pub mod flutter;
+pub mod identify_csv;
 pub mod loop_checks;
 pub mod loop_methods;
 pub mod loop_plots;
@@ -20,6 +21,8 @@ pub mod rig_report;
 pub mod study;
 pub mod sweep;
 pub mod sweep_plot;
+pub mod test_campaign;
+mod test_campaign_plot;
 
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
@@ -69,6 +72,11 @@ pub enum Command {
     Flutter(flutter::FlutterArgs),
     /// The DWT's flutter speed for j points against the reference (frequency domain, ideal actuation).
     Loop(dwt_loop::LoopArgs),
+    /// A flutter-test campaign on the time-domain loop: identify damping at subcritical speeds, predict
+    /// the onset with its interval before reaching it.
+    Test(test_campaign::TestArgs),
+    /// Modal identification and flutter-onset prediction from recorded point responses (CSV, one per speed).
+    Identify(identify_csv::IdentifyArgs),
     /// Where the j sensors/exciters go: effective independence (paper Sect. 3) or nodes by hand.
     Place(placement::PlaceArgs),
     /// Rigid pitch/plunge CL, CM of a case's aero mesh (for cross-checks against other codes).

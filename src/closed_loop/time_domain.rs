@@ -254,6 +254,12 @@ impl TimeLoop {
         self.w.sample
     }
 
+    /// Forces (N, one per point) added to the force references from the next sample on, until changed: the
+    /// exciters' random forcing of a flutter test (src/identify/campaign.rs). Zero after `start`.
+    pub fn set_excitation(&mut self, force_n: &[f64]) {
+        self.w.excitation.copy_from_slice(&force_n[..self.j]);
+    }
+
     /// Change the air density between samples (a tunable parameter of the loop FMU).
     pub fn set_density(&mut self, density_kg_m3: f64) {
         self.aero.density_kg_m3 = density_kg_m3;
@@ -424,6 +430,9 @@ impl TimeLoop {
             }
         } else {
             w.fb.copy_from_slice(fref);
+        }
+        for (f, x) in w.fb.iter_mut().zip(&w.excitation) {
+            *f += x;
         }
         // shift register: what was written `ago` samples before this one (0: this sample's reference)
         let line = self.delay_samples + self.latency as usize;
@@ -648,6 +657,8 @@ struct Work {
     noise: Vec<f64>,
     noise_for: Option<u64>,
     rng: ChaCha8Rng,
+    /// Forces added to the references (`set_excitation`).
+    excitation: Vec<f64>,
 }
 
 impl Work {
@@ -672,6 +683,7 @@ impl Work {
             noise: vec![0.0; 3 * j],
             noise_for: None,
             rng: ChaCha8Rng::seed_from_u64(seed),
+            excitation: vec![0.0; j],
         }
     }
 }

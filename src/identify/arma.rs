@@ -70,9 +70,7 @@ mod tests {
     #[test]
     fn ar_roots_of_two_damped_sinusoids_are_their_poles() {
         let z = [Complex::from_polar(0.98, 0.2), Complex::from_polar(0.95, 0.7)];
-        let data: Vec<f64> = (0..400)
-            .map(|k| z[0].powi(k).re + 0.7 * z[1].powi(k).im)
-            .collect();
+        let data: Vec<f64> = (0..400).map(|k| z[0].powi(k).re + 0.7 * z[1].powi(k).im).collect();
         let rec = PointRecord::new(1.0, 1, data).unwrap();
         let (_, roots) = fit(&rec, 4).unwrap();
         for zi in z {

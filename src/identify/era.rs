@@ -62,7 +62,11 @@ pub fn era(blocks: &[DMatrix<f64>], rows: usize, order: usize) -> Result<Realisa
     let sv: Vec<f64> = idx.iter().map(|&i| svd.singular_values[i]).collect();
     let n = order.min(sv.iter().filter(|s| **s > sv[0] * 1e-13).count());
     if n == 0 {
-        return Err(invalid("record", "all zero", "the response is zero: nothing to identify"));
+        return Err(invalid(
+            "record",
+            "all zero",
+            "the response is zero: nothing to identify",
+        ));
     }
     let un = DMatrix::from_fn(rows * p, n, |r, c| u[(r, idx[c])]);
     let vn = DMatrix::from_fn(cols * q, n, |r, c| vt[(idx[c], r)]);
@@ -82,7 +86,9 @@ pub fn era(blocks: &[DMatrix<f64>], rows: usize, order: usize) -> Result<Realisa
     for (k, z) in eig.iter().enumerate() {
         let m = &ac - DMatrix::<Complex<f64>>::identity(n, n) * *z;
         let s = m.svd(false, true);
-        let vt = s.v_t.ok_or_else(|| IdentifyError::Numerical("eigenvector SVD failed".into()))?;
+        let vt = s
+            .v_t
+            .ok_or_else(|| IdentifyError::Numerical("eigenvector SVD failed".into()))?;
         let last = (0..s.singular_values.len())
             .min_by(|&x, &y| s.singular_values[x].total_cmp(&s.singular_values[y]))
             .unwrap_or(0);
@@ -116,7 +122,10 @@ mod tests {
     #[test]
     fn era_recovers_two_modes_of_a_sampled_decay() {
         let dt = 0.01;
-        let s = [Complex::new(-0.3, 2.0 * std::f64::consts::PI * 3.0), Complex::new(-0.1, 2.0 * std::f64::consts::PI * 7.0)];
+        let s = [
+            Complex::new(-0.3, 2.0 * std::f64::consts::PI * 3.0),
+            Complex::new(-0.1, 2.0 * std::f64::consts::PI * 7.0),
+        ];
         let blocks: Vec<DMatrix<f64>> = (0..200)
             .map(|k| {
                 let t = k as f64 * dt;

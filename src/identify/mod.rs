@@ -7,6 +7,7 @@
 //! and tracks them between test points, `predict` extrapolates damping and flutter margins to the onset.
 
 pub mod arma;
+pub mod campaign;
 pub mod era;
 pub mod margin;
 pub mod modes;

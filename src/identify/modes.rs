@@ -71,17 +71,16 @@ pub struct Selection {
 }
 
 pub fn physical(r: &Realisation, dt_s: f64, sel: &Selection) -> Vec<Mode> {
-    let modes: Vec<(Mode, f64)> = r
-        .z
-        .iter()
-        .zip(&r.shapes)
-        .zip(&r.participation)
-        .filter(|((z, _), _)| z.im > 0.0 && z.norm() > 0.0)
-        .map(|((z, sh), p)| (Mode::from_pole(z.ln() / dt_s, sh.clone(), *p), *p))
-        .filter(|(m, _)| {
-            m.frequency_hz >= sel.band_hz.0 && m.frequency_hz <= sel.band_hz.1 && m.damping_ratio < sel.max_damping
-        })
-        .collect();
+    let modes: Vec<(Mode, f64)> =
+        r.z.iter()
+            .zip(&r.shapes)
+            .zip(&r.participation)
+            .filter(|((z, _), _)| z.im > 0.0 && z.norm() > 0.0)
+            .map(|((z, sh), p)| (Mode::from_pole(z.ln() / dt_s, sh.clone(), *p), *p))
+            .filter(|(m, _)| {
+                m.frequency_hz >= sel.band_hz.0 && m.frequency_hz <= sel.band_hz.1 && m.damping_ratio < sel.max_damping
+            })
+            .collect();
     let top = modes.iter().map(|(_, p)| *p).fold(0.0, f64::max);
     let mut out: Vec<Mode> = modes
         .into_iter()

@@ -167,13 +167,31 @@ pub fn predict(samples: &[Sample], e: &Extrapolation) -> Result<Prediction, Iden
             draws[((p * (draws.len() - 1) as f64).round() as usize).min(draws.len() - 1)]
         }
     };
+    let alt = draws_alt(&sorted, used.len(), e, degree);
+    let (mut lo, mut hi) = (q(0.025), q(0.975));
+    if let Some(v) = alt {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
     Ok(Prediction {
         velocity_m_s: best.as_ref().map(|b| b.0),
-        interval_m_s: (q(0.025), q(0.975)),
+        interval_m_s: (lo, hi),
         coefficients: best.map(|b| b.1).unwrap_or_default(),
         abscissa: e.abscissa,
         degree,
     })
+}
+
+/// The onset of the same fit through one point more (None when there is none): the fit's sensitivity to
+/// the points it takes, which widens the bootstrap interval (the replicates' scatter misses the model's
+/// own error).
+fn draws_alt(sorted: &[Sample], used: usize, e: &Extrapolation, degree: usize) -> Option<f64> {
+    if sorted.len() <= used {
+        return None;
+    }
+    let more = &sorted[sorted.len() - used - 1..];
+    let pts: Vec<(f64, f64)> = more.iter().map(|s| (s.velocity_m_s, s.mean())).collect();
+    onset(&pts, e, degree).map(|o| o.0)
 }
 
 /// The next speed that keeps `margin` (a fraction) below the lower end of the predicted interval.
@@ -244,6 +262,9 @@ mod tests {
             velocity_m_s: 50.0,
             replicates: vec![0.01],
         }];
-        assert!(predict(&s, &ext(Abscissa::Speed, 1)).unwrap_err().to_string().contains("test points"));
+        assert!(predict(&s, &ext(Abscissa::Speed, 1))
+            .unwrap_err()
+            .to_string()
+            .contains("test points"));
     }
 }

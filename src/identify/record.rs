@@ -52,7 +52,7 @@ impl Default for IdentifySettings {
             lags: 160,
             selection: Selection {
                 band_hz: (1.0, 150.0),
-                max_damping: 0.2,
+                max_damping: 0.5,
                 min_participation: 0.02,
             },
         }

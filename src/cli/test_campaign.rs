@@ -1,0 +1,282 @@
+//! `dwt test CASE`: a flutter-test campaign on the time-domain DWT loop (controlled exciters, the case's
+//! delay and sensor noise): test points at rising speed up to `--up-to` × the predicted onset, modes
+//! identified at each, the onset predicted with its 95 % interval, the loop's eigenvalue answer beside it
+//! (src/identify/campaign.rs, docs/identify.md).
+
+use super::{output, CaseArgs};
+use anyhow::{anyhow, Result};
+use clap::{Args, ValueEnum};
+use dwt::closed_loop::time_domain::TimeLoop;
+use dwt::closed_loop::{self, SignalPath};
+use dwt::dwt_flutter::LoopSpec;
+use dwt::identify::campaign::{self, Campaign, CampaignSettings, Method, Rig};
+use dwt::identify::record::Excitation;
+use serde_json::json;
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+pub enum ExcitationArg {
+    /// Free decay after a pluck (ERA on the response).
+    Pluck,
+    /// Band-limited random forces added to the force references (ERA on output correlations).
+    Random,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// Damping ratio of the critical mode against speed.
+    Damping,
+    /// Zimmerman-Weissenburger margin of the coupling pair against dynamic pressure.
+    Margin,
+    /// Discrete-time margin of the pair's AR roots against dynamic pressure.
+    Arma,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+pub enum ActuationArg {
+    Ideal,
+    Controlled,
+}
+
+#[derive(Args)]
+pub struct TestArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Test points stop below this fraction of the predicted onset, inside (0, 1).
+    #[arg(long, default_value_t = 0.9)]
+    pub up_to: f64,
+    #[arg(long, value_enum, default_value_t = ExcitationArg::Pluck)]
+    pub excitation: ExcitationArg,
+    /// Record length per pluck, or of the whole random record, s.
+    #[arg(long, default_value_t = 2.0)]
+    pub record_s: f64,
+    /// Sensor noise, percent of each sensor's noise-free RMS.
+    #[arg(long, default_value_t = 5.0)]
+    pub noise_percent: f64,
+    #[arg(long, value_enum, default_value_t = MethodArg::Margin)]
+    pub method: MethodArg,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Most test points.
+    #[arg(long, default_value_t = 8)]
+    pub points: usize,
+    /// Replicates per test point (plucks, or segments of the random record).
+    #[arg(long, default_value_t = 4)]
+    pub replicates: usize,
+    #[arg(long, value_enum, default_value_t = ActuationArg::Controlled)]
+    pub actuation: ActuationArg,
+    /// Also write each test point's first record as CSV (time and point_displacement[i], as the DwtLoop
+    /// FMU's outputs under fmpy), for `dwt identify`.
+    #[arg(long)]
+    pub write_records: bool,
+}
+
+pub fn settings(a: &TestArgs) -> CampaignSettings {
+    CampaignSettings {
+        excitation: match a.excitation {
+            ExcitationArg::Pluck => Excitation::Pluck,
+            ExcitationArg::Random => Excitation::Random,
+        },
+        record_s: a.record_s,
+        sensor_noise: a.noise_percent / 100.0,
+        seed: a.seed,
+        up_to: a.up_to,
+        method: match a.method {
+            MethodArg::Damping => Method::Damping,
+            MethodArg::Margin => Method::Margin,
+            MethodArg::Arma => Method::Arma,
+        },
+        max_points: a.points,
+        replicates: a.replicates,
+        ..CampaignSettings::default()
+    }
+}
+
+pub fn run(a: &TestArgs) -> Result<()> {
+    let st = settings(a);
+    // bad flags before the (slow) loop setup
+    st.validate().map_err(|e| anyhow!("{e}"))?;
+    let lc = a.case.load()?;
+    let s = super::dwt_loop::setup(&lc)?;
+    let sec = &s.section;
+    let j = sec.nodes.as_ref().map_or(sec.points, |n| n.len());
+    let m = sec
+        .aero_mode_list
+        .as_ref()
+        .map(|l| l.len())
+        .or(sec.modes)
+        .unwrap_or(j.min(s.case_aero_modes));
+    let placement = dwt::pipeline::dwt_loop::choose_points(&s, sec.nodes.as_deref(), j, m, sec.placement)
+        .map_err(|e| anyhow!("{e}"))?;
+    let spec = LoopSpec {
+        points: placement.node_ids(),
+        aero_modes: m,
+        delay_s: sec.delay_ms * 1e-3,
+        shape_noise: 0.0,
+        seed: a.seed,
+        aero_mode_list: sec.aero_mode_list.clone(),
+    };
+    let aero = s.loop_aero_for(&spec).map_err(|e| anyhow!("{e}"))?;
+    let path = SignalPath::delay(spec.delay_s);
+    let (lin, discrete) = match a.actuation {
+        ActuationArg::Controlled => {
+            let (rig, d) = s.loop_controller(&spec).map_err(|e| anyhow!("{e}"))?;
+            let lin = closed_loop::controlled(&s.truth, &s.candidates, &spec, &aero, path, &rig, &d.controller)
+                .map_err(|e| anyhow!("{e}"))?;
+            (lin, Some(d.discrete))
+        }
+        ActuationArg::Ideal => (
+            closed_loop::ideal(&s.truth, &s.candidates, &spec, &aero, path).map_err(|e| anyhow!("{e}"))?,
+            None,
+        ),
+    };
+    let v = &s.truth.settings.velocities_m_s;
+    let eigen = lin
+        .onset(v[0], v[v.len() - 1], 80)
+        .map_err(|e| anyhow!("the loop's eigenvalues: {e}"))?;
+    let step_s = discrete.as_ref().map_or(1e-4, |d| d.step_s);
+    let time = TimeLoop::new(&lin, discrete.as_ref(), step_s).map_err(|e| anyhow!("{e}"))?;
+    let mut rig = Rig { time, linear: &lin };
+    let pre_test = s.truth.start.velocity_m_s;
+    let c = campaign::run(&mut rig, pre_test, &st).map_err(|e| anyhow!("{e}"))?;
+    let eigen_v = eigen.map(|o| o.velocity_m_s);
+    let dir = output::out_dir(&a.case.out, &s.name)?;
+    let png = dir.join("test_campaign.png");
+    super::test_campaign_plot::plot(&png, &s.name, &c, eigen_v, &st).map_err(|e| anyhow!("{e}"))?;
+    let mut out = report(&s.name, &c, eigen_v, pre_test, &spec.points);
+    let mut files = vec!["test_campaign.json".to_string(), "test_campaign.png".to_string()];
+    if a.write_records {
+        for (i, p) in c.points.iter().enumerate() {
+            if let Some(r) = &p.first_record {
+                let name = format!("test_point_{}_{:.2}_m_s.csv", i + 1, p.velocity_m_s);
+                write_record(&dir.join(&name), r)?;
+                files.push(name);
+            }
+        }
+    }
+    out["files"] = json!(files);
+    output::write_json(&dir.join("test_campaign.json"), &out)?;
+    if a.case.json {
+        output::print_json(&out);
+        return Ok(());
+    }
+    print_text(&out);
+    println!("files in {}: {}", dir.display(), files.join(", "));
+    Ok(())
+}
+
+/// A record in the CSV form fmpy writes for the DwtLoop FMU's outputs.
+fn write_record(path: &std::path::Path, r: &dwt::identify::record::PointRecord) -> Result<()> {
+    use std::fmt::Write as _;
+    let mut text = String::from("\"time\"");
+    for i in 0..r.n_points {
+        let _ = write!(text, ",\"point_displacement[{}]\"", i + 1);
+    }
+    text.push('\n');
+    for (k, row) in r.data.chunks(r.n_points).enumerate() {
+        let _ = write!(text, "{}", k as f64 * r.step_s);
+        for x in row {
+            let _ = write!(text, ",{x:e}");
+        }
+        text.push('\n');
+    }
+    std::fs::write(path, text).map_err(|e| anyhow!("writing {}: {e}", path.display()))
+}
+
+/// The campaign as JSON: the prediction asked for with its interval and the eigenvalue answer beside
+/// it, every method's prediction, and the test points.
+pub fn report(
+    name: &str,
+    c: &Campaign,
+    eigen_m_s: Option<f64>,
+    pre_test_m_s: f64,
+    points: &[u32],
+) -> serde_json::Value {
+    let p = c.prediction();
+    let pv = p.and_then(|p| p.velocity_m_s);
+    let pred = |p: &Option<dwt::identify::predict::Prediction>| {
+        json!({
+            "predicted_flutter_speed_m_s": p.as_ref().and_then(|p| p.velocity_m_s),
+            "interval_95_m_s": p.as_ref().map(|p| [p.interval_m_s.0, p.interval_m_s.1]),
+            "error_percent": p.as_ref().and_then(|p| p.velocity_m_s).zip(eigen_m_s).map(|(a, b)| 100.0 * (a / b - 1.0)),
+        })
+    };
+    json!({
+        "case": name,
+        "loop_points": points,
+        "method": c.method,
+        "excitation": c.settings.excitation,
+        "noise_percent": 100.0 * c.settings.sensor_noise,
+        "record_s": c.settings.record_s,
+        "seed": c.settings.seed,
+        "up_to": c.settings.up_to,
+        "predicted_flutter_speed_m_s": pv,
+        "interval_95_m_s": p.map(|p| [p.interval_m_s.0, p.interval_m_s.1]),
+        "eigen_flutter_speed_m_s": eigen_m_s,
+        "error_percent": pv.zip(eigen_m_s).map(|(a, b)| 100.0 * (a / b - 1.0)),
+        "interval_covers_eigen": p.zip(eigen_m_s).map(|(p, e)| p.interval_m_s.0 <= e && e <= p.interval_m_s.1),
+        "next_safe_speed_m_s": p.and_then(|p| dwt::identify::predict::next_safe_speed(p, 1.0 - c.settings.up_to)),
+        "pre_test_flutter_speed_m_s": pre_test_m_s,
+        "critical_mode": c.critical_mode + 1,
+        "partner_mode": c.partner_mode.map(|k| k + 1),
+        "methods": {
+            "damping_speed": pred(&c.damping_speed),
+            "damping_dynamic_pressure": pred(&c.damping_pressure),
+            "margin": pred(&c.margin),
+            "arma": pred(&c.arma),
+        },
+        "stopped_because": c.stopped_because,
+        "test_points": c.points,
+    })
+}
+
+fn print_text(out: &serde_json::Value) {
+    let f = |k: &str| out[k].as_f64().map_or("none".to_string(), |v| format!("{v:.2}"));
+    println!(
+        "{}: {} test points, {} excitation, {} % noise, method {}",
+        out["case"].as_str().unwrap_or(""),
+        out["test_points"].as_array().map_or(0, |a| a.len()),
+        out["excitation"].as_str().unwrap_or(""),
+        out["noise_percent"],
+        out["method"].as_str().unwrap_or("")
+    );
+    for p in out["test_points"].as_array().into_iter().flatten() {
+        let modes: Vec<String> = p["modes"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .zip(p["eigen"].as_array().into_iter().flatten())
+            .map(|(m, e)| {
+                format!(
+                    "{:.3} Hz ζ {:.4} (eig {:.3} Hz ζ {:.4})",
+                    m["frequency_hz"].as_f64().unwrap_or(f64::NAN),
+                    m["damping_ratio"].as_f64().unwrap_or(f64::NAN),
+                    e["frequency_hz"].as_f64().unwrap_or(f64::NAN),
+                    e["damping_ratio"].as_f64().unwrap_or(f64::NAN)
+                )
+            })
+            .collect();
+        println!(
+            "  {:.2} m/s: {}",
+            p["velocity_m_s"].as_f64().unwrap_or(f64::NAN),
+            modes.join("; ")
+        );
+    }
+    let iv = out["interval_95_m_s"].as_array().map_or("none".to_string(), |a| {
+        format!(
+            "[{:.2}, {:.2}]",
+            a[0].as_f64().unwrap_or(f64::NAN),
+            a[1].as_f64().unwrap_or(f64::INFINITY)
+        )
+    });
+    println!(
+        "predicted flutter speed {} m/s, 95 % interval {iv} m/s; the loop's eigenvalues: {} m/s (error {} %)",
+        f("predicted_flutter_speed_m_s"),
+        f("eigen_flutter_speed_m_s"),
+        f("error_percent")
+    );
+    println!(
+        "next safe speed {} m/s; {}",
+        f("next_safe_speed_m_s"),
+        out["stopped_because"].as_str().unwrap_or("")
+    );
+}

@@ -1,0 +1,126 @@
+//! The campaign's figure: damping ratio of the tracked modes and the coupling pair's flutter margin against
+//! speed, the identified points beside the loop's eigenvalues, the fits, the prediction and the eigen answer.
+
+use super::plot::{panels, Panel, RefLine, Series};
+use dwt::identify::campaign::{Campaign, CampaignSettings};
+use dwt::identify::predict::{fitted, Abscissa, Extrapolation, Prediction};
+use std::path::Path;
+
+fn curve(p: &Prediction, c: &Campaign, s: &CampaignSettings, density: f64, v_hi: f64) -> Vec<(f64, f64)> {
+    let e = Extrapolation {
+        abscissa: p.abscissa,
+        degree: p.degree,
+        last: 5,
+        reach: 2.0,
+        bootstrap: 0,
+        seed: s.seed,
+        density_kg_m3: density,
+    };
+    let v_last = c.points.iter().map(|t| t.velocity_m_s).fold(0.0, f64::max);
+    let v_lo = c.points.first().map_or(0.0, |t| t.velocity_m_s);
+    (0..=60)
+        .map(|i| {
+            let v = v_lo + (v_hi - v_lo) * i as f64 / 60.0;
+            (v, fitted(p, &e, v_last, v))
+        })
+        .collect()
+}
+
+pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &CampaignSettings) -> Result<(), String> {
+    let n_modes = c.points.first().map_or(0, |p| p.modes.len());
+    let pred = c.prediction().and_then(|p| p.velocity_m_s);
+    let v_hi = pred.unwrap_or(0.0).max(eigen_m_s.unwrap_or(0.0)) * 1.05;
+    let mut damping = Vec::new();
+    for k in 0..n_modes {
+        let id: Vec<(f64, f64)> = c
+            .points
+            .iter()
+            .filter_map(|p| p.modes[k].as_ref().map(|m| (p.velocity_m_s, m.damping_ratio)))
+            .collect();
+        let eig: Vec<(f64, f64)> = c
+            .points
+            .iter()
+            .filter_map(|p| p.eigen[k].as_ref().map(|m| (p.velocity_m_s, m.damping_ratio)))
+            .collect();
+        let f0 = c.points[0].modes[k].as_ref().map_or(f64::NAN, |m| m.frequency_hz);
+        damping.push(Series {
+            name: format!("mode {} ({f0:.1} Hz) identified", k + 1),
+            points: id,
+            markers: true,
+            colour: Some(k),
+        });
+        damping.push(Series {
+            name: format!("mode {} loop eigenvalues", k + 1),
+            points: eig,
+            markers: false,
+            colour: Some(k),
+        });
+    }
+    // the fit's density is the one the prediction used; ζ(V) fits do not need it
+    let density = 1.225;
+    if let Some(p) = &c.damping_speed {
+        if p.abscissa == Abscissa::Speed {
+            damping.push(Series {
+                name: format!("fit, mode {}", c.critical_mode + 1),
+                points: curve(p, c, s, density, v_hi),
+                markers: false,
+                colour: Some(7),
+            });
+        }
+    }
+    let margin: Vec<Series> = vec![Series {
+        name: "ZW flutter margin (scaled)".into(),
+        points: {
+            let scale = c
+                .points
+                .iter()
+                .flat_map(|p| p.zw_margin.iter())
+                .map(|x| x.abs())
+                .fold(0.0, f64::max)
+                .max(f64::MIN_POSITIVE);
+            c.points
+                .iter()
+                .filter(|p| !p.zw_margin.is_empty())
+                .map(|p| {
+                    (
+                        p.velocity_m_s,
+                        p.zw_margin.iter().sum::<f64>() / p.zw_margin.len() as f64 / scale,
+                    )
+                })
+                .collect()
+        },
+        markers: true,
+        colour: Some(5),
+    }];
+    let mut v_lines = Vec::new();
+    if let Some(v) = pred {
+        v_lines.push(RefLine {
+            value: v,
+            label: format!("predicted {v:.1}"),
+        });
+    }
+    if let Some(e) = eigen_m_s {
+        v_lines.push(RefLine {
+            value: e,
+            label: format!("eigen {e:.1}"),
+        });
+    }
+    let title = format!(
+        "{name}: flutter test campaign ({:?}, {:.0} % noise, method {:?})",
+        s.excitation,
+        100.0 * s.sensor_noise,
+        s.method
+    );
+    let mut p1 = Panel::new(&title, "flow velocity (m/s)", "damping ratio ζ", &damping);
+    p1.h_lines = vec![RefLine {
+        value: 0.0,
+        label: String::new(),
+    }];
+    p1.v_lines = v_lines.clone();
+    p1.x_range = Some((0.0f64.max(c.points[0].velocity_m_s * 0.9), v_hi));
+    let mut p2 = Panel::new("", "flow velocity (m/s)", "ZW margin / max", &margin);
+    p2.h_lines = p1.h_lines.clone();
+    p2.v_lines = v_lines;
+    p2.x_range = p1.x_range;
+    panels(path, 1100, &[520, 300], &[p1, p2])
+}
