@@ -127,7 +127,7 @@ pub fn record_of(t: &Table, path: &Path, prefix: &str) -> Result<(PointRecord, O
     let dt = t.rows[1][ti] - t.rows[0][ti];
     let n = t.rows.len();
     let span = t.rows[n - 1][ti] - t.rows[0][ti];
-    if !(dt > 0.0) || ((span / (n - 1) as f64) / dt - 1.0).abs() > 1e-6 {
+    if dt.is_nan() || dt <= 0.0 || ((span / (n - 1) as f64) / dt - 1.0).abs() > 1e-6 {
         return Err(anyhow!(
             "{}: column time must rise by a fixed step (first step {dt} s, mean {} s)",
             path.display(),

@@ -386,7 +386,7 @@ pub fn predictions(points: &mut [TestPoint], s: &CampaignSettings, density: f64,
                     .iter()
                     .filter_map(|r| r[k].as_ref().map(|m| m.damping_ratio))
                     .collect();
-                (!r.is_empty()).then(|| Sample {
+                (!r.is_empty()).then_some(Sample {
                     velocity_m_s: p.velocity_m_s,
                     replicates: r,
                 })

@@ -129,10 +129,12 @@ pub fn predict(samples: &[Sample], e: &Extrapolation) -> Result<Prediction, Iden
             "an extrapolation needs at least 2 test points",
         ));
     }
-    if let Some(s) = samples
-        .iter()
-        .find(|s| s.replicates.is_empty() || s.replicates.iter().any(|r| !r.is_finite()) || !(s.velocity_m_s > 0.0))
-    {
+    if let Some(s) = samples.iter().find(|s| {
+        s.replicates.is_empty()
+            || s.replicates.iter().any(|r| !r.is_finite())
+            || s.velocity_m_s.is_nan()
+            || s.velocity_m_s <= 0.0
+    }) {
         return Err(invalid(
             "test point",
             format!("{} m/s: {:?}", s.velocity_m_s, s.replicates),
@@ -197,7 +199,7 @@ fn draws_alt(sorted: &[Sample], used: usize, e: &Extrapolation, degree: usize) -
 /// The next speed that keeps `margin` (a fraction) below the lower end of the predicted interval.
 pub fn next_safe_speed(p: &Prediction, margin: f64) -> Option<f64> {
     let lower = p.interval_m_s.0.min(p.velocity_m_s.unwrap_or(f64::INFINITY));
-    lower.is_finite().then(|| (1.0 - margin) * lower)
+    lower.is_finite().then_some((1.0 - margin) * lower)
 }
 
 /// The fitted curve at speed `v` (for plots).

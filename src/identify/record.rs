@@ -64,7 +64,7 @@ impl PointRecord {
         if !(step_s.is_finite() && step_s > 0.0) {
             return Err(invalid("step_s", step_s, "the sample time must be finite and > 0"));
         }
-        if n_points == 0 || data.is_empty() || data.len() % n_points != 0 {
+        if n_points == 0 || data.is_empty() || !data.len().is_multiple_of(n_points) {
             return Err(invalid(
                 "record",
                 format!("{} values for {n_points} points", data.len()),
