@@ -56,10 +56,9 @@ pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &C
             colour: Some(k),
         });
     }
-    // the fit's density is the one the prediction used; ζ(V) fits do not need it
-    let density = 1.225;
+    let density = c.density_kg_m3;
     if let Some(p) = &c.damping_speed {
-        if p.abscissa == Abscissa::Speed {
+        if p.abscissa == Abscissa::Speed && !p.coefficients.is_empty() {
             damping.push(Series {
                 name: format!("fit, mode {}", c.critical_mode + 1),
                 points: curve(p, c, s, density, v_hi),
@@ -68,7 +67,7 @@ pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &C
             });
         }
     }
-    let margin: Vec<Series> = vec![Series {
+    let mut margin: Vec<Series> = vec![Series {
         name: "ZW flutter margin (scaled)".into(),
         points: {
             let scale = c
@@ -92,6 +91,14 @@ pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &C
         markers: true,
         colour: Some(5),
     }];
+    if let Some(p) = c.margin.as_ref().filter(|p| !p.coefficients.is_empty()) {
+        margin.push(Series {
+            name: "ZW margin fit (linear in q)".into(),
+            points: curve(p, c, s, density, v_hi),
+            markers: false,
+            colour: Some(6),
+        });
+    }
     let mut v_lines = Vec::new();
     if let Some(v) = pred {
         v_lines.push(RefLine {

@@ -148,6 +148,8 @@ pub struct Campaign {
     pub partner_mode: Option<usize>,
     pub stopped_because: String,
     pub settings: CampaignSettings,
+    /// Air density of the dynamic pressure the margins are fitted in (kg/m³).
+    pub density_kg_m3: f64,
 }
 
 impl Campaign {
@@ -490,6 +492,7 @@ pub fn predictions(points: &mut [TestPoint], s: &CampaignSettings, density: f64,
         partner_mode: partner,
         stopped_because: String::new(),
         settings: *s,
+        density_kg_m3: density,
     }
 }
 
