@@ -47,7 +47,7 @@ fn study_progress_is_a_line_per_stage_on_a_pipe_and_nothing_with_quiet() {
     for stage in [
         "dwt: the DWT truth",
         "dwt: spillover-aware placement of 2 points",
-        "dwt: noise draws (2 steps)",
+        "dwt: Table 2 cells (2 steps)",
     ] {
         assert!(err.contains(stage), "no {stage:?} in:\n{err}");
     }
@@ -60,7 +60,7 @@ fn study_progress_is_a_line_per_stage_on_a_pipe_and_nothing_with_quiet() {
     let (out, err) = ok(&dwt_in(d.path(), &[&TABLE2[..], &[o, "--json"]].concat()));
     let v: serde_json::Value = serde_json::from_str(&out).expect("--json: stdout is one JSON object");
     assert_eq!(v["rows"].as_array().unwrap().len(), 2, "EfI and spillover-aware rows");
-    assert!(err.contains("dwt: noise draws"), "progress stays on stderr with --json");
+    assert!(err.contains("dwt: Table 2 cells"), "progress stays on stderr with --json");
 }
 
 #[test]

@@ -106,7 +106,7 @@ fn rows(s: &LoopSetup, a: &LoopStudyArgs, placements: &[(PlacementKind, &'static
             sets.push((name, pl.node_ids(), m, pl.cond_phi_j));
         }
     }
-    let pb = progress_bar((sets.len() * a.noise_percent.len()) as u64, "cells");
+    let pb = progress_bar((sets.len() * a.noise_percent.len()) as u64, "Table 2 cells");
     let nodes: Vec<(Vec<u32>, usize)> = sets.iter().map(|t| (t.1.clone(), t.2)).collect();
     let cells = table2_cells(
         &s.truth,
