@@ -60,7 +60,10 @@ fn study_progress_is_a_line_per_stage_on_a_pipe_and_nothing_with_quiet() {
     let (out, err) = ok(&dwt_in(d.path(), &[&TABLE2[..], &[o, "--json"]].concat()));
     let v: serde_json::Value = serde_json::from_str(&out).expect("--json: stdout is one JSON object");
     assert_eq!(v["rows"].as_array().unwrap().len(), 2, "EfI and spillover-aware rows");
-    assert!(err.contains("dwt: Table 2 cells"), "progress stays on stderr with --json");
+    assert!(
+        err.contains("dwt: Table 2 cells"),
+        "progress stays on stderr with --json"
+    );
 }
 
 #[test]
