@@ -14,7 +14,7 @@ import pytest
 
 import dwt_reference as ref
 
-INT_COLUMNS = {"mode", "node_id", "points", "failures", "drive_channel", "rank", "flutter_branch_mode"}
+INT_COLUMNS = {"mode", "node_id", "points", "failures", "drive_channel", "rank", "flutter_branch_mode", "seed", "sign"}
 # category -> its allowed names (None: any word that is not a number)
 CATEGORIES = {
     "placement": {"efi", "spillover"},
@@ -25,11 +25,14 @@ CATEGORIES = {
     "remedy": None,
     "kind": None,
     "parameter": None,
+    "first_onset": None,
 }
-# columns whose value may not exist: no damping (aero-free branch), no flutter or no instability in range
+# columns whose value may not exist: no damping (aero-free branch), no flutter or no instability in range,
+# no standard error of a cell with one draw, a draw whose branch (or divergence) does not go unstable
 NULLABLE = re.compile(
     r"^(damping_g|flutter_speed_m_s|flutter_frequency_hz|reduced_frequency|density_kg_m3|flutter_branch_mode"
-    r"|speed_m_s|frequency_hz|error_percent|(efi|spillover)_(speed_m_s|error_percent))$"
+    r"|speed_m_s|frequency_hz|error_percent|(efi|spillover)_(speed_m_s|error_percent)"
+    r"|se_error_percent_at_\d+_percent|(branch|first|divergence)_(speed_m_s|error_percent))$"
 )
 HEADER_NAME = re.compile(r"^[a-z][a-z0-9_.]*$")
 
