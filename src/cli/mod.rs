@@ -193,9 +193,10 @@ pub fn fmu(args: &FmuArgs) -> Result<()> {
         );
         println!("{}, {}", packaged.family_json, packaged.modal_points_json);
         let i = &family.info;
-        let f = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{v:.2} m/s"));
+        // a missing entry was warned about on stderr (unstable from the start of the range, or stable)
+        let f = |v: Option<f64>| v.map_or("none (see the warning)".to_string(), |v| format!("{v:.2} m/s"));
         println!(
-            "points {:?}, aero modes {:?}; reference flutter {:.2} m/s, loop (eigenvalues) ideal {}, controlled {}",
+            "points {:?}, aero modes {:?}; reference flutter {:.2} m/s, loop as sampled (its eigenvalues) ideal {}, controlled {}",
             i.points,
             i.aero_modes,
             i.reference_flutter_speed_m_s,

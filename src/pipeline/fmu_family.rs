@@ -12,6 +12,7 @@
 use super::dwt_loop::{choose_points, loop_setup, LoopSetup};
 use crate::case::LoadedCase;
 use crate::closed_loop::design::LoopDesign;
+use crate::closed_loop::sampled::{self, SampledScan};
 use crate::closed_loop::{self, LoopError, SignalPath};
 use crate::dwt_flutter::loops::point_shapes;
 use crate::dwt_flutter::LoopSpec;
@@ -57,13 +58,17 @@ pub struct FamilyInfo {
     pub start_velocity_m_s: f64,
     pub reference_flutter_speed_m_s: f64,
     pub reference_flutter_frequency_hz: f64,
+    /// The loops as the FMUs run them, sampled at `step_s` with the latency (the sampled loop's own
+    /// eigenvalues, `closed_loop::sampled`); None with a warning when not found in the range.
     pub ideal_loop_flutter_speed_m_s: Option<f64>,
     pub ideal_loop_flutter_frequency_hz: Option<f64>,
     pub controlled_loop_flutter_speed_m_s: Option<f64>,
     pub controlled_loop_flutter_frequency_hz: Option<f64>,
     /// The computational latency the speeds above include (s: one loop step).
     pub latency_s: f64,
-    /// The same linear loops (same controller) without the latency: what the latency costs.
+    /// The same loops (same controller) without the latency: what the latency costs. The ideal one is the
+    /// continuous loop (what `dwt loop --method eigen --actuation ideal` answers); the controlled one is
+    /// sampled, as DwtLoop runs with `computational_latency` off.
     pub ideal_loop_flutter_speed_zero_latency_m_s: Option<f64>,
     pub controlled_loop_flutter_speed_zero_latency_m_s: Option<f64>,
     /// Flutter speeds with a master's delay on the aero -> controller connection, on top of the latency.
@@ -203,10 +208,39 @@ pub fn family_from(
         l.path.latency_s = 0.0;
         onset(&l)
     };
-    let ideal_onset = onset(&ideal)?;
-    let controlled_onset = onset(&lin)?;
+    // the FMUs run the loop as sampled, with the latency in whole samples: their onsets are the sampled
+    // loop's own eigenvalues (exact for DwtLoop), not the continuous loop's Padé image of the latency,
+    // which on the Goland wing puts a spurious root at 43 kHz, far above the loop's Nyquist frequency
+    let sampled_onset = |l: &closed_loop::LinearLoop, k: Option<&crate::control::discretise::DiscreteController>| {
+        let mut tl = crate::closed_loop::time_domain::TimeLoop::new(l, k, step_s)?;
+        match sampled::scan(&mut tl, l, v_lo, v_hi, SCAN_POINTS, 1e-6).map_err(LoopError::Numerical)? {
+            SampledScan::Onset(o) => Ok(Some(o)),
+            SampledScan::Stable => {
+                eprintln!("warning: the loop as sampled is stable from {v_lo} to {v_hi} m/s: no flutter speed");
+                Ok(None)
+            }
+            SampledScan::UnstableAtStart(a) => Err(LoopError::Numerical(format!(
+                "the loop as sampled every {} ms is unstable already at {v_lo:.1} m/s, the start of the velocity range (root at {:.2} Hz growing at {:.3e} 1/s): check the aero model's fit at that speed and the controller",
+                step_s * 1e3,
+                a.frequency_hz,
+                a.growth_rate_1_s
+            ))),
+        }
+    };
+    // the ideal loop is a reference beside the FMUs (which run the exciters): with the latency, an ideal
+    // force's added mass is fed back one sample late, which can grow at the Nyquist frequency (Goland at 4
+    // points); that entry is then left empty with a warning
+    let ideal_onset = sampled_onset(&ideal, None).unwrap_or_else(|e| {
+        eprintln!("warning: the ideal loop with the family's latency: {e}; its entry is left empty");
+        None
+    });
+    let controlled_onset = sampled_onset(&lin, Some(&cdesign.discrete))?;
     let ideal_zero_latency = without_latency(&ideal)?;
-    let controlled_zero_latency = without_latency(&lin)?;
+    let controlled_zero_latency = {
+        let mut l = lin.clone();
+        l.path.latency_s = 0.0;
+        sampled_onset(&l, Some(&cdesign.discrete))?
+    };
     let mut delay_study = Vec::new();
     for d in DELAY_STUDY_S {
         let mut l = lin.clone();
