@@ -14,7 +14,8 @@
 //! `dwt loop` says so in a `sampling:` warning.
 
 use dwt::closed_loop::detect::{bisect, DetectSettings};
-use dwt::closed_loop::sampled::{self, SampledScan};
+use dwt::closed_loop::linear::Scan;
+use dwt::closed_loop::sampled;
 use dwt::closed_loop::time_domain::{TimeLoop, TimeSettings};
 use dwt::closed_loop::{self, SignalPath};
 use dwt::dwt_flutter::{loops, LoopSpec};
@@ -74,8 +75,8 @@ fn answers(s: &LoopSetup, case: &str, j: usize, time: bool) -> Answer {
         .unwrap_or_else(|| panic!("{case} j {j}: the eigen loop is stable over the range"));
     let mut tl = TimeLoop::new(&lin, None, 1e-4).unwrap();
     let sampled = match sampled::scan(&mut tl, &lin, v[0], v[v.len() - 1], 80, 1e-6).unwrap() {
-        SampledScan::Onset(o) => Some(o.velocity_m_s),
-        SampledScan::UnstableAtStart(a) => {
+        Scan::Onset(o) => Some(o.velocity_m_s),
+        Scan::UnstableAtStart(a) => {
             // no onset for the time method to find: `dwt loop --method time` must refuse in one line
             let err = cli(case, j).expect_err("the time method answered on a loop the sampling destabilises");
             let at = format!("{:.2} Hz", a.frequency_hz);
@@ -91,7 +92,7 @@ fn answers(s: &LoopSetup, case: &str, j: usize, time: bool) -> Answer {
                 time: None,
             };
         }
-        SampledScan::Stable => panic!("{case} j {j}: the sampled loop is stable over the range"),
+        Scan::Stable => panic!("{case} j {j}: the sampled loop is stable over the range"),
     };
     let time = time.then(|| {
         // bracketed from the sampled onset, as `dwt loop` does: the runs measure their own growth

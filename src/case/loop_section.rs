@@ -97,6 +97,29 @@ impl Default for LoopSection {
 }
 
 impl LoopSection {
+    /// The loop's nodes and point count after the command-line flags: `--nodes` wins, then the case's
+    /// nodes unless `--points`/`--placement` ask for placed points (`placed_by_flag`), then the point count.
+    pub fn nodes_and_points(
+        &self,
+        nodes_flag: Option<Vec<u32>>,
+        points_flag: Option<usize>,
+        placed_by_flag: bool,
+    ) -> (Option<Vec<u32>>, usize) {
+        let nodes = nodes_flag.or_else(|| self.nodes.clone().filter(|_| !placed_by_flag));
+        let j = nodes.as_ref().map_or(points_flag.unwrap_or(self.points), |n| n.len());
+        (nodes, j)
+    }
+
+    /// How many aero modes the loop of `j` points carries: the case's mode list or count, else j (at most
+    /// the case's `available`).
+    pub fn aero_mode_count(&self, j: usize, available: usize) -> usize {
+        self.aero_mode_list
+            .as_ref()
+            .map(|l| l.len())
+            .or(self.modes)
+            .unwrap_or(j.min(available))
+    }
+
     /// The first rule a value breaks, as (key, value, reason).
     pub fn check(&self) -> Result<(), (&'static str, String, &'static str)> {
         if self.points == 0 {

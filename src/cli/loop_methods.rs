@@ -7,7 +7,7 @@ use super::loop_checks::{cross_check, sampling_warning, spillover_remedy, unstab
 use anyhow::{anyhow, Result};
 use dwt::closed_loop::detect::{self, DetectSettings, NoOnset};
 use dwt::closed_loop::linear::Scan;
-use dwt::closed_loop::sampled::{self, SampledScan};
+use dwt::closed_loop::sampled;
 use dwt::closed_loop::time_domain::{TimeLoop, TimeSettings};
 use dwt::closed_loop::{self, LinearLoop, LoopAero, SignalPath};
 use dwt::control::ControllerDesign;
@@ -257,9 +257,9 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
     if !matches!(scan, Scan::UnstableAtStart(_)) {
         let sampled_scan = sampled::scan(&mut tl, &lin, v_lo, v_hi, SCAN_POINTS, SAMPLED_REL_TOL);
         let (sampled_onset, sampled_error) = match &sampled_scan {
-            Ok(SampledScan::Onset(x)) => (Some(*x), None),
-            Ok(SampledScan::Stable) => (None, None),
-            Ok(SampledScan::UnstableAtStart(a)) => {
+            Ok(Scan::Onset(x)) => (Some(*x), None),
+            Ok(Scan::Stable) => (None, None),
+            Ok(Scan::UnstableAtStart(a)) => {
                 let why = format!(
                     "the loop as sampled every {} ms is unstable already at {v_lo} m/s (root at {:.2} Hz growing at {:.3e} 1/s, from the sampled loop's transition matrix)",
                     LOOP_STEP_S * 1e3,

@@ -41,11 +41,7 @@ pub fn run(args: &PlaceArgs) -> Result<()> {
     let sec = &lc.case.dwt_loop;
     // a --points or --placement flag wins over the case's nodes too: they ask for placed points
     let placed_by_flag = args.points.is_some() || args.placement.is_some();
-    let nodes = args
-        .nodes
-        .clone()
-        .or_else(|| sec.nodes.clone().filter(|_| !placed_by_flag));
-    let j = nodes.as_ref().map_or(args.points.unwrap_or(sec.points), |n| n.len());
+    let (nodes, j) = sec.nodes_and_points(args.nodes.clone(), args.points, placed_by_flag);
     let kind = args.placement.unwrap_or(match sec.placement {
         PlacementChoice::Efi => PlacementKind::Efi,
         PlacementChoice::Spillover => PlacementKind::Spillover,

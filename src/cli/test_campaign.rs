@@ -99,12 +99,7 @@ pub fn run(a: &TestArgs) -> Result<()> {
     let s = super::dwt_loop::setup(&lc)?;
     let sec = &s.section;
     let j = sec.nodes.as_ref().map_or(sec.points, |n| n.len());
-    let m = sec
-        .aero_mode_list
-        .as_ref()
-        .map(|l| l.len())
-        .or(sec.modes)
-        .unwrap_or(j.min(s.case_aero_modes));
+    let m = sec.aero_mode_count(j, s.case_aero_modes);
     let placement = dwt::pipeline::dwt_loop::choose_points(&s, sec.nodes.as_deref(), j, m, sec.placement)
         .map_err(|e| anyhow!("{e}"))?;
     let spec = LoopSpec {

@@ -200,41 +200,10 @@ impl LinearLoop {
     /// `onset`, with the root it saw when the loop is unstable already at `v_lo`. Growth at or below
     /// `growth_tolerance_1_s` is round-off, not an instability.
     pub fn scan(&self, v_lo: f64, v_hi: f64, n: usize) -> Result<Scan, String> {
-        let first = self.abscissa(v_lo)?;
-        if self.grows(&first)? {
-            return Ok(Scan::UnstableAtStart(first));
-        }
-        let mut prev = v_lo;
-        for i in 1..=n.max(1) {
-            let v = v_lo + (v_hi - v_lo) * i as f64 / n.max(1) as f64;
+        scan_with(v_lo, v_hi, n, 1e-6, |v| {
             let a = self.abscissa(v)?;
-            if self.grows(&a)? {
-                let (mut lo, mut hi, mut top) = (prev, v, a);
-                while hi - lo > 1e-6 * hi {
-                    let mid = 0.5 * (lo + hi);
-                    let am = self.abscissa(mid)?;
-                    if self.grows(&am)? {
-                        hi = mid;
-                        top = am;
-                    } else {
-                        lo = mid;
-                    }
-                }
-                // the root that crossed is the one just above the boundary
-                let kind = if top.frequency_hz < 1e-6 {
-                    "divergence"
-                } else {
-                    "flutter"
-                };
-                return Ok(Scan::Onset(LoopOnset {
-                    velocity_m_s: 0.5 * (lo + hi),
-                    frequency_hz: top.frequency_hz,
-                    kind,
-                }));
-            }
-            prev = v;
-        }
-        Ok(Scan::Stable)
+            Ok((self.grows(&a)?, a))
+        })
     }
 
     /// The same loop with the air switched off (ρ = 0: no aerodynamic force, the lag states decouple): its
@@ -246,4 +215,52 @@ impl LinearLoop {
         }
         .abscissa(v)
     }
+}
+
+/// The lowest velocity in [v_lo, v_hi] where `grows` turns true: `n` speeds, then bisection to `rel_tol`.
+/// `grows(v)` says whether the loop grows at v and gives the root that sets its abscissa; shared by the
+/// continuous loop and the sampled one (`sampled::scan`).
+pub fn scan_with(
+    v_lo: f64,
+    v_hi: f64,
+    n: usize,
+    rel_tol: f64,
+    mut grows: impl FnMut(f64) -> Result<(bool, Abscissa), String>,
+) -> Result<Scan, String> {
+    let (g0, first) = grows(v_lo)?;
+    if g0 {
+        return Ok(Scan::UnstableAtStart(first));
+    }
+    let n = n.max(1);
+    let mut prev = v_lo;
+    for i in 1..=n {
+        let v = v_lo + (v_hi - v_lo) * i as f64 / n as f64;
+        let (g, a) = grows(v)?;
+        if g {
+            let (mut lo, mut hi, mut top) = (prev, v, a);
+            while hi - lo > rel_tol * hi {
+                let mid = 0.5 * (lo + hi);
+                let (gm, am) = grows(mid)?;
+                if gm {
+                    hi = mid;
+                    top = am;
+                } else {
+                    lo = mid;
+                }
+            }
+            // the root that crossed is the one just above the boundary
+            let kind = if top.frequency_hz < 1e-6 {
+                "divergence"
+            } else {
+                "flutter"
+            };
+            return Ok(Scan::Onset(LoopOnset {
+                velocity_m_s: 0.5 * (lo + hi),
+                frequency_hz: top.frequency_hz,
+                kind,
+            }));
+        }
+        prev = v;
+    }
+    Ok(Scan::Stable)
 }

@@ -9,7 +9,7 @@
 //! lightly damped, that lag can turn it unstable far below the continuous onset; the roots of Φ show it
 //! (and where), with no run and no envelope fit.
 
-use super::linear::{Abscissa, LinearLoop, LoopOnset};
+use super::linear::{scan_with, Abscissa, LinearLoop, Scan};
 use super::time_domain::{LoopState, TimeLoop};
 use nalgebra::DMatrix;
 
@@ -134,60 +134,11 @@ pub fn abscissa(lp: &mut TimeLoop, v_m_s: f64) -> Result<Abscissa, String> {
     })
 }
 
-/// What a scan of the sampled loop found (as `linear::Scan`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum SampledScan {
-    Onset(LoopOnset),
-    Stable,
-    UnstableAtStart(Abscissa),
-}
-
 /// The lowest velocity in [v_lo, v_hi] where the sampled loop turns unstable: `n` speeds, then bisection
 /// to `rel_tol`; growth within `lin`'s round-off tolerance is neutral, as for the continuous loop.
-pub fn scan(
-    lp: &mut TimeLoop,
-    lin: &LinearLoop,
-    v_lo: f64,
-    v_hi: f64,
-    n: usize,
-    rel_tol: f64,
-) -> Result<SampledScan, String> {
-    let grows = |lp: &mut TimeLoop, v: f64| -> Result<(bool, Abscissa), String> {
+pub fn scan(lp: &mut TimeLoop, lin: &LinearLoop, v_lo: f64, v_hi: f64, n: usize, rel_tol: f64) -> Result<Scan, String> {
+    scan_with(v_lo, v_hi, n, rel_tol, |v| {
         let a = abscissa(lp, v)?;
         Ok((lin.grows(&a)?, a))
-    };
-    let (g0, a0) = grows(lp, v_lo)?;
-    if g0 {
-        return Ok(SampledScan::UnstableAtStart(a0));
-    }
-    let n = n.max(1);
-    let mut prev = v_lo;
-    for i in 1..=n {
-        let v = v_lo + (v_hi - v_lo) * i as f64 / n as f64;
-        let (g, a) = grows(lp, v)?;
-        if g {
-            let (mut lo, mut hi, mut top) = (prev, v, a);
-            while hi - lo > rel_tol * hi {
-                let mid = 0.5 * (lo + hi);
-                let (gm, am) = grows(lp, mid)?;
-                if gm {
-                    hi = mid;
-                    top = am;
-                } else {
-                    lo = mid;
-                }
-            }
-            return Ok(SampledScan::Onset(LoopOnset {
-                velocity_m_s: 0.5 * (lo + hi),
-                frequency_hz: top.frequency_hz,
-                kind: if top.frequency_hz < 1e-6 {
-                    "divergence"
-                } else {
-                    "flutter"
-                },
-            }));
-        }
-        prev = v;
-    }
-    Ok(SampledScan::Stable)
+    })
 }

@@ -12,7 +12,8 @@
 use super::dwt_loop::{choose_points, loop_setup, LoopSetup};
 use crate::case::LoadedCase;
 use crate::closed_loop::design::LoopDesign;
-use crate::closed_loop::sampled::{self, SampledScan};
+use crate::closed_loop::linear::Scan;
+use crate::closed_loop::sampled;
 use crate::closed_loop::{self, LoopError, SignalPath};
 use crate::dwt_flutter::loops::point_shapes;
 use crate::dwt_flutter::LoopSpec;
@@ -153,12 +154,7 @@ pub fn family_of(s: &LoopSetup) -> Result<FmuFamily, LoopError> {
     let sec = &s.section;
     let nodes = sec.nodes.clone();
     let j = nodes.as_ref().map_or(sec.points, |n| n.len());
-    let m = sec
-        .aero_mode_list
-        .as_ref()
-        .map(|l| l.len())
-        .or(sec.modes)
-        .unwrap_or(j.min(s.case_aero_modes));
+    let m = sec.aero_mode_count(j, s.case_aero_modes);
     let placement = choose_points(s, nodes.as_deref(), j, m, sec.placement)?;
     let spec = LoopSpec {
         points: placement.node_ids(),
@@ -214,12 +210,12 @@ pub fn family_from(
     let sampled_onset = |l: &closed_loop::LinearLoop, k: Option<&crate::control::discretise::DiscreteController>| {
         let mut tl = crate::closed_loop::time_domain::TimeLoop::new(l, k, step_s)?;
         match sampled::scan(&mut tl, l, v_lo, v_hi, SCAN_POINTS, 1e-6).map_err(LoopError::Numerical)? {
-            SampledScan::Onset(o) => Ok(Some(o)),
-            SampledScan::Stable => {
+            Scan::Onset(o) => Ok(Some(o)),
+            Scan::Stable => {
                 eprintln!("warning: the loop as sampled is stable from {v_lo} to {v_hi} m/s: no flutter speed");
                 Ok(None)
             }
-            SampledScan::UnstableAtStart(a) => Err(LoopError::Numerical(format!(
+            Scan::UnstableAtStart(a) => Err(LoopError::Numerical(format!(
                 "the loop as sampled every {} ms is unstable already at {v_lo:.1} m/s, the start of the velocity range (root at {:.2} Hz growing at {:.3e} 1/s): check the aero model's fit at that speed and the controller",
                 step_s * 1e3,
                 a.frequency_hz,
