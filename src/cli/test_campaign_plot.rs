@@ -107,16 +107,25 @@ pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &C
         });
     }
     if let Some(e) = eigen_m_s {
+        // two lines closer than the labels' width share one label, which would otherwise overprint
+        let near = pred.filter(|v| (v - e).abs() < 0.06 * v_hi);
+        if let (Some(v), Some(first)) = (near, v_lines.first_mut()) {
+            first.label = format!("predicted {v:.1}, eigen {e:.1}");
+        }
         v_lines.push(RefLine {
             value: e,
-            label: format!("eigen {e:.1}"),
+            label: if near.is_some() {
+                String::new()
+            } else {
+                format!("eigen {e:.1}")
+            },
         });
     }
     let title = format!(
-        "{name}: flutter test campaign ({:?}, {:.0} % noise, method {:?})",
-        s.excitation,
+        "{name}: flutter test campaign ({}, {:.0} % noise, method {})",
+        format!("{:?}", s.excitation).to_lowercase(),
         100.0 * s.sensor_noise,
-        s.method
+        format!("{:?}", s.method).to_lowercase()
     );
     let mut p1 = Panel::new(&title, "flow velocity (m/s)", "damping ratio ζ", &damping);
     p1.h_lines = vec![RefLine {
