@@ -14,7 +14,7 @@
 //!
 //! `cargo bench --bench fmu_realtime`
 
-#[path = "../tests/common/family.rs"]
+#[path = "../tests/it/common/family.rs"]
 mod family;
 
 use dwt::fmi::variables::Causality;

@@ -4,7 +4,7 @@
 //! that roll back call every step. Every status is checked (assert, not debug_assert): a call that
 //! failed would otherwise look like a speed-up.
 
-#[path = "../tests/common/mod.rs"]
+#[path = "../tests/it/common/mod.rs"]
 mod common;
 
 use common::{fmu_dir, LogSink};

@@ -7,12 +7,17 @@ cd "$(dirname "$0")/.."
 
 suite_start=$SECONDS
 # stage NAME COMMAND...: run COMMAND, bracketed by a start line and an end line with its time.
+# The CPU time beside the wall time tells a slow stage from a busy machine. fd 3 and 4 keep the suite's
+# stdout and stderr for the stage's command while `time`'s line is captured.
+exec 3>&1 4>&2
 stage() {
-  local name="$1" start=$SECONDS
+  local name="$1" start=$SECONDS TIMEFORMAT
   shift
   echo "==> $name" >&2
-  "$@"
-  echo "<== $name: $((SECONDS - start)) s (total $((SECONDS - suite_start)) s)" >&2
+  TIMEFORMAT="%0U s user + %0S s sys CPU"
+  local cpu
+  cpu="$( { time "$@" >&3 2>&4; } 2>&1 )"
+  echo "<== $name: $((SECONDS - start)) s, $cpu (total $((SECONDS - suite_start)) s)" >&2
 }
 
 venv="${DWT_VENV:-.venv}"
@@ -30,9 +35,20 @@ target="$(cargo metadata --format-version 1 --no-deps | "$venv/bin/python" -c 'i
 export CARGO_TARGET_DIR="$target"
 
 stage "cargo fmt --check" cargo fmt --all -- --check
-# One release build serves the CLI, the cdylib inside the FMUs and the tests.
-stage "cargo build --release" cargo build --release --workspace --quiet
-stage "cargo clippy -D warnings" cargo clippy --release --workspace --all-targets --quiet -- -D warnings
+# One release build of every target serves the CLI, the cdylib inside the FMUs, the test binaries and the
+# lints: the workspace's crates compile through clippy-driver (what `cargo clippy` does, but producing the
+# code instead of stopping at the check), so clippy's -D warnings holds for every target without a second
+# compilation of the crate, and `cargo test` below finds its binaries built. The wrapper is part of cargo's
+# fingerprint, so it stays set for every cargo command of this script.
+clippy_driver="$(command -v clippy-driver || true)"
+if [ -z "$clippy_driver" ]; then
+  echo "clippy-driver is not on the PATH: install clippy (rustup component add clippy)" >&2
+  exit 1
+fi
+export RUSTC_WORKSPACE_WRAPPER="$clippy_driver"
+export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
+stage "cargo build --release --all-targets, linted by clippy (-D warnings)" \
+  cargo build --release --workspace --all-targets --quiet
 
 # The rig of each case ([rig] and [[exciters]]), then the loop's FMU family (DwtLoop, DwtRig at the loop's
 # points, DwtAero, DwtController, DwtSystem.ssp) of each.
@@ -45,6 +61,10 @@ fmus() {
 }
 stage "FMUs: the rigs and the families of paper-plate and experimental-plate" fmus
 
-stage "cargo test --release (Rust unit and integration tests)" cargo test --release --workspace --quiet
+# Unit tests, the integration tests (one binary, tests/it/, plus the two that change the process) and the
+# binaries' tests, all built above. Not the examples (timing and generator tools, built and linted above)
+# nor doc tests (the docs hold no Rust code blocks), which would compile the crate again.
+stage "cargo test --release (Rust unit and integration tests)" cargo test --release --workspace --quiet --lib --bins --tests
+# In parallel over the cores (pytest-xdist): the tests share no files but the built FMUs they read.
 stage "pytest tests/python (fmpy, PanelAero, python-control, scipy references)" \
-  env DWT_BIN="$target/release/dwt" DWT_FMU_DIR="$target/fmu" "$venv/bin/python" -m pytest tests/python -q
+  env DWT_BIN="$target/release/dwt" DWT_FMU_DIR="$target/fmu" "$venv/bin/python" -m pytest tests/python -q -n auto

@@ -2,6 +2,7 @@
 //! fmi2Instantiate returns NULL with an error naming the limit, and freeing one makes room again.
 //! Its own test binary: it fills the process's registry, which would starve tests running beside it.
 
+#[path = "it/common/mod.rs"]
 mod common;
 
 use common::{fmu_dir, LogSink};

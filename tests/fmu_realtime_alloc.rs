@@ -2,7 +2,7 @@
 //! fmi2DoStep (one loop step, 10 kHz) and fmi2GetReal (every output) on DwtAero, DwtController and DwtLoop
 //! allocate nothing. Counted by a global allocator that counts this thread's calls while switched on.
 
-#[path = "common/family.rs"]
+#[path = "it/common/family.rs"]
 mod family;
 
 use dwt::fmi::variables::Causality;

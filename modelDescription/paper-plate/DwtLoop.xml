@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DwtLoop" guid="{65a3b6d3-0fd5-0ebc-d323-72493055dfae}" description="DWT loop 'paper-plate': 10 truth modes, 4 points [50, 51, 91, 100], aero model in 4 modes, H-infinity controlled exciter actuation at 0.0001 s; flow velocity in, point motions, forces and damping estimate out" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DwtLoop" guid="{3aeac2ab-e736-2d68-61c4-eb10eb7030db}" description="DWT loop 'paper-plate': 10 truth modes, 4 points [50, 51, 91, 100], aero model in 4 modes, H-infinity controlled exciter actuation at 0.0001 s; flow velocity in, point motions, forces and damping estimate out" generationTool="dwt-flutter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DwtLoop" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s">
@@ -72,8 +72,8 @@
     <ScalarVariable name="band_limit_hz" valueReference="9" description="second-order Butterworth low-pass on the force references (0: off), below the loop's Nyquist frequency 5000 Hz" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Hz" start="0" min="0" max="4999.999999999999"/>
     </ScalarVariable>
-    <ScalarVariable name="damping_window_s" valueReference="10" description="window of the running growth-rate and damping estimate, from one loop step (0.0001 s) to 3600 s" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.1" min="0.0001" max="3600"/>
+    <ScalarVariable name="damping_window_s" valueReference="10" description="window of the running growth-rate and damping estimate, from one loop step (0.0001 s) to 3600 s (default: 4 periods of the loop's slowest mode)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.7626000000000001" min="0.0001" max="3600"/>
     </ScalarVariable>
     <ScalarVariable name="computational_latency" valueReference="11" description="true: the loop's computer publishes one loop step (0.0001 s) after it samples (the aero force references and the controller's voltages), as DwtAero and DwtController do, so that any FMI 2.0 master reproduces this loop; false: zero latency (outputs at t depend on flow_velocity at t), which the split family can only reproduce with a master that reads outputs after setting inputs without a doStep, which FMI 2.0 does not allow" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
@@ -228,7 +228,7 @@
     <ScalarVariable name="growth_rate" valueReference="61" description="running growth rate of the point displacements: log-RMS slope over the last two damping windows (0 until two windows have passed)" causality="output" variability="continuous">
       <Real unit="1/s"/>
     </ScalarVariable>
-    <ScalarVariable name="damping_ratio_estimate" valueReference="62" description="running damping ratio -growth_rate / (2 pi f), f from the zero crossings of point 1 in the last window (0 until known)" causality="output" variability="continuous">
+    <ScalarVariable name="damping_ratio_estimate" valueReference="62" description="running damping ratio -growth_rate / (2 pi f), f from the zero crossings of the point that moved most in the last window (0 until known)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
   </ModelVariables>

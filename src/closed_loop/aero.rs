@@ -323,7 +323,7 @@ impl LoopAero {
 /// Exponent of the tail weight (k_full / k)^p. Q grows like k² in the tail (apparent mass), so p = 2 only
 /// evens the tail out; p = 4 leaves it enough weight to keep the spilled high modes stable while the fit
 /// holds the flutter region: on the paper plate (6 lags, k to 5.5) the loop's eigenvalue flutter speed is
-/// then within 0.1 % of the exact frequency-domain one for 2-5 points (tests/dwt_linear_loop.rs); with
+/// then within 0.1 % of the exact frequency-domain one for 2-5 points (tests/it/dwt_linear_loop.rs); with
 /// p = 0-2 it was several times worse while this was tuned.
 pub const TAIL_EXPONENT: f64 = 4.0;
 

@@ -1,6 +1,6 @@
 //! Failure paths of the flutter solvers: a NaN anywhere a solver reads, and an aero-augmented
 //! mass matrix that the RFA makes singular, end in one typed error instead of a hang or a NaN
-//! spectrum. The model is the Hodges & Pierce typical section of tests/flutter_typical_section.rs.
+//! spectrum. The model is the Hodges & Pierce typical section of tests/it/flutter_typical_section.rs.
 
 use super::crossings::divergence;
 use super::error::FlutterError;

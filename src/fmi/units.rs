@@ -1,6 +1,6 @@
 //! SI base-unit exponents of the units our variables use (FMI 2.0 UnitDefinitions, §2.2.2: an empty
 //! <BaseUnit/> declares a unit dimensionless, so every dimensional unit must be listed here;
-//! tests/model_description_units.rs checks the written exponents against its own table).
+//! tests/it/model_description_units.rs checks the written exponents against its own table).
 
 /// Exponents of (kg, m, s, A) for a unit symbol; None if we do not know it.
 pub fn base_exponents(unit: &str) -> Option<[i32; 4]> {

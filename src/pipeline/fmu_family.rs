@@ -18,7 +18,7 @@ use crate::closed_loop::{self, LoopError, SignalPath};
 use crate::dwt_flutter::loops::point_shapes;
 use crate::dwt_flutter::LoopSpec;
 use crate::fmi::aero_fmu::AeroFmuDesign;
-use crate::fmi::loop_fmu::LoopFmuDesign;
+use crate::fmi::loop_fmu::{damping_window_for, LoopFmuDesign};
 use crate::fmi::resources::{FmuPayload, FmuResources};
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -277,6 +277,15 @@ pub fn family_from(
         rig: Some(rig.clone()),
         start_velocity_m_s: start_v,
         reference_flutter_speed_m_s: v_ref,
+        damping_window_s: damping_window_for(
+            s.truth
+                .modal
+                .modes
+                .iter()
+                .map(|m| m.frequency_hz)
+                .fold(f64::INFINITY, f64::min),
+            step_s,
+        ),
     })));
     let rig_fmu = FmuResources::new(FmuPayload::DwtRig {
         rig: crate::rig::RigDesign {

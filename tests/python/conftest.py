@@ -30,6 +30,18 @@ def report(line: str) -> None:
     REPORT.append(line)
 
 
+def pytest_sessionfinish(session):
+    # under pytest-xdist each worker hands its lines to the controller, which prints them
+    out = getattr(session.config, "workeroutput", None)
+    if out is not None:
+        out["dwt_report"] = list(REPORT)
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_testnodedown(node, error):
+    REPORT.extend(getattr(node, "workeroutput", {}).get("dwt_report", []))
+
+
 def pytest_terminal_summary(terminalreporter):
     if REPORT:
         terminalreporter.section("dwt measured values")

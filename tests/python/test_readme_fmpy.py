@@ -1,7 +1,7 @@
 """The README's two `fmpy simulate` lines of the tutorial print what the README quotes: DwtLoop.fmu of the
 experimental plate (the family scripts/test.sh builds into DWT_FMU_DIR/family) starts at the quoted flow
 velocity, and its own `growth_rate` output at the end of the default experiment has the quoted sign and
-value below and above flutter (tests/readme_numbers.rs does the same for the `dwt` lines)."""
+value below and above flutter (tests/it/readme_numbers.rs does the same for the `dwt` lines)."""
 
 import re
 from pathlib import Path

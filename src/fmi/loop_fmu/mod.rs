@@ -15,7 +15,7 @@ mod monitor;
 mod state_codec;
 mod variables;
 
-pub use variables::LoopFmuDesign;
+pub use variables::{damping_window_for, LoopFmuDesign, DAMPING_WINDOW_PERIODS};
 
 use super::model::{fmi_error, role_at, FmiError, FmuModel, NonFinite, Phase};
 use super::state_bytes::{StateReader, StateWriter};

@@ -16,6 +16,25 @@ pub struct LoopFmuDesign {
     pub start_velocity_m_s: f64,
     /// The reference (truth) flutter speed, for the description.
     pub reference_flutter_speed_m_s: f64,
+    /// Default window of the running growth-rate estimate: several periods of the slowest mode the loop
+    /// carries (`damping_window_for`), so that a window's RMS does not beat with that mode.
+    pub damping_window_s: f64,
+}
+
+/// Periods of the slowest mode in one damping window: with fewer, a window's RMS depends on the phase at
+/// which it starts and the log-RMS slope reads that beat as growth or decay (a 0.1 s window on a 3.8 Hz
+/// mode read +0.79 1/s on a decaying response).
+pub const DAMPING_WINDOW_PERIODS: f64 = 4.0;
+
+/// The damping window for a loop whose slowest mode is at `lowest_frequency_hz`: DAMPING_WINDOW_PERIODS
+/// periods of it, at least 0.1 s, in whole loop steps.
+pub fn damping_window_for(lowest_frequency_hz: f64, step_s: f64) -> f64 {
+    let w = if lowest_frequency_hz > 0.0 {
+        DAMPING_WINDOW_PERIODS / lowest_frequency_hz
+    } else {
+        0.1
+    };
+    (w.max(0.1) / step_s).ceil() * step_s
 }
 
 /// Parameters in table order after flow_velocity (value references 2..).
@@ -177,9 +196,9 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
             Variability::Fixed,
             "s",
             &format!(
-                "window of the running growth-rate and damping estimate, from one loop step ({step} s) to {MAX_DAMPING_WINDOW_S} s"
+                "window of the running growth-rate and damping estimate, from one loop step ({step} s) to {MAX_DAMPING_WINDOW_S} s (default: {DAMPING_WINDOW_PERIODS} periods of the loop's slowest mode)"
             ),
-            0.1,
+            d.damping_window_s,
             step,
         )
         .at_most(MAX_DAMPING_WINDOW_S),
@@ -311,7 +330,7 @@ pub(super) fn variables(d: &LoopFmuDesign) -> (VariableTable, Vec<Role>) {
         &mut t,
         "damping_ratio_estimate".into(),
         "1",
-        "running damping ratio -growth_rate / (2 pi f), f from the zero crossings of point 1 in the last window (0 until known)".into(),
+        "running damping ratio -growth_rate / (2 pi f), f from the zero crossings of the point that moved most in the last window (0 until known)".into(),
         Role::Damping,
     );
     (t, roles)

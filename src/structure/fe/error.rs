@@ -11,7 +11,7 @@ pub enum FeError {
     },
     /// (K − σM) has no Cholesky factor, or the eigen solve found a zero-energy mode that was not
     /// asked for: the structure is not constrained enough.
-    #[error("stiffness matrix is singular: {reason}; constrain the structure ([[fe.constraints]]) or set fe.rigid_body_modes = true")]
+    #[error("stiffness matrix is singular: {reason}; either the structure is not constrained enough (add [[fe.constraints]] or set fe.rigid_body_modes = true) or its elements are so much longer than thick that K is singular in round-off (check the sizes and their units: metres)")]
     Singular { reason: String },
     #[error("eigen solver did not converge: {converged} of {wanted} modes after {iterations} {what} (tolerance {tolerance:e}); raise fe.max_iterations or ask for fewer modes")]
     NoConvergence {

@@ -1,7 +1,7 @@
 //! `dwt aero` and `dwt aero-coefficients` through the real binary: one JSON object on stdout,
 //! files written, one-line errors naming key and value for bad aero input.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 

@@ -1,7 +1,7 @@
 //! The C ABI driven in-process, as an importer would: state machine, bad input, separate
 //! instances, FMU state round trips. (The Python suite does the same through fmpy.)
 
-mod common;
+use crate::common;
 
 use common::{fmu_dir, LogSink};
 use dwt::fmi::ffi::*;

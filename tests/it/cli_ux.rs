@@ -1,7 +1,7 @@
 //! What a user sees around the numbers: progress on stderr (a line per stage when stderr is not a
 //! terminal, nothing with --quiet, stdout pure JSON with --json), each command's own output folder,
 //! `dwt place` following the case's [loop], a divergence that does not occur printed as none/null,
-//! and clear refusals and remarks for negative delays and more points than modes.
+//! and clear refusals and remarks for negative delays, more points than modes and a kilometre span.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -205,4 +205,20 @@ fn more_points_than_modes_gets_a_remark() {
         ],
     ));
     assert!(!err.contains("more points than"), "{err}");
+}
+
+#[test]
+fn a_kilometre_span_is_warned_by_name_and_its_singular_stiffness_not_blamed_on_the_constraints_alone() {
+    let d = tempfile::tempdir().unwrap();
+    let case = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/corpus/rect-plate.toml");
+    let out = dwt_in(
+        d.path(),
+        &["check", case, "--set", "fe.trapezoid_plates[0].span_m=1000"],
+    );
+    let err = text(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(err.contains("span_m = 1000: outside"), "{err}");
+    assert!(err.contains("longer than thick") && err.contains("metres"), "{err}");
+    // no Rust debug text
+    assert!(!err.contains("Some(") && !err.contains(" { "), "{err}");
 }

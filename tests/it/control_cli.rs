@@ -2,7 +2,7 @@
 //! one-line errors for bad weights, a singular problem, a γ search that cannot bracket and an
 //! unstable sampled loop.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 

@@ -2,7 +2,7 @@
 //! mechanism is bending-torsion, several Mach numbers and the ISA matched point run, and bad
 //! input gets one line naming the key and the value (or a warning saying what to change).
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 use std::process::{Command, Output};

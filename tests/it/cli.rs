@@ -1,6 +1,6 @@
 //! The real `dwt` binary: JSON on stdout, one-line errors for malformed cases.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 

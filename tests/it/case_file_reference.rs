@@ -13,7 +13,7 @@
 
 use std::collections::BTreeSet;
 
-const DOC: &str = include_str!("../docs/case-file.md");
+const DOC: &str = include_str!("../../docs/case-file.md");
 
 /// Every list entry and optional table a case can hold, each once (the values need only parse).
 const KITCHEN_SINK: &str = r#"

@@ -2,7 +2,7 @@
 //! DWT flutter speed (continuation and full p-k sweep agree: two solvers of one equation), the placements
 //! against the targets on a richer truth, the delay's high-frequency instability, and bad input.
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 use std::process::{Command, Output};

@@ -4,7 +4,7 @@
 
 use std::process::Command;
 
-const README: &str = include_str!("../README.md");
+const README: &str = include_str!("../../README.md");
 
 /// A number the README quotes: `readme` is the README's text holding `number`; the command prints it as
 /// the `nth` number after `marker`.
@@ -241,7 +241,7 @@ fn tracking_and_sensitivity() {
 #[test]
 fn demo_headline() {
     let (out, err) = dwt_out_err(&["demo", "paper-plate", "--seeds", "1"]);
-    // stderr is a pipe: the demo's stages show as one line each (tests/cli_ux.rs has the studies)
+    // stderr is a pipe: the demo's stages show as one line each (tests/it/cli_ux.rs has the studies)
     for stage in ["dwt: reference flutter", "dwt: DWT truth", "dwt: point placement"] {
         assert!(err.contains(stage), "no {stage:?} in:\n{err}");
     }
