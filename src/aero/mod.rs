@@ -30,6 +30,7 @@ pub mod error;
 pub mod gaf;
 pub mod geometry;
 pub mod model;
+pub mod point_spline;
 pub mod rfa;
 pub mod spline;
 pub mod strip;

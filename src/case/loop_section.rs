@@ -13,6 +13,16 @@ pub enum PlacementChoice {
     Spillover,
 }
 
+/// Where the loop's candidate points are (`[loop] candidates`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CandidateChoice {
+    /// tz of the structure's free nodes.
+    Structure,
+    /// The aero boxes' centres, their shapes through the aero spline (the skin a rig touches).
+    Surface,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LoopSection {
@@ -24,6 +34,10 @@ pub struct LoopSection {
     pub nodes: Option<Vec<u32>>,
     #[serde(default)]
     pub placement: PlacementChoice,
+    /// Candidate points: the structure's nodes or the lifting surface (default: "surface" when an aero
+    /// surface hangs on a beam spline, i.e. a stick model, else "structure").
+    #[serde(default)]
+    pub candidates: Option<CandidateChoice>,
     /// Modes m of the loop's aerodynamic model (default min(j, aero.n_modes)).
     #[serde(default)]
     pub modes: Option<usize>,
@@ -82,6 +96,7 @@ impl Default for LoopSection {
             points: d_points(),
             nodes: None,
             placement: PlacementChoice::default(),
+            candidates: None,
             modes: None,
             aero_mode_list: None,
             noise_percent: 0.0,

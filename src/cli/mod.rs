@@ -248,6 +248,13 @@ fn check_loop_nodes(lc: &dwt::case::LoadedCase) -> Result<()> {
         return Ok(());
     };
     let model = dwt::pipeline::modal_model(lc)?;
+    if dwt::pipeline::candidate_choice(lc) == dwt::case::loop_section::CandidateChoice::Surface {
+        let c = dwt::pipeline::candidates(lc, &model)?;
+        if let Some((k, &id)) = nodes.iter().enumerate().find(|(_, id)| c.index_of(**id).is_none()) {
+            return Err(lc.invalid(&format!("loop.nodes[{}]", k + 1), id, c.why_not(id)).into());
+        }
+        return Ok(());
+    }
     if let Err(dwt::placement::PlacementError::Invalid { field, value, reason }) =
         dwt::placement::Candidates::out_of_plane(&model, Some(nodes))
     {

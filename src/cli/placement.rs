@@ -68,7 +68,7 @@ pub fn run(args: &PlaceArgs) -> Result<()> {
         let p = super::dwt_loop::choose_points(&s, None, j, target_modes, kind)?;
         (s.candidates, p)
     } else {
-        let candidates = Candidates::out_of_plane(&model, None)?;
+        let candidates = dwt::pipeline::candidates(&lc, &model)?;
         let p = match &nodes {
             Some(nodes) => by_hand(&candidates, nodes, target_modes),
             None => efi_placement(&candidates, j, target_modes),
@@ -84,8 +84,9 @@ pub fn run(args: &PlaceArgs) -> Result<()> {
     let json = serde_json::to_value(&placement)?;
     output::write_json(&dir.join("placement.json"), &json)?;
     files.push("placement.json".to_string());
-    // candidate mode shapes (tz), so another code can repeat the selection
+    // candidate mode shapes (tz, or the surface normal), so another code can repeat the selection
     let cand = serde_json::json!({
+        "candidates": candidates.describe(),
         "node_ids": candidates.node_ids,
         "coordinates_m": candidates.coordinates_m,
         "phi_tz": (0..candidates.len()).map(|r| candidates.phi.row(r).iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>(),
@@ -100,17 +101,19 @@ pub fn run(args: &PlaceArgs) -> Result<()> {
     if args.case.json {
         let mut v = json;
         v["n_candidates"] = candidates.len().into();
+        v["candidates"] = candidates.describe().into();
         v["warnings"] = std::mem::take(&mut warnings).into();
         v["output_dir"] = dir.display().to_string().into();
         v["files"] = files.into();
         output::print_json(&v);
     } else {
         println!(
-            "{} points by {} over the first {} modes ({} candidates, tz of every free node):",
+            "{} points by {} over the first {} modes ({} candidates, {}):",
             placement.points.len(),
             method_name(&placement),
             placement.target_modes,
-            candidates.len()
+            candidates.len(),
+            candidates.describe()
         );
         println!("{:>4} {:>6} {:>9} {:>9} {:>8}", "", "node", "x [m]", "y [m]", "EfI");
         for (i, p) in placement.points.iter().enumerate() {

@@ -58,9 +58,11 @@ pub fn invalid(field: &str, value: impl ToString, reason: impl Into<String>) -> 
     }
 }
 
-/// The rig of the loop: the truth's modes with one exciter at each point (tz), the case's parameters.
+/// The rig of the loop: the truth's modes with one exciter at each point (tz), the case's parameters. The
+/// points' shapes come from the candidates (a surface point is no node of the structure).
 pub fn loop_rig(
     truth: &Truth,
+    c: &Candidates,
     spec: &LoopSpec,
     params: &[ExciterParams],
     internal_step_s: f64,
@@ -72,6 +74,7 @@ pub fn loop_rig(
             "a controlled loop needs exciter parameters",
         ));
     }
+    let phi_j = point_shapes(c, &spec.points, truth.n_modes())?;
     let exciters = spec
         .points
         .iter()
@@ -81,6 +84,7 @@ pub fn loop_rig(
             component: Component::Tz,
             // one parameter set per point when the case gives as many, else the first for all
             params: *params.get(i).unwrap_or(&params[0]),
+            shape: Some(phi_j.row(i).iter().copied().collect()),
         })
         .collect();
     let rig = RigDesign {

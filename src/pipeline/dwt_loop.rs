@@ -61,7 +61,7 @@ pub fn loop_setup_from(
             crate::dwt_flutter::truth::loop_k_list(&a.reduced_frequencies, f_top_hz, v_lo, a.b_ref_m(), K_MARGIN);
     }
     let gaf = crate::pipeline::gaf_set_for(&truth_case, &modal)?;
-    let candidates = Candidates::out_of_plane(&modal, None).map_err(|e| LoopError::Stage(e.to_string()))?;
+    let candidates = crate::pipeline::candidates(lc, &modal)?;
     let truth = Truth::new(modal, gaf, &settings).map_err(|e| LoopError::Stage(e.to_string()))?;
     Ok(LoopSetup {
         name: lc.case.case.name.clone(),
@@ -240,8 +240,13 @@ impl LoopSetup {
         spec: &crate::dwt_flutter::LoopSpec,
         latency_samples: usize,
     ) -> Result<(crate::rig::RigDesign, crate::control::ControllerDesign), LoopError> {
-        let rig =
-            crate::closed_loop::loop_rig(&self.truth, spec, std::slice::from_ref(&self.exciter), self.rig_step_s)?;
+        let rig = crate::closed_loop::loop_rig(
+            &self.truth,
+            &self.candidates,
+            spec,
+            std::slice::from_ref(&self.exciter),
+            self.rig_step_s,
+        )?;
         let control = crate::control::ControlSpec {
             latency_samples,
             ..self.control.clone()

@@ -4,10 +4,12 @@ use crate::case::{builtin, CaseError, LoadedCase};
 use crate::rig::{ExciterPlacement, RigDesign};
 use crate::structure::modal_model::ModalModel;
 
+mod candidates;
 pub mod dwt_loop;
 mod flutter;
 pub mod fmu_family;
 mod rig;
+pub use candidates::{candidate_choice, candidates};
 pub use flutter::{flutter, flutter_settings, FlutterRun};
 
 /// The modal model a case names, truncated to `n_modes` and with its damping override.
@@ -139,6 +141,7 @@ pub fn rig_design(lc: &LoadedCase) -> Result<RigDesign, CaseError> {
             node_id: e.node,
             component: e.component,
             params: e.params(&c.exciter_defaults),
+            shape: None,
         });
     }
     let design = RigDesign {

@@ -1,16 +1,29 @@
-//! Candidate DOFs for the points: the out-of-plane translation of the structure's free nodes.
+//! Candidate DOFs for the points: the out-of-plane translation of the structure's free nodes, or points
+//! on the lifting surface through the aero spline (src/placement/skin.rs). Later stages see only this
+//! data (ids, coordinates, Φ rows), never the structure's nodes.
 
 use super::error::{invalid, PlacementError};
 use crate::structure::modal_model::{Component, ModalModel};
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 /// A row of a mode shape below this fraction of the largest |φ| of any mode counts as clamped.
 const CLAMPED_FRACTION: f64 = 1e-12;
 
-/// The candidate DOFs (node ids, all in tz) and their mode-shape rows Φ (candidates × modes).
+/// The spline of surface candidates: S (candidates × 6 structure nodes, tx ty tz rx ry rz per node) maps
+/// the structure's nodal DOFs to the points' normal displacement, so Φ_skin = S Φ.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointSpline {
+    /// The structure's node ids, in the order of S's column blocks.
+    pub structure_node_ids: Vec<u32>,
+    pub s: DMatrix<f64>,
+}
+
+/// The candidate DOFs (node ids, all in tz; or surface point ids, normal displacement) and their
+/// mode-shape rows Φ (candidates × modes).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Candidates {
+    /// Structure node ids, or surface point ids (skin::SURFACE_POINT_ID_BASE + box number).
     pub node_ids: Vec<u32>,
     /// Node coordinates [x, y, z] in m, for plots and reports.
     pub coordinates_m: Vec<[f64; 3]>,
@@ -19,6 +32,9 @@ pub struct Candidates {
     /// Nodes of the structure whose tz does not move in any mode (clamped or constrained there).
     #[serde(default)]
     pub clamped_node_ids: Vec<u32>,
+    /// For points on the surface: the spline they hang on (None: the structure's own nodes).
+    #[serde(default)]
+    pub spline: Option<PointSpline>,
 }
 
 impl Candidates {
@@ -84,16 +100,40 @@ impl Candidates {
                 .collect(),
             phi,
             clamped_node_ids,
+            spline: None,
         })
     }
 
     /// Why `id` is no candidate: clamped in tz, or not a node of the structure at all.
     pub fn why_not(&self, id: u32) -> &'static str {
+        if self.spline.is_some() {
+            return if self.clamped_node_ids.contains(&id) {
+                "the surface point does not move in any mode: an exciter would push on ground"
+            } else {
+                "no such surface point (the candidates are the aero boxes' centres, ids 100001 + box index: see dwt place's candidates.json)"
+            };
+        }
         if self.clamped_node_ids.contains(&id) {
             "the node does not move out of plane (tz is constrained there): an exciter would push on ground"
         } else {
             "no such node in the structure"
         }
+    }
+
+    /// What the candidates are, for listings.
+    pub fn describe(&self) -> &'static str {
+        if self.spline.is_some() {
+            "normal displacement at every aero box's centre, through the aero spline"
+        } else {
+            "tz of every free node"
+        }
+    }
+
+    /// The structure's loads from forces `f` at the candidates (one per candidate, along tz or the surface
+    /// normal): 6 per structure node (tx ty tz rx ry rz) by the transpose of the spline, Sᵀ f, for surface
+    /// points; None for the structure's own nodes (the force is on the node's tz itself).
+    pub fn forces_to_structure(&self, f: &DVector<f64>) -> Option<DVector<f64>> {
+        self.spline.as_ref().map(|sp| sp.s.transpose() * f)
     }
 
     pub fn len(&self) -> usize {

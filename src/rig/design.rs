@@ -8,11 +8,17 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExciterPlacement {
-    /// Structural node the rod is attached to (sensor at the same point).
+    /// Structural node the rod is attached to (sensor at the same point), or the id of a point on the
+    /// surface when `shape` is given.
     pub node_id: u32,
     /// Direction of excitation and measurement at that node.
     pub component: Component,
     pub params: ExciterParams,
+    /// The point's mode-shape row (one value per mode of `modal`), when it is no node of the modal model
+    /// (a point on the skin, through the aero spline: the loop's candidates carry it). The rod then
+    /// pushes along the surface normal there and loads the modes with this row (virtual work).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -75,7 +81,19 @@ impl RigDesign {
         }
         for (i, e) in self.exciters.iter().enumerate() {
             let field = format!("exciters[{}]", i + 1);
-            if self.modal.node_index(e.node_id).is_none() {
+            if let Some(row) = &e.shape {
+                if row.len() != self.n_modes() || row.iter().any(|v| !v.is_finite()) {
+                    return Err(design_error(
+                        format!("{field}.shape"),
+                        format!("{} values", row.len()),
+                        format!(
+                            "one finite value per mode of modal model '{}' ({} modes)",
+                            self.modal.name,
+                            self.n_modes()
+                        ),
+                    ));
+                }
+            } else if self.modal.node_index(e.node_id).is_none() {
                 return Err(design_error(
                     format!("{field}.node"),
                     e.node_id,
@@ -112,6 +130,9 @@ impl RigDesign {
         let n = self.n_modes();
         nalgebra::DMatrix::from_fn(j, n, |i, r| {
             let e = &self.exciters[i];
+            if let Some(row) = &e.shape {
+                return row[r];
+            }
             let node = self.modal.node_index(e.node_id).expect("validated node");
             let comp = self.modal.component_index(e.component).expect("validated component");
             self.modal.modes[r].shape[node][comp]

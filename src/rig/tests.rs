@@ -39,6 +39,7 @@ fn design(modal: ModalModel, params: ExciterParams) -> RigDesign {
             node_id: 7,
             component: Component::Tz,
             params,
+            shape: None,
         }],
         internal_step_s: 1e-4,
     }
