@@ -41,4 +41,5 @@ mod loop_cross_check;
 mod model_description_sync;
 mod model_description_units;
 mod readme_numbers;
+mod skin_candidates;
 mod table2_monte_carlo;
