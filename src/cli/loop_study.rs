@@ -767,14 +767,24 @@ pub fn run_delay(a: &DelayStudyArgs) -> Result<()> {
         println!("first instability of the linear loop (eigenvalues, every branch), with the remedies:");
         for r in &remedy_rows {
             match r["speed_m_s"].as_f64() {
+                // a loop unstable from the lowest speed swept has no frequency of its own onset: say so
                 Some(v) => println!(
-                    "  {:<26} {:>5} ms: {:.2} m/s ({:+.2} %), {:.1} Hz {}",
+                    "  {:<26} {:>5} ms: {}{:.2} m/s ({:+.2} %){}",
                     r["remedy"].as_str().unwrap_or(""),
                     r["delay_ms"],
+                    if r["frequency_hz"].is_null() {
+                        "unstable already at "
+                    } else {
+                        ""
+                    },
                     v,
                     r["error_percent"].as_f64().unwrap_or(f64::NAN),
-                    r["frequency_hz"].as_f64().unwrap_or(f64::NAN),
-                    r["kind"].as_str().unwrap_or("")
+                    r["frequency_hz"]
+                        .as_f64()
+                        .map_or(", the lowest speed swept".to_string(), |f| format!(
+                            ", {f:.1} Hz {}",
+                            r["kind"].as_str().unwrap_or("")
+                        ))
                 ),
                 None => println!(
                     "  {:<26} {:>5} ms: {}",

@@ -125,11 +125,28 @@ pub fn run(a: &TestArgs) -> Result<()> {
         ),
     };
     let v = &s.truth.settings.velocities_m_s;
-    let eigen = lin
+    let continuous = lin
         .onset(v[0], v[v.len() - 1], 80)
         .map_err(|e| anyhow!("the loop's eigenvalues: {e}"))?;
     let step_s = discrete.as_ref().map_or(1e-4, |d| d.step_s);
-    let time = TimeLoop::new(&lin, discrete.as_ref(), step_s).map_err(|e| anyhow!("{e}"))?;
+    let mut time = TimeLoop::new(&lin, discrete.as_ref(), step_s).map_err(|e| anyhow!("{e}"))?;
+    // the answer the campaign is graded against: the eigenvalues of the loop it runs (sampled at step_s,
+    // discrete controller), 0.1-0.5 % from the continuous loop's
+    let eigen = match closed_loop::sampled::scan(&mut time, &lin, v[0], v[v.len() - 1], 80, 1e-6)
+        .map_err(|e| anyhow!("the sampled loop's eigenvalues: {e}"))?
+    {
+        closed_loop::linear::Scan::Onset(o) => Some(o),
+        closed_loop::linear::Scan::Stable => None,
+        closed_loop::linear::Scan::UnstableAtStart(a) => {
+            return Err(anyhow!(
+                "the loop as sampled every {} ms is unstable already at {:.1} m/s, the start of the velocity range (root at {:.2} Hz growing at {:.3e} 1/s): a campaign needs stable test points; see `dwt loop --method eigen` for the loop's roots",
+                step_s * 1e3,
+                v[0],
+                a.frequency_hz,
+                a.growth_rate_1_s
+            ))
+        }
+    };
     let mut rig = Rig { time, linear: &lin };
     let pre_test = s.truth.start.velocity_m_s;
     let c = campaign::run(&mut rig, pre_test, &st).map_err(|e| anyhow!("{e}"))?;
@@ -138,6 +155,7 @@ pub fn run(a: &TestArgs) -> Result<()> {
     let png = dir.join("test_campaign.png");
     super::test_campaign_plot::plot(&png, &s.name, &c, eigen_v, &st).map_err(|e| anyhow!("{e}"))?;
     let mut out = report(&s.name, &c, eigen_v, pre_test, &spec.points);
+    out["continuous_loop_flutter_speed_m_s"] = json!(continuous.map(|o| o.velocity_m_s));
     let mut files = vec!["test_campaign.json".to_string(), "test_campaign.png".to_string()];
     if a.write_records {
         for (i, p) in c.points.iter().enumerate() {
@@ -264,7 +282,7 @@ fn print_text(out: &serde_json::Value) {
         )
     });
     println!(
-        "predicted flutter speed {} m/s, 95 % interval {iv} m/s; the loop's eigenvalues: {} m/s (error {} %)",
+        "predicted flutter speed {} m/s, 95 % interval {iv} m/s; the loop's eigenvalues (as sampled): {} m/s (error {} %)",
         f("predicted_flutter_speed_m_s"),
         f("eigen_flutter_speed_m_s"),
         f("error_percent")

@@ -134,6 +134,24 @@ pub fn abscissa(lp: &mut TimeLoop, v_m_s: f64) -> Result<Abscissa, String> {
     })
 }
 
+/// Every root of the sampled loop at `v_m_s` as a continuous-time equivalent s = ln λ / h (the principal
+/// logarithm: frequencies up to the Nyquist frequency), skipping λ = 0 (states a step overwrites). These
+/// are the poles a record of the time loop holds, which `identify` is checked against.
+pub fn poles(lp: &mut TimeLoop, v_m_s: f64) -> Result<Vec<nalgebra::Complex<f64>>, String> {
+    let h = lp.step_s();
+    let phi = transition(lp, v_m_s)?;
+    let roots: Vec<nalgebra::Complex<f64>> = phi
+        .complex_eigenvalues()
+        .iter()
+        .filter(|l| l.norm() > 1e-12)
+        .map(|l| l.ln() / h)
+        .collect();
+    if roots.iter().any(|s| !(s.re.is_finite() && s.im.is_finite())) {
+        return Err(format!("the sampled loop's transition at {v_m_s} m/s is not finite"));
+    }
+    Ok(roots)
+}
+
 /// The lowest velocity in [v_lo, v_hi] where the sampled loop turns unstable: `n` speeds, then bisection
 /// to `rel_tol`; growth within `lin`'s round-off tolerance is neutral, as for the continuous loop.
 pub fn scan(lp: &mut TimeLoop, lin: &LinearLoop, v_lo: f64, v_hi: f64, n: usize, rel_tol: f64) -> Result<Scan, String> {

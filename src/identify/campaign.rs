@@ -298,11 +298,9 @@ pub fn test_point(
     previous: Option<&[Option<Mode>]>,
 ) -> Result<TestPoint, IdentifyError> {
     let recs = records(rig, v, s, index);
-    let poles = rig
-        .linear
-        .closed(v)
-        .and_then(|c| c.poles("the closed DWT loop").map_err(|e| e.to_string()))
-        .map_err(IdentifyError::Numerical)?;
+    // the check: the roots of the loop as it ran (sampled, discrete controller), not the continuous loop's,
+    // which differ by 0.6 % on the paper plate's heavily damped partner mode
+    let poles = crate::closed_loop::sampled::poles(&mut rig.time, v).map_err(IdentifyError::Numerical)?;
     let mut p = from_records(v, &recs, s, previous, &poles)?;
     p.first_record = recs.into_iter().next();
     Ok(p)
@@ -375,8 +373,9 @@ fn extrapolation(s: &CampaignSettings, abscissa: Abscissa, degree: usize, last: 
     }
 }
 
-/// Every method's prediction from the points so far; the critical mode is the one whose damping
-/// extrapolates to the lowest onset, its partner the tracked mode nearest in frequency.
+/// Every method's prediction from the points so far. The damping methods follow the mode whose damping
+/// extrapolates to the lowest onset; the margins follow the coupling pair (`coupling_pair`), or that
+/// mode and its nearest neighbour in frequency when no pair has a margin to fit.
 pub fn predictions(points: &mut [TestPoint], s: &CampaignSettings, density: f64, dt_s: f64) -> Campaign {
     let n_modes = points.first().map_or(0, |p| p.modes.len());
     let damping = |k: usize| -> Vec<Sample> {
@@ -412,27 +411,21 @@ pub fn predictions(points: &mut [TestPoint], s: &CampaignSettings, density: f64,
             }
         }
     }
-    let critical = best.as_ref().map_or(0, |b| b.0);
+    let damping_critical = best.as_ref().map_or(0, |b| b.0);
     let damping_speed = best.map(|b| b.1);
     let damping_pressure = predict(
-        &damping(critical),
+        &damping(damping_critical),
         &extrapolation(s, Abscissa::DynamicPressure, 2, 5, density),
     )
     .ok();
-    // the partner: nearest in frequency to the critical mode at the last point where both were seen
-    let last = points.last();
-    let partner = last.and_then(|p| {
-        let c = p.modes.get(critical)?.as_ref()?;
-        (0..n_modes)
-            .filter(|&k| k != critical)
-            .filter_map(|k| {
-                p.modes[k]
-                    .as_ref()
-                    .map(|m| (k, (m.frequency_hz - c.frequency_hz).abs()))
-            })
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|x| x.0)
-    });
+    let q1 = extrapolation(s, Abscissa::DynamicPressure, 1, 3, density);
+    // the coupling pair: of the pairs of modes adjacent in frequency at the last point, the one whose
+    // margin reaches zero first. Choosing the critical mode by its damping trend alone picked a noisy
+    // 60 Hz mode on the experimental plate in 10 of 50 seeded campaigns (predictions 240-350 m/s).
+    let (critical, partner) = match coupling_pair(points, &q1) {
+        Some((a, b)) => (a, Some(b)),
+        None => (damping_critical, nearest_partner(points, damping_critical, n_modes)),
+    };
     let mut margin = None;
     let mut arma_p = None;
     if let Some(pk) = partner {
@@ -476,7 +469,6 @@ pub fn predictions(points: &mut [TestPoint], s: &CampaignSettings, density: f64,
         };
         // the ZW margin falls near linearly in q over the last points (a hump mode bends a quadratic
         // through all of them away from its zero); the discrete margin rises before it falls: a quadratic
-        let q1 = extrapolation(s, Abscissa::DynamicPressure, 1, 3, density);
         let q2 = extrapolation(s, Abscissa::DynamicPressure, 2, 5, density);
         margin = predict(&scaled(&|p| &p.zw_margin), &q1).ok();
         arma_p = predict(&scaled(&|p| &p.discrete_margin), &q2).ok();
@@ -494,6 +486,73 @@ pub fn predictions(points: &mut [TestPoint], s: &CampaignSettings, density: f64,
         settings: *s,
         density_kg_m3: density,
     }
+}
+
+/// The mode nearest in frequency to `critical` at the last point where both were seen.
+fn nearest_partner(points: &[TestPoint], critical: usize, n_modes: usize) -> Option<usize> {
+    let p = points.last()?;
+    let c = p.modes.get(critical)?.as_ref()?;
+    (0..n_modes)
+        .filter(|&k| k != critical)
+        .filter_map(|k| {
+            p.modes[k]
+                .as_ref()
+                .map(|m| (k, (m.frequency_hz - c.frequency_hz).abs()))
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|x| x.0)
+}
+
+/// The coupling pair (critical mode first: the less damped at the last point): among the pairs seen at
+/// the last point with no other seen mode between them in frequency, the one whose ZW margin (of the
+/// mean poles, fitted as the margin method fits it) predicts the lowest onset. None when no pair has a
+/// margin at enough points to fit or none predicts an onset.
+fn coupling_pair(points: &[TestPoint], e: &Extrapolation) -> Option<(usize, usize)> {
+    let last = points.last()?;
+    let n = last.modes.len();
+    let seen: Vec<(usize, f64)> = (0..n)
+        .filter_map(|k| last.modes[k].as_ref().map(|m| (k, m.frequency_hz)))
+        .collect();
+    let mut by_freq = seen.clone();
+    by_freq.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let mut best: Option<(f64, usize, usize)> = None;
+    for w in by_freq.windows(2) {
+        let (a, b) = (w[0].0, w[1].0);
+        let samples: Vec<Sample> = points
+            .iter()
+            .filter_map(|p| match (&p.modes[a], &p.modes[b]) {
+                (Some(x), Some(y)) => Some(Sample {
+                    velocity_m_s: p.velocity_m_s,
+                    replicates: vec![zimmerman_weissenburger(x.pole(), y.pole())],
+                }),
+                _ => None,
+            })
+            .collect();
+        if samples.len() < e.last.min(points.len()).max(2) {
+            continue;
+        }
+        let scale = samples
+            .iter()
+            .map(|s| s.replicates[0].abs())
+            .fold(0.0, f64::max)
+            .max(f64::MIN_POSITIVE);
+        let scaled: Vec<Sample> = samples
+            .into_iter()
+            .map(|s| Sample {
+                velocity_m_s: s.velocity_m_s,
+                replicates: vec![s.replicates[0] / scale],
+            })
+            .collect();
+        let Some(v) = predict(&scaled, e).ok().and_then(|p| p.velocity_m_s) else {
+            continue;
+        };
+        if best.is_none_or(|b| v < b.0) {
+            best = Some((v, a, b));
+        }
+    }
+    let (_, a, b) = best?;
+    let zeta = |k: usize| last.modes[k].as_ref().map_or(f64::INFINITY, |m| m.damping_ratio);
+    Some(if zeta(a) <= zeta(b) { (a, b) } else { (b, a) })
 }
 
 /// The campaign from `start_fraction` × `pre_test_m_s` (the analysis' flutter speed) upward.

@@ -1,11 +1,13 @@
 //! Flutter onset from subcritical test points: a least-squares polynomial through a stability measure
 //! (damping ratio of the critical mode, or a flutter margin) against speed or dynamic pressure, its first
-//! zero beyond the last point, and a bootstrap of that zero over the replicates of each point.
+//! zero beyond the last point, and its 95 % interval: the replicates' scatter (a parametric bootstrap with
+//! Student-t tails) widened by how far the onset moved since the test point before.
 
 use super::{invalid, IdentifyError};
 use nalgebra::{DMatrix, DVector};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use rand_distr::{ChiSquared, Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 /// What the measure is fitted against.
@@ -147,33 +149,19 @@ pub fn predict(samples: &[Sample], e: &Extrapolation) -> Result<Prediction, Iden
     let degree = e.degree.min(used.len() - 1);
     let means: Vec<(f64, f64)> = used.iter().map(|s| (s.velocity_m_s, s.mean())).collect();
     let best = onset(&means, e, degree);
-    let mut rng = ChaCha8Rng::seed_from_u64(e.seed);
-    let mut draws: Vec<f64> = (0..e.bootstrap)
-        .map(|_| {
-            let pts: Vec<(f64, f64)> = used
-                .iter()
-                .map(|s| {
-                    let r = s.replicates.len();
-                    let m = (0..r).map(|_| s.replicates[rng.gen_range(0..r)]).sum::<f64>() / r as f64;
-                    (s.velocity_m_s, m)
-                })
-                .collect();
-            onset(&pts, e, degree).map_or(f64::INFINITY, |o| o.0)
-        })
-        .collect();
-    draws.sort_by(|a, b| a.total_cmp(b));
-    let q = |p: f64| {
-        if draws.is_empty() {
-            f64::NAN
-        } else {
-            draws[((p * (draws.len() - 1) as f64).round() as usize).min(draws.len() - 1)]
+    let (mut lo, mut hi) = noise_interval(used, e, degree, best.as_ref().map(|b| b.0));
+    // the fit's own error: the same fit through the points one test point earlier; its onset moved by d,
+    // and the interval is widened by d on each side (no earlier onset: the upper end is open)
+    if let Some(v) = best.as_ref().map(|b| b.0) {
+        match drift(&sorted, used.len(), e, degree) {
+            Some(Some(prev)) => {
+                let d = (v - prev).abs();
+                lo -= d;
+                hi += d;
+            }
+            Some(None) => hi = f64::INFINITY,
+            None => {}
         }
-    };
-    let alt = draws_alt(&sorted, used.len(), e, degree);
-    let (mut lo, mut hi) = (q(0.025), q(0.975));
-    if let Some(v) = alt {
-        lo = lo.min(v);
-        hi = hi.max(v);
     }
     Ok(Prediction {
         velocity_m_s: best.as_ref().map(|b| b.0),
@@ -184,16 +172,60 @@ pub fn predict(samples: &[Sample], e: &Extrapolation) -> Result<Prediction, Iden
     })
 }
 
-/// The onset of the same fit through one point more (None when there is none): the fit's sensitivity to
-/// the points it takes, which widens the bootstrap interval (the replicates' scatter misses the model's
-/// own error).
-fn draws_alt(sorted: &[Sample], used: usize, e: &Extrapolation, degree: usize) -> Option<f64> {
+/// The 95 % interval of the onset from the replicates' scatter: a parametric bootstrap of each point's
+/// mean with the pooled within-point variance s² (ν = Σ(rᵢ − 1) degrees of freedom), σ drawn as
+/// s √(ν / χ²_ν) in each resample, so that the few replicates of a test point (4 by default) give
+/// Student-t tails rather than the resampled replicates' too narrow spread (which covered the loop's
+/// onset in about half of 50 seeded campaigns). Draws with no onset ahead count as infinite. No scatter
+/// (ν = 0 or s = 0): the interval is the point estimate.
+fn noise_interval(used: &[Sample], e: &Extrapolation, degree: usize, best: Option<f64>) -> (f64, f64) {
+    let point = best.unwrap_or(f64::INFINITY);
+    let nu: usize = used.iter().map(|s| s.replicates.len() - 1).sum();
+    let ss: f64 = used
+        .iter()
+        .map(|s| {
+            let m = s.mean();
+            s.replicates.iter().map(|r| (r - m) * (r - m)).sum::<f64>()
+        })
+        .sum();
+    if nu == 0 || ss <= 0.0 || e.bootstrap == 0 {
+        return (point, point);
+    }
+    let s2 = ss / nu as f64;
+    let Ok(chi2) = ChiSquared::new(nu as f64) else {
+        return (point, point);
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(e.seed);
+    let mut draws: Vec<f64> = (0..e.bootstrap)
+        .map(|_| {
+            let sigma = (s2 * nu as f64 / chi2.sample(&mut rng).max(f64::MIN_POSITIVE)).sqrt();
+            let pts: Vec<(f64, f64)> = used
+                .iter()
+                .map(|s| {
+                    let z: f64 = StandardNormal.sample(&mut rng);
+                    (
+                        s.velocity_m_s,
+                        s.mean() + sigma / (s.replicates.len() as f64).sqrt() * z,
+                    )
+                })
+                .collect();
+            onset(&pts, e, degree).map_or(f64::INFINITY, |o| o.0)
+        })
+        .collect();
+    draws.sort_by(|a, b| a.total_cmp(b));
+    let q = |p: f64| draws[((p * (draws.len() - 1) as f64).round() as usize).min(draws.len() - 1)];
+    (q(0.025).min(point), q(0.975).max(point))
+}
+
+/// The onset of the same fit through the same number of points ending one test point earlier: Some(None)
+/// when that fit has no onset ahead, None when there is no earlier point to take.
+fn drift(sorted: &[Sample], used: usize, e: &Extrapolation, degree: usize) -> Option<Option<f64>> {
     if sorted.len() <= used {
         return None;
     }
-    let more = &sorted[sorted.len() - used - 1..];
-    let pts: Vec<(f64, f64)> = more.iter().map(|s| (s.velocity_m_s, s.mean())).collect();
-    onset(&pts, e, degree).map(|o| o.0)
+    let earlier = &sorted[sorted.len() - used - 1..sorted.len() - 1];
+    let pts: Vec<(f64, f64)> = earlier.iter().map(|s| (s.velocity_m_s, s.mean())).collect();
+    Some(onset(&pts, e, degree).map(|o| o.0))
 }
 
 /// The next speed that keeps `margin` (a fraction) below the lower end of the predicted interval.

@@ -63,9 +63,11 @@ fn identified_coupling_pair_matches_the_loop_eigenvalues_experimental_plate() {
     coupling_pair_matches_the_eigenvalues("experimental-plate");
 }
 
-/// Fails today: on the paper plate the partner mode at 173.8 m/s is identified at 14.619 Hz against the
-/// linear loop's 14.530 Hz (0.61 %, damping 0.7 %): the time loop (discrete H∞ controller, ZOH) and the
-/// linear loop (continuous controller, Padé) differ by that much on this heavily damped mode.
+/// Fails today, so ignored: against the roots of the loop as it runs (sampled, discrete H∞ controller)
+/// the partner mode that failed against the continuous loop (14.619 Hz identified, 14.530 continuous)
+/// is now 0.28 % off (sampled 14.578 Hz), but the pair is now (2, 1) (the pair whose margin reaches zero
+/// first) and mode 1, a hump mode whose damping ratio rises to 0.39 at 218 m/s, is identified 0.41 % and
+/// 0.62 % high in frequency at 203 and 218 m/s (ERA of order 24 on a mode that decays within 0.3 s).
 #[test]
 #[ignore]
 fn identified_coupling_pair_matches_the_loop_eigenvalues_paper_plate() {
