@@ -260,6 +260,7 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         "first_instability": ans.first,
         "no_instability": ans.none_reason,
         "efi": placement.points.iter().map(|p| p.efi).collect::<Vec<_>>(),
+        "placement_search": placement.search,
         "cross_check": ans.cross_check,
         "warnings": ans.warnings,
     });
@@ -297,6 +298,9 @@ pub fn run(args: &LoopArgs) -> Result<()> {
         s.truth.n_modes(),
         out["cond_phi_hat"].as_f64().unwrap_or(f64::NAN)
     );
+    if let Some(sum) = &placement.search {
+        println!("spillover-aware placement: {}", super::placement::search_text(sum));
+    }
     println!(
         "reference (p-k on the {}-mode truth): {:.3} m/s, {:.3} Hz",
         s.truth.n_modes(),

@@ -62,7 +62,30 @@ struct Row {
     placement: &'static str,
     nodes: Vec<u32>,
     cond: f64,
+    /// The set's nominal loop: 100 (V/V_ref − 1) and its flutter frequency against the reference's.
+    nominal: Nominal,
+    /// The spillover-aware search's account of the set (None for EfI).
+    search: Option<dwt::placement::SpilloverSummary>,
     cells: Vec<NoiseCell>,
+}
+
+/// A set's nominal loop (no noise, no delay), continued from the reference: its branch and speed.
+#[derive(Clone, Copy, serde::Serialize)]
+struct Nominal {
+    speed_error_percent: Option<f64>,
+    frequency_hz: Option<f64>,
+    frequency_error_percent: Option<f64>,
+}
+
+fn nominal(s: &LoopSetup, nodes: &[u32], m: usize) -> Nominal {
+    let f_ref = s.truth.start.frequency_hz();
+    let r = loops::solve(&s.truth, &s.candidates, &LoopSpec::nominal(nodes.to_vec(), m)).ok();
+    let f = r.as_ref().and_then(|r| r.flutter_frequency_hz);
+    Nominal {
+        speed_error_percent: r.and_then(|r| r.error_percent),
+        frequency_hz: f,
+        frequency_error_percent: f.map(|f| 100.0 * (f / f_ref - 1.0)),
+    }
 }
 
 /// The stop rule of the noisy cells (Table 2's, watching `statistic`).
@@ -103,7 +126,7 @@ fn rows(s: &LoopSetup, a: &LoopStudyArgs, placements: &[(PlacementKind, &'static
         let m = j.min(s.case_aero_modes);
         for &(kind, name) in placements {
             let pl = choose_points(s, None, j, m, kind)?;
-            sets.push((name, pl.node_ids(), m, pl.cond_phi_j));
+            sets.push((name, pl.node_ids(), m, pl.cond_phi_j, pl.search));
         }
     }
     let pb = progress_bar((sets.len() * a.noise_percent.len()) as u64, "Table 2 cells");
@@ -120,10 +143,12 @@ fn rows(s: &LoopSetup, a: &LoopStudyArgs, placements: &[(PlacementKind, &'static
     Ok(sets
         .into_iter()
         .zip(cells)
-        .map(|((placement, nodes, _, cond), cells)| Row {
+        .map(|((placement, nodes, m, cond, search), cells)| Row {
             placement,
+            nominal: nominal(s, &nodes, m),
             nodes,
             cond,
+            search,
             cells,
         })
         .collect())
@@ -132,12 +157,12 @@ fn rows(s: &LoopSetup, a: &LoopStudyArgs, placements: &[(PlacementKind, &'static
 /// One line per draw of every noisy cell: what the statistics are taken over, to check them from outside.
 fn draws_csv(rows: &[Row]) -> String {
     let o = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
-    let mut t = String::from("points,placement,noise_percent,seed,sign,first_onset,branch_speed_m_s,branch_error_percent,first_speed_m_s,first_error_percent,divergence_speed_m_s\n");
+    let mut t = String::from("points,placement,noise_percent,seed,sign,first_onset,branch_speed_m_s,branch_error_percent,first_speed_m_s,first_error_percent,divergence_speed_m_s,branch_frequency_hz\n");
     for r in rows {
         for c in &r.cells {
             for d in &c.draws {
                 t += &format!(
-                    "{},{},{},{},{},{},{},{},{},{},{}\n",
+                    "{},{},{},{},{},{},{},{},{},{},{},{}\n",
                     c.points,
                     r.placement,
                     c.noise_percent,
@@ -151,7 +176,8 @@ fn draws_csv(rows: &[Row]) -> String {
                     o(d.branch_error_percent),
                     o(d.first_speed_m_s),
                     o(d.first_error_percent),
-                    o(d.divergence_speed_m_s)
+                    o(d.divergence_speed_m_s),
+                    o(d.branch_frequency_hz)
                 );
             }
         }
@@ -196,7 +222,9 @@ fn onset_word(c: &NoiseCell) -> &'static str {
 fn cells_json(rows: &[Row]) -> serde_json::Value {
     json!(rows
         .iter()
-        .map(|r| json!({"placement": r.placement, "points": r.nodes.len(), "nodes": r.nodes, "cond_phi_hat": r.cond, "cells": r.cells}))
+        .map(|r| json!({"placement": r.placement, "points": r.nodes.len(), "nodes": r.nodes, "cond_phi_hat": r.cond,
+            "nominal_speed_error_percent": r.nominal.speed_error_percent, "nominal_frequency_hz": r.nominal.frequency_hz,
+            "nominal_frequency_error_percent": r.nominal.frequency_error_percent, "search": r.search, "cells": r.cells}))
         .collect::<Vec<_>>())
 }
 
@@ -268,7 +296,35 @@ fn table2_markdown(s: &LoopSetup, a: &LoopStudyArgs, rows: &[Row], paper: bool) 
         }
         let _ = writeln!(md);
     }
+    let _ = writeln!(
+        md,
+        "\nNominal loops (no noise), continued from the reference's flutter at {:.3} Hz: the branch each set flutters on. The spillover-aware search admits only sets whose nominal loop flutters within {} % of that frequency.\n",
+        s.truth.start.frequency_hz(),
+        100.0 * dwt::placement::BRANCH_FREQUENCY_TOLERANCE
+    );
+    for r in rows {
+        let _ = writeln!(md, "- {} points, {}: {}", r.nodes.len(), r.placement, nominal_text(r));
+    }
     md
+}
+
+/// "speed error +0.81 %, 8.700 Hz (-0.61 %); search: 512 sets scored, 40 rejected for another branch".
+fn nominal_text(r: &Row) -> String {
+    let o = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("-".to_string(), f);
+    let mut t = format!(
+        "speed error {} %, flutter at {} Hz ({} % from the reference)",
+        o(r.nominal.speed_error_percent, &|v| format!("{v:+.2}")),
+        o(r.nominal.frequency_hz, &|v| format!("{v:.3}")),
+        o(r.nominal.frequency_error_percent, &|v| format!("{v:+.2}"))
+    );
+    if let Some(x) = &r.search {
+        let _ = write!(
+            t,
+            "; search: {} sets scored, {} rejected for fluttering on another branch, {} over the condition cap or without a neutral point",
+            x.sets_scored, x.rejected_other_branch, x.rejected_inadmissible
+        );
+    }
+    t
 }
 
 pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
@@ -294,6 +350,13 @@ pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
             format!("divergence_first_at_{e}_percent"),
         ]);
     }
+    header.extend([
+        "nominal_speed_error_percent".to_string(),
+        "nominal_frequency_hz".into(),
+        "nominal_frequency_error_percent".into(),
+        "search_sets_scored".into(),
+        "search_rejected_other_branch".into(),
+    ]);
     write_csv_cells(
         &dir.join("table2.csv"),
         &header,
@@ -311,6 +374,14 @@ pub fn run_table2(a: &LoopStudyArgs) -> Result<()> {
                     Cell::from(c.divergence_first),
                 ]);
             }
+            let n = |v: Option<usize>| v.map_or(Cell::None, Cell::from);
+            v.extend([
+                r.nominal.speed_error_percent.into(),
+                r.nominal.frequency_hz.into(),
+                r.nominal.frequency_error_percent.into(),
+                n(r.search.as_ref().map(|x| x.sets_scored)),
+                n(r.search.as_ref().map(|x| x.rejected_other_branch)),
+            ]);
             v
         }),
     )?;
@@ -408,13 +479,24 @@ pub fn run_points(a: &LoopStudyArgs) -> Result<()> {
     let mut table = Vec::new();
     for r in &rows {
         let m = r.nodes.len().min(s.case_aero_modes);
-        let rich_err = rich.as_ref().and_then(|(t, c)| {
+        let rich_loop = rich.as_ref().and_then(|(t, c)| {
             let spec = LoopSpec::nominal(r.nodes.clone(), m);
-            loops::solve(t, c, &spec).ok().and_then(|x| x.error_percent)
+            let f_ref = t.start.frequency_hz();
+            loops::solve(t, c, &spec).ok().map(|x| {
+                (
+                    x.error_percent,
+                    x.flutter_frequency_hz.map(|f| 100.0 * (f / f_ref - 1.0)),
+                )
+            })
         });
+        let rich_err = rich_loop.and_then(|x| x.0);
         table.push(json!({
             "placement": r.placement, "points": r.nodes.len(), "nodes": r.nodes, "cond_phi_hat": r.cond,
             "nominal_error_percent": r.cells[0].mean_error_percent,
+            "nominal_frequency_hz": r.nominal.frequency_hz,
+            "nominal_frequency_error_percent": r.nominal.frequency_error_percent,
+            "richer_truth_frequency_error_percent": rich_loop.and_then(|x| x.1),
+            "search": r.search,
             "noise": r.cells.iter().map(|c| json!({"noise_percent": c.noise_percent, "mean_error_percent": c.mean_error_percent, "sd_error_percent": c.sd_error_percent, "mean_abs_error_percent": c.mean_abs_error_percent})).collect::<Vec<_>>(),
             "richer_truth_error_percent": rich_err,
         }));
@@ -431,9 +513,9 @@ pub fn run_points(a: &LoopStudyArgs) -> Result<()> {
     for e in a.noise_percent.iter().filter(|e| **e > 0.0) {
         md += &format!(" {e} % mean|e| (%) | {e} % sd (%) |");
     }
-    md += " richer truth (%) |\n|---|---|---|---|---|";
+    md += " richer truth (%) | nominal frequency error (%) |\n|---|---|---|---|---|";
     md += &"---|---|".repeat(a.noise_percent.iter().filter(|e| **e > 0.0).count());
-    md += "---|\n";
+    md += "---|---|\n";
     for (r, t) in rows.iter().zip(&table) {
         md += &format!(
             "| {} | {} | {:?} | {:.2} | {:+.3} |",
@@ -447,7 +529,11 @@ pub fn run_points(a: &LoopStudyArgs) -> Result<()> {
             md += &format!(" {:.2} | {:.2} |", c.mean_abs_error_percent, c.sd_error_percent);
         }
         md += &match t["richer_truth_error_percent"].as_f64() {
-            Some(v) => format!(" {v:+.3} |\n"),
+            Some(v) => format!(" {v:+.3} |"),
+            None => " - |".into(),
+        };
+        md += &match r.nominal.frequency_error_percent {
+            Some(v) => format!(" {v:+.2} |\n"),
             None => " - |\n".into(),
         };
     }

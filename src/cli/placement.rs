@@ -127,6 +127,9 @@ pub fn run(args: &PlaceArgs) -> Result<()> {
             "cond(Φ_j) = {:.3}, ln det(Φ_jᵀΦ_j) = {:.3}",
             placement.cond_phi_j, placement.fisher_log_det
         );
+        if let Some(sum) = &placement.search {
+            println!("{}", search_text(sum));
+        }
         println!("files in {}: {}", dir.display(), files.join(", "));
     }
     Ok(())
@@ -220,6 +223,21 @@ fn planform_png(path: &Path, name: &str, c: &Candidates, p: &Placement) -> Resul
         .draw()
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| format!("writing {}: {e}", path.display()))
+}
+
+/// The search's account: the set's nominal loop against the reference, and what it turned away.
+pub fn search_text(s: &dwt::placement::SpilloverSummary) -> String {
+    format!(
+        "nominal loop: speed error {:+.2} %, flutter at {:.3} Hz ({:+.2} % from the reference's {:.3} Hz); search: {} sets scored, {} rejected for fluttering on another branch (more than {} % from the reference frequency), {} over the condition cap or without a neutral point",
+        s.speed_error_percent,
+        s.flutter_frequency_hz,
+        s.frequency_error_percent,
+        s.reference_frequency_hz,
+        s.sets_scored,
+        s.rejected_other_branch,
+        s.frequency_tolerance_percent,
+        s.rejected_inadmissible
+    )
 }
 
 fn method_name(p: &Placement) -> &'static str {

@@ -371,6 +371,9 @@ pub fn cell_of(base: &LoopSpec, noise_percent: f64, rule: StopRule, stop: Stop, 
 
 /// The cells of Table 2 for each point set `(nodes, aero modes)` and noise level, with one rule and one
 /// seed set: what `dwt demo` and `dwt study table2` both report. `progress` is called after each cell.
+/// The cells run in parallel (each cell's batches too): a cell's draws and statistics do not depend on which
+/// other cells run beside it, and a few cells need ten times the draws of the others, so cell by cell the
+/// cores would wait on one cell's last batch.
 pub fn table2_cells(
     truth: &Truth,
     c: &Candidates,
@@ -379,17 +382,24 @@ pub fn table2_cells(
     rule: &StopRule,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Vec<NoiseCell>> {
-    sets.iter()
-        .map(|(nodes, m)| {
-            let base = LoopSpec::nominal(nodes.clone(), *m);
-            noise_percent
-                .iter()
-                .map(|&e| {
-                    let cell = monte_carlo(truth, c, &base, e, rule, FIRST_SEED);
-                    progress();
-                    cell
-                })
-                .collect()
+    let jobs: Vec<(usize, f64)> = (0..sets.len())
+        .flat_map(|i| noise_percent.iter().map(move |&e| (i, e)))
+        .collect();
+    let mut cells: Vec<NoiseCell> = jobs
+        .into_par_iter()
+        .map(|(i, e)| {
+            let (nodes, m) = &sets[i];
+            let cell = monte_carlo(truth, c, &LoopSpec::nominal(nodes.clone(), *m), e, rule, FIRST_SEED);
+            progress();
+            cell
         })
-        .collect()
+        .collect();
+    let per_set = noise_percent.len().max(1);
+    let mut out = Vec::with_capacity(sets.len());
+    while !cells.is_empty() {
+        let rest = cells.split_off(per_set.min(cells.len()));
+        out.push(std::mem::replace(&mut cells, rest));
+    }
+    out.resize_with(sets.len(), Vec::new);
+    out
 }

@@ -171,8 +171,12 @@ pub fn sweep(
                 }
             })
             .collect();
+        // a reseed depends only on (v, preds): the one made for a failed step serves a duplicate check too
+        let mut fresh: Option<Vec<Root>> = None;
         let mut now: Vec<Root> = if i == 0 {
-            reseed(p, v, rho, &preds, scale)?
+            let r = reseed(p, v, rho, &preds, scale)?;
+            fresh = Some(r.clone());
+            r
         } else {
             let stepped: Vec<Option<Root>> = preds
                 .iter()
@@ -182,13 +186,22 @@ pub fn sweep(
                 stepped.into_iter().map(|r| r.unwrap()).collect()
             } else {
                 reseeds += 1;
-                let fresh = reseed(p, v, rho, &preds, scale)?;
-                stepped.into_iter().zip(fresh).map(|(r, f)| r.unwrap_or(f)).collect()
+                let f = reseed(p, v, rho, &preds, scale)?;
+                let merged = stepped
+                    .into_iter()
+                    .zip(&f)
+                    .map(|(r, f)| r.unwrap_or_else(|| f.clone()))
+                    .collect();
+                fresh = Some(f);
+                merged
             }
         };
         if duplicated(&now, scale) {
             reseeds += 1;
-            now = reseed(p, v, rho, &preds, scale)?;
+            now = match fresh {
+                Some(f) => f,
+                None => reseed(p, v, rho, &preds, scale)?,
+            };
         }
         for (b, r) in now.into_iter().enumerate() {
             roots[b].push(r);

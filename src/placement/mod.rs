@@ -20,4 +20,7 @@ pub use candidates::Candidates;
 pub use efi::{effective_independence, EfiSelection};
 pub use error::PlacementError;
 pub use selection::{by_hand, efi_placement, Placement, PlacementMethod, Point};
-pub use spillover::{spillover_placement, FlutterTarget, SpilloverResult, SpilloverSettings};
+pub use spillover::{
+    spillover_placement, FlutterTarget, SpilloverResult, SpilloverSettings, SpilloverSummary,
+    BRANCH_FREQUENCY_TOLERANCE,
+};

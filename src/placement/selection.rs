@@ -39,6 +39,10 @@ pub struct Placement {
     pub cond_phi_j: f64,
     /// ln det(Φ_jᵀΦ_j), the Fisher information of eq 25 with σ = 1.
     pub fisher_log_det: f64,
+    /// The spillover-aware search's account of the set (its speed and frequency errors, the sets it turned
+    /// away); None for EfI and points by hand.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub search: Option<super::spillover::SpilloverSummary>,
 }
 
 impl Placement {
@@ -94,6 +98,7 @@ pub(super) fn build(
         points,
         cond_phi_j,
         fisher_log_det,
+        search: None,
     })
 }
 
