@@ -24,4 +24,7 @@ pub use efi::{effective_independence, EfiSelection};
 pub use error::PlacementError;
 pub use selection::{by_hand, efi_placement, Placement, PlacementMethod, Point};
 pub use skin::SURFACE_POINT_ID_BASE;
-pub use spillover::{spillover_placement, FlutterTarget, SpilloverResult, SpilloverSettings};
+pub use spillover::{
+    spillover_placement, FlutterTarget, SpilloverResult, SpilloverSettings, SpilloverSummary,
+    BRANCH_FREQUENCY_TOLERANCE,
+};

@@ -40,6 +40,7 @@ mod loop_corpus;
 mod loop_cross_check;
 mod model_description_sync;
 mod model_description_units;
+mod placement_branch;
 mod readme_numbers;
 mod skin_candidates;
 mod table2_monte_carlo;
