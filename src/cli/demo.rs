@@ -369,15 +369,27 @@ pub fn run(a: &DemoArgs) -> Result<()> {
             sane("controller H∞ norm", cdesign.hinf_norm, 0.0, 1e12)?;
             Ok((aero, rig, cdesign))
         });
-        if let Some((aero, _, cdesign)) = &design {
+        if let Some((aero, rig, cdesign)) = &design {
+            let spec_met = cdesign.hinf_norm <= 1.0;
             head.push(vec![
                 "controller".into(),
                 format!(
-                    "order {}, γ = {:.3}, ‖·‖∞ = {:.3}",
-                    cdesign.order, cdesign.gamma, cdesign.hinf_norm
+                    "order {}, γ = {:.3}, ‖·‖∞ = {:.3} (spec {})",
+                    cdesign.order,
+                    cdesign.gamma,
+                    cdesign.hinf_norm,
+                    if spec_met { "met" } else { "NOT MET" }
                 ),
             ]);
+            // an unmet spec and rods heavier than the modes they load, said in the report and demo.json
+            let loads = dwt::dwt_flutter::actuation::mass_loading(rig);
             warnings.extend(dwt::dwt_flutter::actuation::spec_warning(cdesign));
+            warnings.extend(dwt::dwt_flutter::actuation::mass_warning(&loads));
+            summary.insert(
+                "controller".into(),
+                json!({"order": cdesign.order, "gamma": cdesign.gamma, "hinf_norm": cdesign.hinf_norm, "spec_met": spec_met}),
+            );
+            summary.insert("exciter_mass_loading".into(), json!(loads));
             if st
                 .run("figure: loop aero fit", || {
                     demo_plots::rfa_fit(

@@ -115,6 +115,32 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
             pk_mode = Some(f.mode);
             pk_speed = Some(f.velocity_m_s);
         }
+    } else if let Some((_, d)) = &ctl {
+        // real exciters: the p-k method over every root of the coupled rig and its controller (the force
+        // loop's own poles included, which the sweep over the bare structure's branches does not start from)
+        let v = &s.truth.settings.velocities_m_s;
+        let coupled = closed_loop::coupled_pk::CoupledLoop::new(&s.truth, &eq, o.path, &d.plant, &d.controller)
+            .and_then(|c| c.scan(v[0], v[v.len() - 1], SCAN_POINTS, SAMPLED_REL_TOL));
+        match coupled {
+            Ok(Scan::Onset(x)) => {
+                f_speed = Some(x.velocity_m_s);
+                f_freq = Some(x.frequency_hz);
+                pk_speed = Some(x.velocity_m_s);
+            }
+            Ok(Scan::Stable) => {
+                f_speed = None;
+                f_freq = None;
+            }
+            Ok(Scan::UnstableAtStart(a)) => {
+                f_speed = None;
+                f_freq = None;
+                f_error = Some(format!(
+                    "the coupled loop's p-k is unstable already at {} m/s, the start of the range (root at {:.2} Hz growing at {:.3e} 1/s)",
+                    v[0], a.frequency_hz, a.growth_rate_1_s
+                ));
+            }
+            Err(e) => f_error = Some(format!("the coupled loop's p-k failed: {e}")),
+        }
     } else {
         let j = eq.n_points;
         let h = |omega: f64| closed_loop::frequency::path_response(&o.path, j, tracking, omega);

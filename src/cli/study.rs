@@ -157,9 +157,17 @@ fn run_tracking(args: &CaseArgs) -> Result<()> {
         false,
     )
     .map_err(|e| anyhow!("plot: {e}"))?;
+    // the tracking is only as good as the spec: an unmet one is said (stderr, JSON)
+    let spec_warning = dwt::dwt_flutter::actuation::spec_warning(&d);
+    if let Some(w) = &spec_warning {
+        eprintln!("dwt: warning: {w}");
+    }
     let v = json!({
         "case": d.name,
         "hinf_norm": d.hinf_norm,
+        "gamma": d.gamma,
+        "spec_met": d.hinf_norm <= 1.0,
+        "warnings": spec_warning.into_iter().collect::<Vec<_>>(),
         "noise_level": spec.noise_level,
         "amplitude_n": spec.amplitude_n,
         "worst_amplitude_error": res.worst_amplitude_error,

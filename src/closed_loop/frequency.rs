@@ -11,6 +11,18 @@ use crate::equivalence::Equivalence;
 use crate::lti::StateSpace;
 use nalgebra::DMatrix;
 
+/// The path's scalar part at ω: e^{−iωτ} · band limit · extrapolation (the same on every channel).
+pub fn scalar_response(path: &SignalPath, omega: f64) -> C64 {
+    let mut scalar = C64::from_polar(1.0, -omega * path.delay_s);
+    if let Some(fc) = path.band_limit_hz {
+        scalar *= band_limit_response(fc, omega);
+    }
+    if path.compensation_s != 0.0 {
+        scalar *= extrapolation_response(path.compensation_s, omega);
+    }
+    scalar
+}
+
 /// H(ω) (j × j) of the signal path, with the tracking T(iω) = (I + G K)⁻¹ G K of the force loop (G: voltages
 /// → forces of the rig, K: the continuous controller) when given.
 pub fn path_response(
@@ -19,13 +31,7 @@ pub fn path_response(
     tracking: Option<(&StateSpace, &StateSpace)>,
     omega: f64,
 ) -> DMatrix<C64> {
-    let mut scalar = C64::from_polar(1.0, -omega * path.delay_s);
-    if let Some(fc) = path.band_limit_hz {
-        scalar *= band_limit_response(fc, omega);
-    }
-    if path.compensation_s != 0.0 {
-        scalar *= extrapolation_response(path.compensation_s, omega);
-    }
+    let scalar = scalar_response(path, omega);
     let base = match tracking {
         Some((g, k)) => {
             let f_hz = omega / (2.0 * std::f64::consts::PI);

@@ -8,6 +8,7 @@
 pub mod aero;
 pub mod aero_step;
 pub mod blocks;
+pub mod coupled_pk;
 pub mod design;
 pub mod detect;
 mod direct;
