@@ -30,19 +30,11 @@ fn run_json(args: &[&str]) -> (Value, String) {
     (serde_json::from_slice(&out.stdout).unwrap(), err)
 }
 
-/// The swept plate, 3 points, controlled by exciters of 5 kg moving mass each (far heavier than the plate's modes).
-const HEAVY: [&str; 10] = [
-    "loop",
-    SWEPT,
-    "--points",
-    "3",
-    "--set",
-    "flutter.velocity_range_m_s=[40.0,200.0]",
-    "--actuation",
-    "controlled",
-    "--set",
-    "exciter_defaults.mass_kg=5.0",
-];
+/// The in-plane test wing, 3 points, ideal actuation: the eigenvalues (minimum-state aero) and the
+/// frequency domain (exact GAFs) differ by 1.5 % there. (The swept plate under 5 kg exciters was the premise
+/// here until the controlled frequency domain carried the rig's own roots: its methods now agree,
+/// tests/controlled_methods_agree.rs.)
+const DISAGREE: [&str; 4] = ["loop", INPLANE, "--points", "3"];
 
 fn warnings(v: &Value) -> Vec<String> {
     v["warnings"]
@@ -82,9 +74,8 @@ fn should_warn(cc: &Value) -> bool {
 
 #[test]
 fn methods_that_disagree_are_said_on_stderr_and_in_the_json() {
-    // the swept plate under 5 kg exciters (controlled): the frequency domain follows the structural branch
-    // at 70.6 m/s, 10.1 Hz; the eigenvalues find the exciter-dominated root at 51.9 m/s, 2.5 Hz
-    let (v, err) = run_json(&HEAVY);
+    // the in-plane wing, 3 points: frequency 178.06 m/s at 18.24 Hz, eigen 175.43 m/s at 18.51 Hz
+    let (v, err) = run_json(&DISAGREE);
     let cc = &v["cross_check"];
     assert_eq!(cc["asked"], "frequency");
     let names: Vec<&str> = cc["methods"]
@@ -97,7 +88,7 @@ fn methods_that_disagree_are_said_on_stderr_and_in_the_json() {
     // the frequency entry is the headline; the eigen entry is what `--method eigen` answers alone
     let m = cc["methods"].as_array().unwrap();
     assert_eq!(m[0]["speed_m_s"], v["flutter_speed_m_s"]);
-    let (e, _) = run_json(&[&HEAVY[..], &["--method", "eigen"]].concat());
+    let (e, _) = run_json(&[&DISAGREE[..], &["--method", "eigen"]].concat());
     assert_eq!(m[1]["speed_m_s"], e["flutter_speed_m_s"]);
     assert_eq!(e["cross_check"]["asked"], "eigen");
     assert!(

@@ -139,23 +139,44 @@ impl<'a> CoupledLoop<'a> {
         0.5 * self.truth.reference.density_kg_m3 * v * v
     }
 
-    /// The p-k fixed point from `s0`: k from the root, the root nearest the last at that k, to convergence.
+    /// The root of A(V, k) nearest `s` at reduced frequency `k`.
+    fn nearest(&self, v: f64, k: f64, q_dyn: f64, s: C64) -> Result<C64, String> {
+        let ev = eigenvalues(&self.matrix(v, k, q_dyn), "the coupled loop's p-k matrix").map_err(|e| e.to_string())?;
+        ev.into_iter()
+            .map(|z| if z.im < 0.0 { z.conj() } else { z })
+            .min_by(|x, y| (x - s).norm().total_cmp(&(y - s).norm()))
+            .ok_or_else(|| "the coupled loop has no states".to_string())
+    }
+
+    /// The consistent root from `s0`: g(k) = k − |Im s(k)| b / V = 0 by secant steps on k (the plain
+    /// fixed point k ← |Im s| b / V converges only linearly, and on some roots not to 1e-9 in 40 steps),
+    /// s(k) the root nearest the last.
     fn converge(&self, v: f64, q_dyn: f64, s0: C64) -> Result<C64, String> {
         let b = self.truth.gaf.b_ref_m;
-        let mut s = s0;
+        let kof = |s: C64| s.im.abs() * b / v;
+        let (mut k0, mut s) = (kof(s0), self.nearest(v, kof(s0), q_dyn, s0)?);
+        let mut g0 = k0 - kof(s);
+        let mut k1 = kof(s);
         for _ in 0..ITERATIONS {
-            let ev = eigenvalues(&self.matrix(v, s.im.abs() * b / v, q_dyn), "the coupled loop's p-k matrix")
-                .map_err(|e| e.to_string())?;
-            let next = ev
-                .into_iter()
-                .map(|z| if z.im < 0.0 { z.conj() } else { z })
-                .min_by(|x, y| (x - s).norm().total_cmp(&(y - s).norm()))
-                .ok_or("the coupled loop has no states")?;
-            let done = (next - s).norm() <= REL_TOL * next.norm().max(1e-9);
+            let next = self.nearest(v, k1, q_dyn, s)?;
+            let g1 = k1 - kof(next);
+            let done = (next - s).norm() <= REL_TOL * next.norm().max(1e-9) || g1.abs() <= REL_TOL * k1.max(1e-12);
             s = next;
             if done {
                 break;
             }
+            let step = if (g1 - g0).abs() > 0.0 {
+                g1 * (k1 - k0) / (g1 - g0)
+            } else {
+                g1
+            };
+            // a secant step to k < 0, or more than 20 times the fixed point's own step, falls back to it
+            let k2 = if k1 - step >= 0.0 && step.abs() <= 20.0 * g1.abs() {
+                k1 - step
+            } else {
+                kof(s)
+            };
+            (k0, g0, k1) = (k1, g1, k2);
         }
         Ok(s)
     }
