@@ -85,6 +85,20 @@ fn demo_writes_its_report_and_its_headline_equals_flutter_and_loop() {
     );
     let t = demo["stage_times_s"].as_array().unwrap();
     assert!(t.len() >= 8 && t.iter().all(|s| s["seconds"].as_f64().unwrap() >= 0.0));
+    // the H∞ force loop's γ and whether it meets its spec: in demo.json, the headline and the warnings
+    let c = &demo["controller"];
+    let norm = c["hinf_norm"].as_f64().unwrap();
+    assert!(c["gamma"].as_f64().unwrap() >= norm * (1.0 - 1e-6), "{c}");
+    assert_eq!(c["spec_met"], norm <= 1.0);
+    let said = if norm <= 1.0 { "(spec met)" } else { "(spec NOT MET)" };
+    assert!(text.contains(said), "report.md lacks {said}");
+    let warned = demo["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|w| w.as_str().unwrap().contains("does not meet its spec"));
+    assert_eq!(warned, norm > 1.0);
+    assert!(!demo["exciter_mass_loading"].as_array().unwrap().is_empty());
 }
 
 #[test]

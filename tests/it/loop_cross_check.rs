@@ -33,7 +33,7 @@ fn run_json(args: &[&str]) -> (Value, String) {
 /// The in-plane test wing, 3 points, ideal actuation: the eigenvalues (minimum-state aero) and the
 /// frequency domain (exact GAFs) differ by 1.5 % there. (The swept plate under 5 kg exciters was the premise
 /// here until the controlled frequency domain carried the rig's own roots: its methods now agree,
-/// tests/controlled_methods_agree.rs.)
+/// tests/it/controlled_methods_agree.rs.)
 const DISAGREE: [&str; 4] = ["loop", INPLANE, "--points", "3"];
 
 fn warnings(v: &Value) -> Vec<String> {

@@ -19,6 +19,7 @@ mod cli;
 mod cli_ux;
 mod control_cli;
 mod control_studies;
+mod controlled_methods_agree;
 mod demo_cases;
 mod demo_cli;
 mod dwt_frequency;

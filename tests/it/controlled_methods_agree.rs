@@ -7,7 +7,7 @@
 //! be f = T(iω) f_ref along the bare structure's branches, which missed the exciter-dominated roots: on the
 //! delta plate with 2 kg exciters it answered 244.93 m/s at 40.42 Hz, where the loop flutters at 193.4 m/s,
 //! 4.16 Hz. Where the rods dominate the modes and the H∞ spec is not met both are said (stderr, JSON); on
-//! the paper plate neither is.
+//! the paper plate neither is; `dwt study tracking` says an unmet spec too.
 
 use serde_json::Value;
 use std::process::Command;
@@ -168,4 +168,29 @@ fn the_swept_plate_under_5_kg_exciters_flutters_on_the_exciters_root_in_both_con
         says(&v, &err, "moving mass") && says(&v, &err, "does not meet its spec"),
         "{err}"
     );
+}
+
+#[test]
+fn the_tracking_study_says_an_unmet_spec() {
+    let run = |extra: &[&str]| -> (Value, String) {
+        let dir = tempfile::tempdir().unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_dwt"))
+            .args(["study", "tracking", "paper-plate"])
+            .args(extra)
+            .args(["--json", "-o", dir.path().to_str().unwrap()])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert!(out.status.success(), "{extra:?}: {err}");
+        (serde_json::from_slice(&out.stdout).unwrap(), err)
+    };
+    let (a, err) = run(&[]);
+    assert_eq!(a["spec_met"], true);
+    assert!(a["hinf_norm"].as_f64().unwrap() <= 1.0);
+    assert!(warnings(&a).is_empty() && !err.contains("warning"), "{err}");
+    // a control-effort weight the exciters cannot meet (as in the controller stage's test): γ > 1
+    let (b, err) = run(&["--set", "control.w_u.gain=5"]);
+    assert!(b["hinf_norm"].as_f64().unwrap() > 1.0);
+    assert_eq!(b["spec_met"], false);
+    assert!(says(&b, &err, "does not meet its spec"), "{err}");
 }
