@@ -10,6 +10,13 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{ChiSquared, Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
+/// How many times the last move of the onset (the same fit one test point earlier) the interval is
+/// widened by on each side: the prediction is still converging as the points near the onset, and what is
+/// left of its bias was up to twice the last move in 50 seeded campaigns on each of the two plates (5 %
+/// noise, up to 0.9 × the onset; docs/identify.md). With 1× the interval covered the onset in 27 of 37
+/// experimental-plate campaigns, with 2× in 34.
+pub const DRIFT_FACTOR: f64 = 2.0;
+
 /// What the measure is fitted against.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -151,11 +158,11 @@ pub fn predict(samples: &[Sample], e: &Extrapolation) -> Result<Prediction, Iden
     let best = onset(&means, e, degree);
     let (mut lo, mut hi) = noise_interval(used, e, degree, best.as_ref().map(|b| b.0));
     // the fit's own error: the same fit through the points one test point earlier; its onset moved by d,
-    // and the interval is widened by d on each side (no earlier onset: the upper end is open)
+    // and the interval is widened by DRIFT_FACTOR d on each side (no earlier onset: the upper end is open)
     if let Some(v) = best.as_ref().map(|b| b.0) {
         match drift(&sorted, used.len(), e, degree) {
             Some(Some(prev)) => {
-                let d = (v - prev).abs();
+                let d = DRIFT_FACTOR * (v - prev).abs();
                 lo -= d;
                 hi += d;
             }
