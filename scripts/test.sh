@@ -52,11 +52,14 @@ stage "cargo build --release --all-targets, linted by clippy (-D warnings)" \
 
 # The rig of each case ([rig] and [[exciters]]), then the loop's FMU family (DwtLoop, DwtRig at the loop's
 # points, DwtAero, DwtController, DwtSystem.ssp) of each.
+# The fmu-build binary the build above made, run directly: `cargo run -p fmu-build` would resolve the
+# features of that one package and compile the dwt library a second time (68 s on 2 cores).
 fmus() {
-  cargo run --release --quiet -p fmu-build -- paper-plate -o "$target/fmu" --no-build --rig-only
-  cargo run --release --quiet -p fmu-build -- experimental-plate -o "$target/fmu/experimental-plate" --no-build --rig-only
+  local fmu_build="$target/release/fmu-build"
+  "$fmu_build" paper-plate -o "$target/fmu" --no-build --rig-only
+  "$fmu_build" experimental-plate -o "$target/fmu/experimental-plate" --no-build --rig-only
   for case in paper-plate experimental-plate; do
-    cargo run --release --quiet -p fmu-build -- "$case" -o "$target/fmu/family/$case" --no-build
+    "$fmu_build" "$case" -o "$target/fmu/family/$case" --no-build
   done
 }
 stage "FMUs: the rigs and the families of paper-plate and experimental-plate" fmus

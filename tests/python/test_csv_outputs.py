@@ -14,6 +14,8 @@ import pytest
 
 import dwt_reference as ref
 
+# counts per Monte Carlo cell and of the placement search
+INT_PATTERN = re.compile(r"^((draws|other_branch_first|divergence_first)_at_\d+_percent|search_(sets_scored|rejected_other_branch))$")
 INT_COLUMNS = {"mode", "node_id", "points", "failures", "drive_channel", "rank", "flutter_branch_mode", "seed", "sign"}
 # category -> its allowed names (None: any word that is not a number)
 CATEGORIES = {
@@ -32,7 +34,9 @@ CATEGORIES = {
 NULLABLE = re.compile(
     r"^(damping_g|flutter_speed_m_s|flutter_frequency_hz|reduced_frequency|density_kg_m3|flutter_branch_mode"
     r"|speed_m_s|frequency_hz|error_percent|(efi|spillover)_(speed_m_s|error_percent)"
-    r"|se_error_percent_at_\d+_percent|(branch|first|divergence)_(speed_m_s|error_percent))$"
+    r"|se_error_percent_at_\d+_percent|(branch|first|divergence)_(speed_m_s|error_percent)"
+    # the placement search's counts: only spillover-aware rows had a search
+    r"|search_(sets_scored|rejected_other_branch))$"
 )
 HEADER_NAME = re.compile(r"^[a-z][a-z0-9_.]*$")
 
@@ -81,7 +85,7 @@ def check_csv(path):
             where = f"{path.name}:{i} {name}={cell!r}"
             if cell == "":
                 assert NULLABLE.match(name), f"{where}: empty, but this value always exists"
-            elif name in INT_COLUMNS:
+            elif name in INT_COLUMNS or INT_PATTERN.match(name):
                 assert re.fullmatch(r"-?\d+", cell), f"{where}: not an integer"
                 int(cell)
             elif name in CATEGORIES:
