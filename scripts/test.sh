@@ -27,11 +27,30 @@ python_env() {
   fi
   "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
 }
-stage "python venv ($venv) and test requirements" python_env
+# The venv is made while Rust compiles (pip waits on downloads and disk more than on the CPU); the suite
+# waits for it before the Python tests, and fails there if it failed.
+venv_log="$(mktemp)"
+echo "==> python venv ($venv) and test requirements, in the background" >&2
+venv_start=$SECONDS
+python_env > "$venv_log" 2>&1 &
+venv_pid=$!
+# `wait` must run in this shell (the install is its child), so not through `stage`, whose command runs in
+# a subshell.
+venv_ready() {
+  local start=$SECONDS
+  echo "==> python venv: waiting for the background install" >&2
+  if ! wait "$venv_pid"; then
+    cat "$venv_log" >&2
+    echo "the python venv ($venv) could not be made: the pip output is above" >&2
+    exit 1
+  fi
+  cat "$venv_log" >&2
+  echo "<== python venv: ready $((SECONDS - venv_start)) s after it started, waited $((SECONDS - start)) s (total $((SECONDS - suite_start)) s)" >&2
+}
 
 # Where cargo puts its output: CARGO_TARGET_DIR, build.target-dir of a cargo config, or ./target.
 # Exported so that fmu-build, the tests and the Python suite all use the binaries just built.
-target="$(cargo metadata --format-version 1 --no-deps | "$venv/bin/python" -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')"
+target="$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')"
 export CARGO_TARGET_DIR="$target"
 
 stage "cargo fmt --check" cargo fmt --all -- --check
@@ -68,6 +87,7 @@ stage "FMUs: the rigs and the families of paper-plate and experimental-plate" fm
 # binaries' tests, all built above. Not the examples (timing and generator tools, built and linted above)
 # nor doc tests (the docs hold no Rust code blocks), which would compile the crate again.
 stage "cargo test --release (Rust unit and integration tests)" cargo test --release --workspace --quiet --lib --bins --tests
+venv_ready
 # In parallel over the cores (pytest-xdist): the tests share no files but the built FMUs they read.
 stage "pytest tests/python (fmpy, PanelAero, python-control, scipy references)" \
   env DWT_BIN="$target/release/dwt" DWT_FMU_DIR="$target/fmu" "$venv/bin/python" -m pytest tests/python -q -n auto

@@ -29,7 +29,16 @@ fn curve(p: &Prediction, c: &Campaign, s: &CampaignSettings, density: f64, v_hi:
 pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &CampaignSettings) -> Result<(), String> {
     let n_modes = c.points.first().map_or(0, |p| p.modes.len());
     let pred = c.prediction().and_then(|p| p.velocity_m_s);
-    let v_hi = pred.unwrap_or(0.0).max(eigen_m_s.unwrap_or(0.0)) * 1.05;
+    // the prediction's 95 % interval, drawn where it is finite and not far beyond the prediction
+    let interval = c
+        .prediction()
+        .map(|p| p.interval_m_s)
+        .filter(|iv| iv.0.is_finite() && iv.1.is_finite() && iv.1 < 1.5 * pred.unwrap_or(0.0));
+    let v_hi = pred
+        .unwrap_or(0.0)
+        .max(eigen_m_s.unwrap_or(0.0))
+        .max(interval.map_or(0.0, |iv| iv.1))
+        * 1.05;
     let mut damping = Vec::new();
     for k in 0..n_modes {
         let id: Vec<(f64, f64)> = c
@@ -136,7 +145,24 @@ pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &C
     p1.x_range = Some((0.0f64.max(c.points[0].velocity_m_s * 0.9), v_hi));
     let mut p2 = Panel::new("", "flow velocity (m/s)", "ZW margin / max", &margin);
     p2.h_lines = p1.h_lines.clone();
-    p2.v_lines = v_lines;
+    // the lower panel's lines unlabelled (the upper names them) but for the interval's
+    p2.v_lines = v_lines
+        .into_iter()
+        .map(|l| RefLine {
+            value: l.value,
+            label: String::new(),
+        })
+        .collect();
+    if let Some((lo, hi)) = interval {
+        p2.v_lines.push(RefLine {
+            value: lo,
+            label: format!("95 % interval {lo:.1}-{hi:.1}"),
+        });
+        p2.v_lines.push(RefLine {
+            value: hi,
+            label: String::new(),
+        });
+    }
     p2.x_range = p1.x_range;
     panels(path, 1100, &[520, 300], &[p1, p2])
 }

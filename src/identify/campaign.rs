@@ -504,11 +504,16 @@ fn nearest_partner(points: &[TestPoint], critical: usize, n_modes: usize) -> Opt
 }
 
 /// The coupling pair (critical mode first: the less damped at the last point): among the pairs seen at
-/// the last point with no other seen mode between them in frequency, the one whose ZW margin (of the
+/// the last point that has two, with no other seen mode between them in frequency, the one whose ZW margin (of the
 /// mean poles, fitted as the margin method fits it) predicts the lowest onset. None when no pair has a
 /// margin at enough points to fit or none predicts an onset.
 fn coupling_pair(points: &[TestPoint], e: &Extrapolation) -> Option<(usize, usize)> {
-    let last = points.last()?;
+    // the last point where two modes were identified (a hump mode near ζ 0.5 is lost at the last point
+    // in 8 of 50 paper-plate campaigns at 5 % noise; the pair's margin then comes from the points before)
+    let last = points
+        .iter()
+        .rev()
+        .find(|p| p.modes.iter().filter(|m| m.is_some()).count() >= 2)?;
     let n = last.modes.len();
     let seen: Vec<(usize, f64)> = (0..n)
         .filter_map(|k| last.modes[k].as_ref().map(|m| (k, m.frequency_hz)))

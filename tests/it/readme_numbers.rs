@@ -252,3 +252,30 @@ fn demo_headline() {
         .expect("README quotes the demo's first line");
     assert_eq!(line, quoted);
 }
+
+#[test]
+fn flutter_test_campaign_worked_example() {
+    let r = "predicted flutter speed 262.01 m/s, 95 % interval [252.06, 271.90] m/s; the loop's eigenvalues (as sampled): 263.50 m/s (error -0.57 %)";
+    let n = "next safe speed 226.85 m/s; 8 test points done";
+    check(
+        &[
+            "test",
+            "paper-plate",
+            "--noise-percent",
+            "5",
+            "--method",
+            "margin",
+            "--seed",
+            "1",
+        ],
+        &[
+            q(r, "262.01", "predicted flutter speed", 0),
+            q(r, "252.06", "95 % interval", 0),
+            q(r, "271.90", "95 % interval", 1),
+            q(r, "263.50", "(as sampled):", 0),
+            q(r, "-0.57", "(error", 0),
+            q(n, "226.85", "next safe speed", 0),
+            q(n, "8", "next safe speed", 1),
+        ],
+    );
+}
