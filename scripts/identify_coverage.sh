@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Seeded `dwt test` campaigns: error of each method's predicted flutter speed against the loop's eigenvalues
-# and how often its 95 % interval covers that answer (docs/identify.md).
+# (the loop as sampled, which the campaign runs) and how often its 95 % interval covers that answer
+# (docs/identify.md).
 #   scripts/identify_coverage.sh CASE SEEDS [dwt test flags...]
 # e.g. scripts/identify_coverage.sh paper-plate 50 --method margin --excitation pluck --noise-percent 5
 set -euo pipefail
@@ -20,7 +21,7 @@ last = [r["test_points"][-1]["velocity_m_s"] / r["eigen_flutter_speed_m_s"] for 
 if last:
     print(f"  last test point / eigen onset: mean {sum(last)/len(last):.3f}, max {max(last):.3f}")
 for m in ["margin", "damping_speed", "damping_dynamic_pressure", "arma"]:
-    errs, cover, none = [], 0, 0
+    errs, cover, none, widths = [], 0, 0, []
     for r in ok:
         p = r["methods"][m]
         if p["predicted_flutter_speed_m_s"] is None:
@@ -31,10 +32,12 @@ for m in ["margin", "damping_speed", "damping_dynamic_pressure", "arma"]:
         hi = math.inf if hi is None else hi
         lo = -math.inf if lo is None else lo
         cover += lo <= r["eigen_flutter_speed_m_s"] <= hi
+        widths.append(100 * (hi - lo) / r["eigen_flutter_speed_m_s"])
     if errs:
         errs.sort()
         print(f"  {m:26s} |error| mean {sum(errs)/len(errs):6.2f} %, median {errs[len(errs)//2]:6.2f} %, max {max(errs):6.2f} %, "
-              f"within 2 %: {sum(e <= 2 for e in errs)}/{len(ok)}, interval covers: {cover}/{len(ok)}, no prediction: {none}")
+              f"within 2 %: {sum(e <= 2 for e in errs)}/{len(ok)}, interval covers: {cover}/{len(ok)}, no prediction: {none}, "
+              f"interval width median {sorted(widths)[len(widths)//2]:.2f} % of the answer")
     else:
         print(f"  {m:26s} no prediction in any campaign")
 PY

@@ -57,7 +57,8 @@ fn coupling_pair_matches_the_eigenvalues(case: &str) {
 
 /// 5 % sensor noise, test points up to 0.9 × the predicted onset: the ZW-margin prediction within 2 % of
 /// the loop's eigenvalue answer on both plates, seed 1. Not every seed passes: over 50 seeds the paper
-/// plate is within 2 % in 36 (scripts/identify_coverage.sh, docs/identify.md); seed 2 gives −2.8 %.
+/// plate is within 2 % in 42 and the experimental plate in 49 (scripts/identify_coverage.sh,
+/// docs/identify.md).
 #[test]
 fn identified_coupling_pair_matches_the_loop_eigenvalues_experimental_plate() {
     coupling_pair_matches_the_eigenvalues("experimental-plate");
