@@ -9,6 +9,7 @@
 //! 4.16 Hz. Where the rods dominate the modes and the H∞ spec is not met both are said (stderr, JSON); on
 //! the paper plate neither is; `dwt study tracking` says an unmet spec too.
 
+use crate::common::warnings;
 use serde_json::Value;
 use std::process::Command;
 
@@ -46,15 +47,6 @@ fn method(v: &Value, name: &str) -> (f64, Option<f64>) {
         .as_f64()
         .unwrap_or_else(|| panic!("{name} has no answer: {m}"));
     (speed, m["frequency_hz"].as_f64())
-}
-
-fn warnings(v: &Value) -> Vec<String> {
-    v["warnings"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|w| w.as_str().unwrap().to_string())
-        .collect()
 }
 
 /// Frequency, eigen and time agree within 1 % in speed, frequency and eigen within 2 % in frequency

@@ -6,6 +6,7 @@
 //! flutter; an unmet H∞ spec and heavy exciters are said. Held-out cases: the swept plate of the corpus and
 //! the in-plane test wing (undamped as filed).
 
+use crate::common::warnings;
 use dwt::flutter::crossings::{drop_roundoff, roundoff_g, undamped_warning};
 use dwt::flutter::{Branch, Crossing, CrossingKind, StructuralMatrices, VgPoint};
 use serde_json::Value;
@@ -35,15 +36,6 @@ fn run_json(args: &[&str]) -> (Value, String) {
 /// here until the controlled frequency domain carried the rig's own roots: its methods now agree,
 /// tests/it/controlled_methods_agree.rs.)
 const DISAGREE: [&str; 4] = ["loop", INPLANE, "--points", "3"];
-
-fn warnings(v: &Value) -> Vec<String> {
-    v["warnings"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|w| w.as_str().unwrap().to_string())
-        .collect()
-}
 
 /// max/min − 1 of the positive values.
 fn spread(x: &[f64]) -> f64 {

@@ -10,10 +10,10 @@
 //! unstable on another branch or diverge first; its draws are those `dwt loop` solves for the same seed with
 //! the nodes listed in another order.
 
+use crate::common::mean_se;
 use dwt::dwt_flutter::study::{draw, FirstOnset};
 use dwt::dwt_flutter::LoopSpec;
 use serde_json::Value;
-use std::collections::BTreeMap;
 use std::process::Command;
 
 fn json_in(dir: &std::path::Path, args: &[&str]) -> Value {
@@ -155,22 +155,6 @@ fn monte_carlo_draws_do_not_depend_on_the_order_of_the_nodes() {
         assert_ne!(x.first, FirstOnset::None);
     }
     assert!(moved, "the noise moved no draw");
-}
-
-/// Mean and standard error of the mean with the draws grouped by seed (an antithetic pair is one unit):
-/// Var = G/(G−1) Σ_g (S_g − n_g ȳ)² / N².
-fn mean_se(d: &[(u64, f64)]) -> (f64, f64) {
-    let n = d.len() as f64;
-    let mean = d.iter().map(|x| x.1).sum::<f64>() / n;
-    let mut groups: BTreeMap<u64, (f64, f64)> = BTreeMap::new();
-    for (s, v) in d {
-        let e = groups.entry(*s).or_default();
-        e.0 += v;
-        e.1 += 1.0;
-    }
-    let g = groups.len() as f64;
-    let ss: f64 = groups.values().map(|(sum, k)| (sum - k * mean).powi(2)).sum();
-    (mean, (g / (g - 1.0) * ss).sqrt() / n)
 }
 
 /// `dwt study table2 paper-plate` at 3 points with its default rule (SE ≤ 0.25 pp, at most 1024 draws).

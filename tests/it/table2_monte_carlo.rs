@@ -3,6 +3,7 @@
 //! one unit), and the stop rule is checked on the draws in the order they were made: a cell stops at the
 //! first batch of 16 (after at least 32 draws) whose SE meets the target, or at the cap.
 
+use crate::common::mean_se;
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::process::Command;
@@ -11,25 +12,6 @@ use std::process::Command;
 type Draws = Vec<(u64, f64)>;
 /// A cell (points, placement, noise) and its draws: (seed, first onset, branch error).
 type Cells = BTreeMap<(String, String, String), Vec<(u64, String, Option<f64>)>>;
-
-/// Mean and the standard error of the mean with draws grouped by seed, computed from per-seed sums:
-/// Var = G/(G−1) Σ_g (S_g − n_g ȳ)² / N².
-fn mean_se(d: &[(u64, f64)]) -> (f64, f64) {
-    let n = d.len() as f64;
-    let mean = d.iter().map(|x| x.1).sum::<f64>() / n;
-    let mut groups: BTreeMap<u64, (f64, f64)> = BTreeMap::new();
-    for (s, v) in d {
-        let e = groups.entry(*s).or_default();
-        e.0 += v;
-        e.1 += 1.0;
-    }
-    let g = groups.len() as f64;
-    if g < 2.0 {
-        return (mean, f64::INFINITY);
-    }
-    let ss: f64 = groups.values().map(|(sum, k)| (sum - k * mean).powi(2)).sum();
-    (mean, (g / (g - 1.0) * ss).sqrt() / n)
-}
 
 #[test]
 fn table2_cells_report_their_standard_error_and_stop_by_the_rule() {

@@ -1,5 +1,6 @@
-//! Helpers for tests that drive the FMI ABI in-process: a resources directory for a case and a
-//! logger that records messages.
+//! Helpers the integration tests share: for tests that drive the FMI ABI in-process, a resources
+//! directory for a case and a logger that records messages; the seed-grouped standard error and a
+//! command's JSON warnings.
 #![allow(dead_code)]
 
 use dwt::fmi::types::*;
@@ -223,4 +224,33 @@ pub fn case_without(builtin: &str, section: &str) -> tempfile::NamedTempFile {
     let mut f = tempfile::Builder::new().suffix(".toml").tempfile().unwrap();
     f.write_all(out.as_bytes()).unwrap();
     f
+}
+
+/// Mean and the standard error of the mean with draws grouped by seed (an antithetic pair is one unit),
+/// from per-seed sums: Var = G/(G−1) Σ_g (S_g − n_g ȳ)² / N². Fewer than two seeds: an infinite SE.
+pub fn mean_se(d: &[(u64, f64)]) -> (f64, f64) {
+    let n = d.len() as f64;
+    let mean = d.iter().map(|x| x.1).sum::<f64>() / n;
+    let mut groups: std::collections::BTreeMap<u64, (f64, f64)> = std::collections::BTreeMap::new();
+    for (s, v) in d {
+        let e = groups.entry(*s).or_default();
+        e.0 += v;
+        e.1 += 1.0;
+    }
+    let g = groups.len() as f64;
+    if g < 2.0 {
+        return (mean, f64::INFINITY);
+    }
+    let ss: f64 = groups.values().map(|(sum, k)| (sum - k * mean).powi(2)).sum();
+    (mean, (g / (g - 1.0) * ss).sqrt() / n)
+}
+
+/// The `warnings` array of a command's JSON, as strings.
+pub fn warnings(v: &serde_json::Value) -> Vec<String> {
+    v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap().to_string())
+        .collect()
 }
