@@ -229,6 +229,7 @@ pub fn report(
         "interval_covers_eigen": p.zip(eigen_m_s).map(|(p, e)| p.interval_m_s.0 <= e && e <= p.interval_m_s.1),
         "next_safe_speed_m_s": p.and_then(|p| dwt::identify::predict::next_safe_speed(p, 1.0 - c.settings.up_to)),
         "pre_test_flutter_speed_m_s": pre_test_m_s,
+        "damping_mode": c.damping_mode + 1,
         "critical_mode": c.critical_mode + 1,
         "partner_mode": c.partner_mode.map(|k| k + 1),
         "methods": {

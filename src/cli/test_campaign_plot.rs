@@ -69,10 +69,11 @@ pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &C
     if let Some(p) = &c.damping_speed {
         if p.abscissa == Abscissa::Speed && !p.coefficients.is_empty() {
             damping.push(Series {
-                name: format!("fit, mode {}", c.critical_mode + 1),
+                // the damping method's own mode (the margin's pair can be another), in that mode's colour
+                name: format!("damping fit, mode {}", c.damping_mode + 1),
                 points: curve(p, c, s, density, v_hi),
                 markers: false,
-                colour: Some(7),
+                colour: Some(c.damping_mode),
             });
         }
     }

@@ -143,6 +143,8 @@ pub struct Campaign {
     pub margin: Option<Prediction>,
     pub arma: Option<Prediction>,
     pub method: Method,
+    /// Index of the mode the damping methods extrapolate (the first whose damping fit reaches zero).
+    pub damping_mode: usize,
     /// Index of the critical mode and of its partner in the coupling pair.
     pub critical_mode: usize,
     pub partner_mode: Option<usize>,
@@ -480,6 +482,7 @@ pub fn predictions(points: &mut [TestPoint], s: &CampaignSettings, density: f64,
         margin,
         arma: arma_p,
         method: s.method,
+        damping_mode: damping_critical,
         critical_mode: critical,
         partner_mode: partner,
         stopped_because: String::new(),
