@@ -29,9 +29,10 @@ use super::linear::{scan_with, Abscissa, Scan, SignalPath, ROUNDOFF_FRACTION, RO
 use crate::aero::C64;
 use crate::dwt_flutter::Truth;
 use crate::equivalence::Equivalence;
-use crate::linalg::eigenvalues;
+use crate::linalg::{eigenvalues, nearest_eigenvalue};
 use crate::lti::StateSpace;
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 
 /// p-k iterations per root, and the relative change in s that counts as converged.
 const ITERATIONS: usize = 40;
@@ -139,9 +140,14 @@ impl<'a> CoupledLoop<'a> {
         0.5 * self.truth.reference.density_kg_m3 * v * v
     }
 
-    /// The root of A(V, k) nearest `s` at reduced frequency `k`.
+    /// The root of A(V, k) nearest `s` at reduced frequency `k` (upper half-plane): by inverse iteration
+    /// from `s` (a few complex solves), the full eigenvalues where that does not settle.
     fn nearest(&self, v: f64, k: f64, q_dyn: f64, s: C64) -> Result<C64, String> {
-        let ev = eigenvalues(&self.matrix(v, k, q_dyn), "the coupled loop's p-k matrix").map_err(|e| e.to_string())?;
+        let a = self.matrix(v, k, q_dyn);
+        if let Some(z) = nearest_eigenvalue(&a, s) {
+            return Ok(if z.im < 0.0 { z.conj() } else { z });
+        }
+        let ev = eigenvalues(&a, "the coupled loop's p-k matrix").map_err(|e| e.to_string())?;
         ev.into_iter()
             .map(|z| if z.im < 0.0 { z.conj() } else { z })
             .min_by(|x, y| (x - s).norm().total_cmp(&(y - s).norm()))
@@ -195,24 +201,42 @@ impl<'a> CoupledLoop<'a> {
         let grid: Vec<f64> = (0..K_GRID)
             .map(|i| k_lo * (k_hi / k_lo).powf(i as f64 / (K_GRID - 1) as f64))
             .collect();
-        let mut starts: Vec<C64> = Vec::new();
-        for (i, &kg) in grid.iter().enumerate() {
-            // the cell of grid point i: geometric midpoints to its neighbours, the ends open
-            let lo = if i == 0 { 0.0 } else { (grid[i - 1] * kg).sqrt() };
-            let hi = if i + 1 == grid.len() {
-                f64::INFINITY
-            } else {
-                (grid[i + 1] * kg).sqrt()
-            };
-            let ev = eigenvalues(&self.matrix(v, kg, q), "the coupled loop's p-k matrix").map_err(|e| e.to_string())?;
-            starts.extend(ev.into_iter().filter(|z| z.im >= 0.0).filter(|z| {
-                let k = z.im * b / v;
-                k >= lo && k < hi
-            }));
-        }
+        // the grid's eigenvalues and the starts' p-k iterations are independent: over the cores, kept in
+        // order, so the merged roots are the same as one after another
+        let cells: Vec<Vec<C64>> = grid
+            .par_iter()
+            .enumerate()
+            .map(|(i, &kg)| {
+                // the cell of grid point i: geometric midpoints to its neighbours, the ends open
+                let lo = if i == 0 { 0.0 } else { (grid[i - 1] * kg).sqrt() };
+                let hi = if i + 1 == grid.len() {
+                    f64::INFINITY
+                } else {
+                    (grid[i + 1] * kg).sqrt()
+                };
+                let ev =
+                    eigenvalues(&self.matrix(v, kg, q), "the coupled loop's p-k matrix").map_err(|e| e.to_string())?;
+                Ok(ev
+                    .into_iter()
+                    .filter(|z| z.im >= 0.0)
+                    .filter(|z| {
+                        let k = z.im * b / v;
+                        k >= lo && k < hi
+                    })
+                    .collect())
+            })
+            .collect::<Result<_, String>>()?;
+        let starts: Vec<C64> = cells
+            .into_iter()
+            .flatten()
+            .filter(|z| -z.re < ZETA_SKIP * z.norm())
+            .collect();
+        let converged: Vec<C64> = starts
+            .par_iter()
+            .map(|&s0| self.converge(v, q, s0))
+            .collect::<Result<_, String>>()?;
         let mut roots: Vec<C64> = Vec::new();
-        for s0 in starts.into_iter().filter(|z| -z.re < ZETA_SKIP * z.norm()) {
-            let s = self.converge(v, q, s0)?;
+        for s in converged {
             if !roots.iter().any(|r| (r - s).norm() <= MERGE_TOL * s.norm().max(1e-9)) {
                 roots.push(s);
             }

@@ -7,7 +7,9 @@
 //! turns into fmi2Error.
 
 pub mod eigen;
+pub mod nearest;
 pub mod svd;
 
 pub use eigen::{complex_eigenvalues, eigenvalues, schur, symmetric_eigen, symmetric_eigenvalues, EigenError};
+pub use nearest::nearest_eigenvalue;
 pub use svd::{condition_number, pseudo_inverse, singular_values};
