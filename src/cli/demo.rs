@@ -567,7 +567,46 @@ pub fn run(a: &DemoArgs) -> Result<()> {
             body.p("**Not done**: see the stages that failed.".to_string());
         }
 
-        // 9. the FMU family of this loop
+        // 9. a subcritical flutter test on the controlled loop, exactly as `dwt test CASE`
+        body.h(2, "Flutter test campaign (`dwt test`)");
+        let campaign = match &design {
+            Some((aero, rig, cdesign)) => st.run("flutter test campaign (`dwt test`)", || {
+                let settings = super::test_campaign::default_settings();
+                let test_spec = LoopSpec {
+                    delay_s: sec.delay_ms * 1e-3,
+                    ..spec.clone()
+                };
+                let r = super::test_campaign::run_campaign(&s, &test_spec, aero, Some((rig, cdesign)), &settings)?;
+                super::test_campaign_plot::plot(
+                    &dir.join("test_campaign.png"),
+                    &name,
+                    &r.campaign,
+                    r.eigen_m_s,
+                    &settings,
+                )
+                .map_err(|e| anyhow!("{e}"))?;
+                Ok(r)
+            }),
+            None => {
+                st.skip("flutter test campaign", "the loop aero model and H∞ controller");
+                None
+            }
+        };
+        if let Some(r) = &campaign {
+            super::demo_campaign::section(&mut body, &name, r, Some("test_campaign.png"));
+            head.push(vec![
+                "flutter test prediction (`dwt test`, ZW margin)".into(),
+                super::demo_campaign::headline(r),
+            ]);
+            summary.insert(
+                "test_campaign".into(),
+                super::test_campaign::report(&name, &r.campaign, r.eigen_m_s, r.pre_test_m_s, &spec.points),
+            );
+        } else {
+            body.p("**Not done**: see the stages that failed.".to_string());
+        }
+
+        // 10. the FMU family of this loop
         let Some((aero, rig, cdesign)) = &design else {
             st.skip("FMU family", "the loop aero model and H∞ controller");
             body.h(2, "FMUs");
@@ -612,7 +651,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
             _ => None,
         };
 
-        // 10. the built DwtLoop at 0.9 and 1.1 × its own flutter speed: decays, then grows
+        // 11. the built DwtLoop at 0.9 and 1.1 × its own flutter speed: decays, then grows
         let checks = st.run("DwtLoop checked at 0.9 and 1.1 × its flutter speed", || {
             let fmu = fmu.ok_or_else(|| anyhow!("the family's loop is not a DwtLoop"))?;
             let v = v_c.ok_or_else(|| {

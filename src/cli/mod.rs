@@ -3,6 +3,7 @@
 pub mod aero;
 pub mod controller;
 pub mod demo;
+mod demo_campaign;
 mod demo_checks;
 mod demo_plots;
 pub mod dwt_loop;

@@ -7,10 +7,14 @@ use super::{output, CaseArgs};
 use anyhow::{anyhow, Result};
 use clap::{Args, ValueEnum};
 use dwt::closed_loop::time_domain::TimeLoop;
+use dwt::closed_loop::LoopAero;
 use dwt::closed_loop::{self, SignalPath};
+use dwt::control::ControllerDesign;
 use dwt::dwt_flutter::LoopSpec;
 use dwt::identify::campaign::{self, Campaign, CampaignSettings, Method, Rig};
 use dwt::identify::record::Excitation;
+use dwt::pipeline::dwt_loop::LoopSetup;
+use dwt::rig::RigDesign;
 use serde_json::json;
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -70,6 +74,14 @@ pub struct TestArgs {
     pub write_records: bool,
 }
 
+/// The campaign `dwt test CASE` runs with no flags (the demo's): the clap defaults above.
+pub fn default_settings() -> CampaignSettings {
+    CampaignSettings {
+        method: Method::Margin,
+        ..CampaignSettings::default()
+    }
+}
+
 pub fn settings(a: &TestArgs) -> CampaignSettings {
     CampaignSettings {
         excitation: match a.excitation {
@@ -89,6 +101,72 @@ pub fn settings(a: &TestArgs) -> CampaignSettings {
         replicates: a.replicates,
         ..CampaignSettings::default()
     }
+}
+
+/// A campaign and what it is graded against.
+pub struct CampaignRun {
+    pub campaign: Campaign,
+    /// The eigenvalues of the loop the campaign runs (sampled at its step, discrete controller).
+    pub eigen_m_s: Option<f64>,
+    /// The continuous loop's eigenvalue answer, 0.1-0.5 % from the sampled one.
+    pub continuous_m_s: Option<f64>,
+    /// The pre-test prediction the campaign plans its speeds from (the truth's reference flutter).
+    pub pre_test_m_s: f64,
+}
+
+/// The campaign of `st` on the loop of `spec` (its aero model `aero`), with the exciters and controller
+/// of `controlled`, or ideal actuation. Shared by `dwt test` and `dwt demo`.
+pub fn run_campaign(
+    s: &LoopSetup,
+    spec: &LoopSpec,
+    aero: &LoopAero,
+    controlled: Option<(&RigDesign, &ControllerDesign)>,
+    st: &CampaignSettings,
+) -> Result<CampaignRun> {
+    let path = SignalPath::delay(spec.delay_s);
+    let (lin, discrete) = match controlled {
+        Some((rig, d)) => (
+            closed_loop::controlled(&s.truth, &s.candidates, spec, aero, path, rig, &d.controller)
+                .map_err(|e| anyhow!("{e}"))?,
+            Some(&d.discrete),
+        ),
+        None => (
+            closed_loop::ideal(&s.truth, &s.candidates, spec, aero, path).map_err(|e| anyhow!("{e}"))?,
+            None,
+        ),
+    };
+    let v = &s.truth.settings.velocities_m_s;
+    let continuous = lin
+        .onset(v[0], v[v.len() - 1], 80)
+        .map_err(|e| anyhow!("the loop's eigenvalues: {e}"))?;
+    let step_s = discrete.map_or(1e-4, |d| d.step_s);
+    let mut time = TimeLoop::new(&lin, discrete, step_s).map_err(|e| anyhow!("{e}"))?;
+    // the answer the campaign is graded against: the eigenvalues of the loop it runs (sampled at step_s,
+    // discrete controller), 0.1-0.5 % from the continuous loop's
+    let eigen = match closed_loop::sampled::scan(&mut time, &lin, v[0], v[v.len() - 1], 80, 1e-6)
+        .map_err(|e| anyhow!("the sampled loop's eigenvalues: {e}"))?
+    {
+        closed_loop::linear::Scan::Onset(o) => Some(o),
+        closed_loop::linear::Scan::Stable => None,
+        closed_loop::linear::Scan::UnstableAtStart(a) => {
+            return Err(anyhow!(
+                "the loop as sampled every {} ms is unstable already at {:.1} m/s, the start of the velocity range (root at {:.2} Hz growing at {:.3e} 1/s): a campaign needs stable test points; see `dwt loop --method eigen` for the loop's roots",
+                step_s * 1e3,
+                v[0],
+                a.frequency_hz,
+                a.growth_rate_1_s
+            ))
+        }
+    };
+    let mut rig = Rig { time, linear: &lin };
+    let pre_test = s.truth.start.velocity_m_s;
+    let c = campaign::run(&mut rig, pre_test, st).map_err(|e| anyhow!("{e}"))?;
+    Ok(CampaignRun {
+        campaign: c,
+        eigen_m_s: eigen.map(|o| o.velocity_m_s),
+        continuous_m_s: continuous.map(|o| o.velocity_m_s),
+        pre_test_m_s: pre_test,
+    })
 }
 
 pub fn run(a: &TestArgs) -> Result<()> {
@@ -111,51 +189,17 @@ pub fn run(a: &TestArgs) -> Result<()> {
         aero_mode_list: sec.aero_mode_list.clone(),
     };
     let aero = s.loop_aero_for(&spec).map_err(|e| anyhow!("{e}"))?;
-    let path = SignalPath::delay(spec.delay_s);
-    let (lin, discrete) = match a.actuation {
-        ActuationArg::Controlled => {
-            let (rig, d) = s.loop_controller(&spec).map_err(|e| anyhow!("{e}"))?;
-            let lin = closed_loop::controlled(&s.truth, &s.candidates, &spec, &aero, path, &rig, &d.controller)
-                .map_err(|e| anyhow!("{e}"))?;
-            (lin, Some(d.discrete))
-        }
-        ActuationArg::Ideal => (
-            closed_loop::ideal(&s.truth, &s.candidates, &spec, &aero, path).map_err(|e| anyhow!("{e}"))?,
-            None,
-        ),
+    let design = match a.actuation {
+        ActuationArg::Controlled => Some(s.loop_controller(&spec).map_err(|e| anyhow!("{e}"))?),
+        ActuationArg::Ideal => None,
     };
-    let v = &s.truth.settings.velocities_m_s;
-    let continuous = lin
-        .onset(v[0], v[v.len() - 1], 80)
-        .map_err(|e| anyhow!("the loop's eigenvalues: {e}"))?;
-    let step_s = discrete.as_ref().map_or(1e-4, |d| d.step_s);
-    let mut time = TimeLoop::new(&lin, discrete.as_ref(), step_s).map_err(|e| anyhow!("{e}"))?;
-    // the answer the campaign is graded against: the eigenvalues of the loop it runs (sampled at step_s,
-    // discrete controller), 0.1-0.5 % from the continuous loop's
-    let eigen = match closed_loop::sampled::scan(&mut time, &lin, v[0], v[v.len() - 1], 80, 1e-6)
-        .map_err(|e| anyhow!("the sampled loop's eigenvalues: {e}"))?
-    {
-        closed_loop::linear::Scan::Onset(o) => Some(o),
-        closed_loop::linear::Scan::Stable => None,
-        closed_loop::linear::Scan::UnstableAtStart(a) => {
-            return Err(anyhow!(
-                "the loop as sampled every {} ms is unstable already at {:.1} m/s, the start of the velocity range (root at {:.2} Hz growing at {:.3e} 1/s): a campaign needs stable test points; see `dwt loop --method eigen` for the loop's roots",
-                step_s * 1e3,
-                v[0],
-                a.frequency_hz,
-                a.growth_rate_1_s
-            ))
-        }
-    };
-    let mut rig = Rig { time, linear: &lin };
-    let pre_test = s.truth.start.velocity_m_s;
-    let c = campaign::run(&mut rig, pre_test, &st).map_err(|e| anyhow!("{e}"))?;
-    let eigen_v = eigen.map(|o| o.velocity_m_s);
+    let r = run_campaign(&s, &spec, &aero, design.as_ref().map(|(rig, d)| (rig, d)), &st)?;
+    let c = &r.campaign;
     let dir = output::out_dir(&a.case.out, &s.name, "test")?;
     let png = dir.join("test_campaign.png");
-    super::test_campaign_plot::plot(&png, &s.name, &c, eigen_v, &st).map_err(|e| anyhow!("{e}"))?;
-    let mut out = report(&s.name, &c, eigen_v, pre_test, &spec.points);
-    out["continuous_loop_flutter_speed_m_s"] = json!(continuous.map(|o| o.velocity_m_s));
+    super::test_campaign_plot::plot(&png, &s.name, c, r.eigen_m_s, &st).map_err(|e| anyhow!("{e}"))?;
+    let mut out = report(&s.name, c, r.eigen_m_s, r.pre_test_m_s, &spec.points);
+    out["continuous_loop_flutter_speed_m_s"] = json!(r.continuous_m_s);
     let mut files = vec!["test_campaign.json".to_string(), "test_campaign.png".to_string()];
     if a.write_records {
         for (i, p) in c.points.iter().enumerate() {

@@ -99,6 +99,36 @@ fn demo_writes_its_report_and_its_headline_equals_flutter_and_loop() {
         .any(|w| w.as_str().unwrap().contains("does not meet its spec"));
     assert_eq!(warned, norm > 1.0);
     assert!(!demo["exciter_mass_loading"].as_array().unwrap().is_empty());
+
+    // the flutter-test section is `dwt test CASE` with its defaults: the same test points, prediction,
+    // interval and eigenvalue answer, in demo.json, the headline and the section with its figure
+    let test = json_of(&["test", case], &tmp.path().join("test"));
+    let dc = &demo["test_campaign"];
+    for k in [
+        "predicted_flutter_speed_m_s",
+        "eigen_flutter_speed_m_s",
+        "next_safe_speed_m_s",
+    ] {
+        same(&dc[k], &test[k], k);
+    }
+    assert_eq!(dc["interval_95_m_s"], test["interval_95_m_s"]);
+    let speeds = |v: &Value| -> Vec<f64> {
+        v["test_points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["velocity_m_s"].as_f64().unwrap())
+            .collect()
+    };
+    assert_eq!(speeds(dc), speeds(&test));
+    assert!(speeds(dc).len() >= 3);
+    assert!(text.contains("## Flutter test campaign"));
+    assert!(figures.contains(&"test_campaign.png"), "{figures:?}");
+    let p = dc["predicted_flutter_speed_m_s"].as_f64().unwrap();
+    assert!(
+        text.contains(&format!("{p:.2} m/s, 95 % interval")),
+        "report.md lacks the prediction {p:.2}"
+    );
 }
 
 #[test]
