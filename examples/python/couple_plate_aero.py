@@ -10,7 +10,7 @@ computed from the step's inputs (a one-step latency), so this is DwtLoop's ideal
 timing (no exciters, no delay, computational latency of one step h).
 
 The plate starts from DwtLoop's pluck (1 mm). The growth rate is the slope of the log-RMS envelope
-of the point displacements after skip_s; the flutter speed is where it crosses zero (bisection).
+of the point displacements after skip_s; the flutter speed is where it crosses zero (regula falsi, Illinois).
 Prints the speed found and family.json's ideal_loop_flutter_speed_m_s (eigenvalues of the Rust
 linear loop) for comparison.
 """
@@ -143,9 +143,11 @@ def growth_rate(disp: np.ndarray, h: float, skip_s: float = 0.3) -> float:
     return float(np.polyfit(t, ln_rms, 1)[0])
 
 
-def bisect(rate, guess: float, rel_tol: float = 2e-3) -> tuple[float, list[tuple[float, float]]]:
-    """Velocity where rate(v) crosses zero: bracket [0.9, 1.1] x guess (widened up to 6 times), bisect to
-    rel_tol, interpolate linearly in the last bracket. Returns (speed, [(v, rate), ...] tried)."""
+def zero_of(rate, guess: float, rel_tol: float = 2e-3) -> tuple[float, list[tuple[float, float]]]:
+    """Velocity where rate(v) crosses zero: bracket [0.9, 1.1] x guess (widened up to 6 times), then the
+    Illinois variant of regula falsi (the growth rate is smooth and nearly linear in v there, so it needs
+    about half the runs of plain bisection) until the bracket is narrower than rel_tol or two successive
+    estimates agree to rel_tol / 20. Returns (speed, [(v, rate), ...] tried)."""
     tried = []
 
     def r(v):
@@ -167,18 +169,28 @@ def bisect(rate, guess: float, rel_tol: float = 2e-3) -> tuple[float, list[tuple
             r_hi = r(hi)
     if not r_lo < 0 < r_hi:
         raise RuntimeError(f"no growth-rate sign change near {guess} m/s: tried {tried}")
-    while hi - lo > rel_tol * hi:
-        mid = 0.5 * (lo + hi)
-        if r(mid) > 0:
-            hi, r_hi = mid, tried[-1][1]
+    v, side = None, 0
+    for _ in range(40):
+        v_new = (lo * r_hi - hi * r_lo) / (r_hi - r_lo)
+        if hi - lo <= rel_tol * hi or (v is not None and abs(v_new - v) <= rel_tol / 20 * v_new):
+            return v_new, tried
+        v = v_new
+        rv = r(v)
+        # Illinois: an end kept twice running has its rate halved, so the bracket closes from both sides
+        if rv < 0:
+            lo, r_lo = v, rv
+            r_hi = r_hi / 2 if side == -1 else r_hi
+            side = -1
         else:
-            lo, r_lo = mid, tried[-1][1]
-    return lo + (hi - lo) * r_lo / (r_lo - r_hi), tried
+            hi, r_hi = v, rv
+            r_lo = r_lo / 2 if side == 1 else r_lo
+            side = 1
+    return (lo * r_hi - hi * r_lo) / (r_hi - r_lo), tried
 
 
 def flutter_speed(family_dir: Path, run_s: float = 2.0, skip_s: float = 0.3, rel_tol: float = 2e-3,
                   step_s: float | None = None, workdir: Path | None = None) -> dict:
-    """Build the plate for the family, couple it with the family's DwtAero and bisect the flutter speed.
+    """Build the plate for the family, couple it with the family's DwtAero and find the flutter speed.
     The bracket starts around the p-k reference speed, not the loop speed it is compared with.
     step_s: run the loop at this step instead of the family's (the plate is built with it as internal
     step; DwtAero takes any step), to see how the sampled loop converges as the step shrinks."""
@@ -196,7 +208,7 @@ def flutter_speed(family_dir: Path, run_s: float = 2.0, skip_s: float = 0.3, rel
     loop = PlateAero(plate_fmu, family_dir / "DwtAero.fmu", family, h=points["step_s"])
     try:
         t0 = time.process_time()
-        speed, tried = bisect(lambda v: loop.growth_rate(v, run_s, skip_s),
+        speed, tried = zero_of(lambda v: loop.growth_rate(v, run_s, skip_s),
                               family["reference_flutter_speed_m_s"], rel_tol)
         cpu = time.process_time() - t0
     finally:

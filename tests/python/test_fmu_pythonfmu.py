@@ -14,10 +14,10 @@ from a family's modal_points.json and driven through fmpy (issue 12).
   A 3-mode, 2-point toy with coupled, not mass-normalised M, C, K runs these checks without any
   family; the families' modal_points.json run them when DWT_FMU_DIR holds the families.
 * Coupled to the family's DwtAero.fmu by ideal force actuation (couple_plate_aero.py): the flutter
-  speed bisected from the growth rate of the time response is within 1 % of family.json's
+  speed found from the growth rate of the time response is within 1 % of family.json's
   ideal_loop_flutter_speed_m_s, which the Rust side computes from the eigenvalues of its linear loop
   for the same modes and points. The bracket starts around the p-k reference speed, not that number.
-  2 s per run, growth rate after 0.3 s, bisection to 0.2 %, h = step_s. That number is the
+  2 s per run, growth rate after 0.3 s, regula falsi to 0.2 % of the bracket, h = step_s. That number is the
   continuous-time limit; the sampled loop converges to it as h halves (Richardson, within 0.1 %).
 
 The report lists the speeds, their error, and the CPU cost per communication step of the plate alone
@@ -285,7 +285,7 @@ def test_outputs_do_not_feel_the_force_being_set(plate):
 
 @pytest.fixture(scope="module")
 def speed(tmp_path_factory):
-    """speed(case, step_s) -> couple.flutter_speed result (2 s runs, skip 0.3 s, bisection to 0.2 %), once."""
+    """speed(case, step_s) -> couple.flutter_speed result (2 s runs, skip 0.3 s, regula falsi to 0.2 %), once."""
     cache = {}
 
     def get(case: str, step_s: float):
