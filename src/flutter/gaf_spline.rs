@@ -116,10 +116,20 @@ impl GafSpline {
         let c = (a * a * a - a) * h * h / 6.0;
         let d = (b * b * b - b) * h * h / 6.0;
         let (y0, y1, s0, s1) = (&self.y[i], &self.y[i + 1], &self.y2[i], &self.y2[i + 1]);
-        DMatrix::from_fn(self.n, self.n, |r, col| {
-            let j = r + col * self.n;
-            y0[j] * a + y1[j] * b + s0[j] * c + s1[j] * d
-        })
+        // one pass over the four column-major slices (the p-k sweeps call this for every root and step,
+        // and the indexed from_fn closure was a sixth of `study table2`'s time)
+        let mut out = DMatrix::zeros(self.n, self.n);
+        for ((((o, &p0), &p1), &q0), &q1) in out
+            .as_mut_slice()
+            .iter_mut()
+            .zip(y0.as_slice())
+            .zip(y1.as_slice())
+            .zip(s0.as_slice())
+            .zip(s1.as_slice())
+        {
+            *o = p0 * a + p1 * b + q0 * c + q1 * d;
+        }
+        out
     }
 
     /// Q(ik) and dQ/dk.
