@@ -10,14 +10,18 @@ suite_start=$SECONDS
 # The CPU time beside the wall time tells a slow stage from a busy machine. fd 3 and 4 keep the suite's
 # stdout and stderr for the stage's command while `time`'s line is captured.
 exec 3>&1 4>&2
+# It returns the command's status (a failing stage ends the suite through set -e where it is not tested).
 stage() {
-  local name="$1" start=$SECONDS TIMEFORMAT
+  local name="$1" start=$SECONDS TIMEFORMAT status=0
   shift
   echo "==> $name" >&2
   TIMEFORMAT="%0U s user + %0S s sys CPU"
   local cpu
-  cpu="$( { time "$@" >&3 2>&4; } 2>&1 )"
-  echo "<== $name: $((SECONDS - start)) s, $cpu (total $((SECONDS - suite_start)) s)" >&2
+  cpu="$( { time "$@" >&3 2>&4; } 2>&1 )" || status=$?
+  local how=""
+  [ "$status" -eq 0 ] || how=" FAILED (status $status)"
+  echo "<== $name$how: $((SECONDS - start)) s, $cpu (total $((SECONDS - suite_start)) s)" >&2
+  return "$status"
 }
 
 venv="${DWT_VENV:-.venv}"
@@ -83,11 +87,30 @@ fmus() {
 }
 stage "FMUs: the rigs and the families of paper-plate and experimental-plate" fmus
 
+# The Python suite runs beside the Rust tests: each keeps both cores busy only until its last long tests,
+# and together they fill each other's tails. Its output is kept and printed when both are done, so the
+# two suites' lines do not interleave.
+venv_ready
+pytest_log="$(mktemp)"
+echo "==> pytest tests/python (fmpy, PanelAero, python-control, scipy references), beside the Rust tests" >&2
+pytest_start=$SECONDS
+( TIMEFORMAT="%0U s user + %0S s sys CPU"
+  time env DWT_BIN="$target/release/dwt" DWT_FMU_DIR="$target/fmu" "$venv/bin/python" -m pytest tests/python -q -n auto
+) > "$pytest_log" 2>&1 &
+pytest_pid=$!
+
 # Unit tests, the integration tests (one binary, tests/it/, plus the two that change the process) and the
 # binaries' tests, all built above. Not the examples (timing and generator tools, built and linted above)
 # nor doc tests (the docs hold no Rust code blocks), which would compile the crate again.
-stage "cargo test --release (Rust unit and integration tests)" cargo test --release --workspace --quiet --lib --bins --tests
-venv_ready
-# In parallel over the cores (pytest-xdist): the tests share no files but the built FMUs they read.
-stage "pytest tests/python (fmpy, PanelAero, python-control, scipy references)" \
-  env DWT_BIN="$target/release/dwt" DWT_FMU_DIR="$target/fmu" "$venv/bin/python" -m pytest tests/python -q -n auto
+rust_status=0
+stage "cargo test --release (Rust unit and integration tests)" \
+  cargo test --release --workspace --quiet --lib --bins --tests || rust_status=$?
+
+pytest_status=0
+wait "$pytest_pid" || pytest_status=$?
+cat "$pytest_log" >&2
+echo "<== pytest: $((SECONDS - pytest_start)) s after it started, status $pytest_status (total $((SECONDS - suite_start)) s)" >&2
+if [ "$rust_status" -ne 0 ] || [ "$pytest_status" -ne 0 ]; then
+  echo "failed: cargo test status $rust_status, pytest status $pytest_status (the output of each is above)" >&2
+  exit 1
+fi
