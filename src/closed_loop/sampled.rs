@@ -116,8 +116,9 @@ pub fn abscissa(lp: &mut TimeLoop, v_m_s: f64) -> Result<Abscissa, String> {
     let h = lp.step_s();
     let phi = transition(lp, v_m_s)?;
     let n = phi.nrows();
-    let top = phi
-        .complex_eigenvalues()
+    // bounded and NaN-checked (crate::linalg): a diverged transition must be an error, not a hang
+    let top = crate::linalg::eigenvalues(&phi, "the sampled loop's transition matrix")
+        .map_err(|e| e.to_string())?
         .iter()
         .filter(|l| l.norm() > 1e-12)
         .map(|l| (l.norm().ln() / h, l.im.atan2(l.re).abs() / h))
@@ -140,8 +141,8 @@ pub fn abscissa(lp: &mut TimeLoop, v_m_s: f64) -> Result<Abscissa, String> {
 pub fn poles(lp: &mut TimeLoop, v_m_s: f64) -> Result<Vec<nalgebra::Complex<f64>>, String> {
     let h = lp.step_s();
     let phi = transition(lp, v_m_s)?;
-    let roots: Vec<nalgebra::Complex<f64>> = phi
-        .complex_eigenvalues()
+    let roots: Vec<nalgebra::Complex<f64>> = crate::linalg::eigenvalues(&phi, "the sampled loop's transition matrix")
+        .map_err(|e| e.to_string())?
         .iter()
         .filter(|l| l.norm() > 1e-12)
         .map(|l| l.ln() / h)

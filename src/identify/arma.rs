@@ -58,7 +58,9 @@ pub fn fit(rec: &PointRecord, order: usize) -> Result<(Vec<f64>, Vec<Complex<f64
     for k in 1..order {
         companion[(k, k - 1)] = 1.0;
     }
-    let roots = companion.complex_eigenvalues().iter().cloned().collect();
+    // bounded and NaN-checked (crate::linalg): nalgebra's own iteration spins forever on a NaN
+    let roots = crate::linalg::eigenvalues(&companion, "the AR model's companion matrix")
+        .map_err(|e| IdentifyError::Numerical(e.to_string()))?;
     Ok((coef.iter().cloned().collect(), roots))
 }
 

@@ -75,7 +75,9 @@ pub fn era(blocks: &[DMatrix<f64>], rows: usize, order: usize) -> Result<Realisa
     let a = &s_half_inv * un.transpose() * &h1 * &vn * &s_half_inv;
     let c = (&un * &s_half).rows(0, p).into_owned();
     let g = (&s_half * vn.transpose()).columns(0, q).into_owned();
-    let eig = a.clone().complex_eigenvalues();
+    // bounded and NaN-checked (crate::linalg): nalgebra's own iteration spins forever on a NaN
+    let eig =
+        crate::linalg::eigenvalues(&a, "the ERA state matrix").map_err(|e| IdentifyError::Numerical(e.to_string()))?;
     // eigenvectors: the null space of (A − zI) by the SVD's smallest singular vector
     let ac = a.map(|v| Complex::new(v, 0.0));
     let cc = c.map(|v| Complex::new(v, 0.0));
@@ -107,7 +109,7 @@ pub fn era(blocks: &[DMatrix<f64>], rows: usize, order: usize) -> Result<Realisa
         participation.push(part);
     }
     Ok(Realisation {
-        z: eig.iter().cloned().collect(),
+        z: eig,
         shapes,
         participation,
         singular_values: sv,
