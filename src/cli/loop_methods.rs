@@ -174,7 +174,11 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
         first: "none",
         frequency_domain_m_s: f_speed,
         details: json!({
-            "continuation_speed_m_s": cont.map(|p| p.velocity_m_s),
+            // with real exciters the continuation runs along the bare structure's branch with
+            // f = T(iω) f_ref, which misses the exciter-dominated roots the coupled p-k finds: kept under
+            // a name that says so, not beside the answer as if it were one
+            "continuation_speed_m_s": if o.controlled { None } else { cont.map(|p| p.velocity_m_s) },
+            "bare_branch_continuation_speed_m_s": if o.controlled { cont.map(|p| p.velocity_m_s) } else { None },
             "pk_flutter_mode": pk_mode,
             "pk_speed_m_s": pk_speed,
             "divergence_speed_m_s": divergence,

@@ -88,6 +88,9 @@ fn paper_and_experimental_plates_agree_and_warn_of_nothing() {
     for case in ["paper-plate", "experimental-plate"] {
         let (v, err) = controlled(&[case, "--method", "time"]);
         assert_agree(case, &v);
+        // the bare-branch continuation is not offered as a controlled answer
+        assert!(v["continuation_speed_m_s"].is_null(), "{case}");
+        assert!(v["bare_branch_continuation_speed_m_s"].as_f64().is_some(), "{case}");
         // light exciters against the plates' modes, a spec met: nothing to say
         assert_eq!(v["controller"]["spec_met"], true, "{case}");
         assert!(v["controller"]["hinf_norm"].as_f64().unwrap() <= 1.0);
