@@ -548,7 +548,8 @@ pub fn run_points(a: &LoopStudyArgs) -> Result<()> {
                 .iter()
                 .map(|(r, _)| (r.nodes.len() as f64, r.cells[0].mean_error_percent.abs()))
                 .collect(),
-            markers: false,
+            // one point count makes no line: show it as a marker
+            markers: sel.len() == 1,
             colour: Some(pi),
         });
         series.push(Series {
@@ -565,12 +566,15 @@ pub fn run_points(a: &LoopStudyArgs) -> Result<()> {
             colour: Some(pi),
         });
     }
-    series.push(Series {
-        name: "paper, no noise".into(),
-        points: PAPER_TABLE2.iter().map(|p| (p.0 as f64, p.2[0])).collect(),
-        markers: true,
-        colour: Some(7),
-    });
+    // the paper's numbers are for its plate only
+    if s.name == "paper-plate" {
+        series.push(Series {
+            name: "paper, no noise".into(),
+            points: PAPER_TABLE2.iter().map(|p| (p.0 as f64, p.2[0])).collect(),
+            markers: true,
+            colour: Some(7),
+        });
+    }
     lines(
         &dir.join("points.png"),
         &format!("{}: |DWT flutter-speed error| against points (no noise)", s.name),
@@ -584,6 +588,7 @@ pub fn run_points(a: &LoopStudyArgs) -> Result<()> {
     let elapsed = t0.elapsed().as_secs_f64();
     let out = json!({"case": s.name, "reference_speed_m_s": s.truth.start.velocity_m_s, "truth_modes": s.truth.n_modes(),
         "richer_truth_modes": rich.as_ref().map(|(t, _)| t.n_modes()), "rows": table, "elapsed_s": elapsed,
+        "figure_shows_paper_table2": s.name == "paper-plate",
         "files": ["points.md", "points.png", "points.json"], "output_dir": dir.display().to_string()});
     write_json(&dir.join("points.json"), &out)?;
     if a.case.json {

@@ -66,6 +66,7 @@ fn spillover_placement_meets_the_targets_on_a_richer_truth_and_under_noise() {
         "0,10",
     ]);
     assert_eq!(v["richer_truth_modes"], 20);
+    assert_eq!(v["figure_shows_paper_table2"], true);
     let rows = v["rows"].as_array().unwrap();
     let row = |placement: &str, j: u64| {
         rows.iter()
@@ -93,6 +94,25 @@ fn spillover_placement_meets_the_targets_on_a_richer_truth_and_under_noise() {
     }
     // under 1 % against the 20-mode truth with at most 5 points, without noise
     assert!(best_rich < 1.0, "{best_rich}");
+}
+
+/// The paper's Table 2 markers belong on the paper plate's figure only.
+#[test]
+fn the_points_figure_of_another_case_has_no_paper_markers() {
+    let case = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/corpus/rect-plate.toml");
+    let v = json_of(&[
+        "study",
+        "points",
+        case,
+        "--seeds",
+        "2",
+        "--noise-percent",
+        "0",
+        "--points",
+        "3",
+    ]);
+    assert_eq!(v["figure_shows_paper_table2"], false);
+    assert!(v["files"].as_array().unwrap().iter().any(|f| f == "points.png"));
 }
 
 /// Fig. 14's sudden jump: up to 2 ms the loop flutters on the flutter branch (below 20 Hz); from 3 ms a
