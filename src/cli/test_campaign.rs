@@ -193,6 +193,13 @@ pub fn run(a: &TestArgs) -> Result<()> {
         ActuationArg::Controlled => Some(s.loop_controller(&spec).map_err(|e| anyhow!("{e}"))?),
         ActuationArg::Ideal => None,
     };
+    let mut warnings = Vec::new();
+    if st.excitation == Excitation::Random {
+        warnings.push("random excitation is not validated: its correlation ERA identifies spurious and duplicated modes (paper plate, 5 % noise, 32 s record: predicted 30.7 % below the loop's eigenvalues); use --excitation pluck for a prediction to rely on (docs/identify.md)".to_string());
+    }
+    for w in &warnings {
+        eprintln!("dwt: warning: {w}");
+    }
     let r = run_campaign(&s, &spec, &aero, design.as_ref().map(|(rig, d)| (rig, d)), &st)?;
     let c = &r.campaign;
     let dir = output::out_dir(&a.case.out, &s.name, "test")?;
@@ -200,6 +207,7 @@ pub fn run(a: &TestArgs) -> Result<()> {
     super::test_campaign_plot::plot(&png, &s.name, c, r.eigen_m_s, &st).map_err(|e| anyhow!("{e}"))?;
     let mut out = report(&s.name, c, r.eigen_m_s, r.pre_test_m_s, &spec.points);
     out["continuous_loop_flutter_speed_m_s"] = json!(r.continuous_m_s);
+    out["warnings"] = json!(warnings);
     let mut files = vec!["test_campaign.json".to_string(), "test_campaign.png".to_string()];
     if a.write_records {
         for (i, p) in c.points.iter().enumerate() {
@@ -304,13 +312,14 @@ fn print_text(out: &serde_json::Value) {
             .flatten()
             .zip(p["eigen"].as_array().into_iter().flatten())
             .map(|(m, e)| {
-                format!(
-                    "{:.3} Hz ζ {:.4} (eig {:.3} Hz ζ {:.4})",
-                    m["frequency_hz"].as_f64().unwrap_or(f64::NAN),
-                    m["damping_ratio"].as_f64().unwrap_or(f64::NAN),
-                    e["frequency_hz"].as_f64().unwrap_or(f64::NAN),
-                    e["damping_ratio"].as_f64().unwrap_or(f64::NAN)
-                )
+                // a mode not identified at this point (or with no root near it) is said, not printed NaN
+                let text =
+                    |v: &serde_json::Value, none: &str| match (v["frequency_hz"].as_f64(), v["damping_ratio"].as_f64())
+                    {
+                        (Some(f), Some(z)) => format!("{f:.3} Hz ζ {z:.4}"),
+                        _ => none.to_string(),
+                    };
+                format!("{} (eig {})", text(m, "lost"), text(e, "none near"))
             })
             .collect();
         println!(

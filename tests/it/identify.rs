@@ -97,6 +97,34 @@ fn margin_prediction_at_five_percent_noise_is_within_two_percent() {
     }
 }
 
+/// Random excitation is not validated yet: said on stderr and in the JSON; a mode lost at a test point
+/// is printed as lost, never as NaN.
+#[test]
+fn random_excitation_is_said_unvalidated_and_lost_modes_are_not_nan() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    // a 32 s record loses the 2.9 Hz mode from the third test point on (printed NaN before)
+    let args = [
+        "test",
+        "paper-plate",
+        "--excitation",
+        "random",
+        "--record-s",
+        "32",
+        "--seed",
+        "1",
+        "-o",
+        d,
+    ];
+    let (ok, out, err) = dwt(&args);
+    assert!(ok, "{err}");
+    assert!(err.contains("random excitation is not validated"), "{err}");
+    assert!(out.contains("lost") && !out.contains("NaN"), "{out}");
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("test_campaign.json")).unwrap()).unwrap();
+    assert!(v["warnings"][0].as_str().unwrap().contains("not validated"));
+}
+
 /// A 2-DOF section M q̈ + C q̇ + (K + q_d A) q = 0 with a non-symmetric aero stiffness: the dynamic pressure
 /// where its eigenvalues cross (bisection on the largest real part, nalgebra's eigenvalues) is where the
 /// ZW margin of its two poles is zero; below it F > 0, above it F < 0.
