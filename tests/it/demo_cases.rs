@@ -6,7 +6,7 @@
 use serde_json::Value;
 use std::process::Command;
 
-fn demo(case: &str, mach: &str) {
+fn demo(case: &str, mach: &str) -> Value {
     let tmp = tempfile::tempdir().unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_dwt"))
         .args(["demo", case, "--seeds", "2", "--mach", mach, "--json", "-o"])
@@ -42,6 +42,24 @@ fn demo(case: &str, mach: &str) {
             assert!(report.contains(stage), "{case}: the report does not name {stage}");
         }
     }
+    // an unmet H∞ spec and exciters heavier than the modes they load are said in the headline, as a
+    // warning in the report, on stderr and in demo.json
+    let said = |what: &str| {
+        let in_json = js["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains(what));
+        in_json && report.contains("**Warning:** ") && report.contains(what) && err.contains(what)
+    };
+    if let Some(met) = js["controller"]["spec_met"].as_bool() {
+        assert_eq!(report.contains("(spec NOT MET)"), !met, "{case}");
+        assert_eq!(said("does not meet its spec"), !met, "{case}: {err}");
+    }
+    if let Some(loads) = js["exciter_mass_loading"].as_array() {
+        let heavy = loads.iter().any(|l| l["ratio"].as_f64().unwrap() >= 1.0);
+        assert_eq!(said("moving mass"), heavy, "{case}: {loads:?}");
+    }
     // the claims about the built DwtLoop are the measured ones
     if let Some(checks) = js["fmu_checks"].as_array() {
         let g: Vec<f64> = checks.iter().map(|c| c["growth_rate_1_s"].as_f64().unwrap()).collect();
@@ -49,16 +67,19 @@ fn demo(case: &str, mach: &str) {
         assert_eq!(report.contains("# decays"), g[0] < 0.0, "{case}: {g:?}");
         assert_eq!(report.contains("# grows"), g[1] > 0.0, "{case}: {g:?}");
     }
+    js
 }
 
 #[test]
 fn demo_on_the_goland_wing_writes_an_honest_report() {
-    demo("goland-wing", "0.0");
+    let js = demo("goland-wing", "0.0");
+    // the Goland wing's H∞ loop cannot meet its spec (γ about 10): the check above is not vacuous here
+    assert_eq!(js["controller"]["spec_met"], false, "{}", js["controller"]);
 }
 
 #[test]
 fn demo_on_the_swept_plate_writes_an_honest_report() {
-    demo(
+    let _ = demo(
         &format!("{}/tests/data/corpus/swept-plate.toml", env!("CARGO_MANIFEST_DIR")),
         "0.3",
     );
