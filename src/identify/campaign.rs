@@ -333,10 +333,14 @@ pub fn from_records(
     let modes: Vec<Option<Mode>> = (0..n_modes)
         .map(|k| mean_mode(&reps.iter().filter_map(|r| r[k].as_ref()).collect::<Vec<_>>()))
         .collect();
+    // a mode lost here keeps its check: the root nearest the pole it had at the previous point (what the
+    // loop says of it, e.g. damped beyond what the selection keeps)
     let eigen = modes
         .iter()
-        .map(|m| {
+        .enumerate()
+        .map(|(k, m)| {
             m.as_ref()
+                .or_else(|| previous.and_then(|p| p.get(k)).and_then(|p| p.as_ref()))
                 .and_then(|m| nearest(poles, m.pole()))
                 .map(|p| Mode::from_pole(p, vec![], 1.0))
         })

@@ -20,8 +20,20 @@ pub struct Realisation {
     pub singular_values: Vec<f64>,
 }
 
+/// Singular values this many times the Hankel matrix's noise floor count as signal (`era_up_to`).
+const SIGNAL_OVER_FLOOR: f64 = 1e3;
+
 /// ERA on `blocks` (each p × q, k = 0, 1, ...), with `rows` block rows and model order `order`.
 pub fn era(blocks: &[DMatrix<f64>], rows: usize, order: usize) -> Result<Realisation, IdentifyError> {
+    era_up_to(blocks, rows, order, order)
+}
+
+/// ERA of order `order`, or higher, up to `cap`, where the record carries more signal than `order` holds.
+/// The noise floor is the median of the smaller half of H₀'s singular values, and a singular value
+/// SIGNAL_OVER_FLOOR above it is signal. With sensor noise (even 0.1 %) nothing passes so high above the
+/// floor beyond a few values and the order stays `order`; a noise-free record's floor is round-off and
+/// its order rises to the signal's.
+pub fn era_up_to(blocks: &[DMatrix<f64>], rows: usize, order: usize, cap: usize) -> Result<Realisation, IdentifyError> {
     let (p, q) = blocks
         .first()
         .map(|b| b.shape())
@@ -60,7 +72,12 @@ pub fn era(blocks: &[DMatrix<f64>], rows: usize, order: usize) -> Result<Realisa
     let mut idx: Vec<usize> = (0..svd.singular_values.len()).collect();
     idx.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
     let sv: Vec<f64> = idx.iter().map(|&i| svd.singular_values[i]).collect();
-    let n = order.min(sv.iter().filter(|s| **s > sv[0] * 1e-13).count());
+    let cap = cap.min(rows * p).min(cols * q).max(order);
+    let floor = sv[sv.len() / 2 + (sv.len() - sv.len() / 2) / 2];
+    let signal = sv.iter().filter(|&&x| x > SIGNAL_OVER_FLOOR * floor).count();
+    let n = signal
+        .clamp(order, cap)
+        .min(sv.iter().filter(|s| **s > sv[0] * 1e-13).count());
     if n == 0 {
         return Err(invalid(
             "record",

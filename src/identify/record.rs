@@ -2,7 +2,7 @@
 //! blocks ERA reads (the decay itself, or the output correlations), seeded sensor noise, and the whole
 //! identification of one test point.
 
-use super::era::era;
+use super::era::era_up_to;
 use super::modes::{physical, Mode, Selection};
 use super::{invalid, IdentifyError};
 use nalgebra::DMatrix;
@@ -171,6 +171,11 @@ impl PointRecord {
     }
 }
 
+/// Highest model order a clean record gets: noise-free data resolve every pole the loop has in band (a
+/// model truncated to order 24 of the paper plate's ~100-state loop put a heavily damped mode 0.6 % off
+/// in frequency; at 60 it is within 1e-5). Noisy records keep `IdentifySettings::order` (`era_up_to`).
+const CLEAN_ORDER_CAP: usize = 60;
+
 /// The modes of one test point.
 pub fn identify(rec: &PointRecord, excitation: Excitation, s: &IdentifySettings) -> Result<Vec<Mode>, IdentifyError> {
     if !(s.sample_rate_hz.is_finite() && s.sample_rate_hz > 0.0) {
@@ -183,7 +188,7 @@ pub fn identify(rec: &PointRecord, excitation: Excitation, s: &IdentifySettings)
         Excitation::Random => d.correlation_blocks(s.lags),
     };
     let rows = s.rows.min(blocks.len() / 2);
-    let r = era(&blocks, rows, s.order)?;
+    let r = era_up_to(&blocks, rows, s.order, CLEAN_ORDER_CAP)?;
     Ok(physical(&r, d.step_s, &s.selection))
 }
 

@@ -39,6 +39,12 @@ fn coupling_pair_matches_the_eigenvalues(case: &str) {
         for p in points {
             for k in pair {
                 let (m, e) = (&p["modes"][k as usize - 1], &p["eigen"][k as usize - 1]);
+                // a mode damped beyond ζ 0.5 is outside what the physical-mode selection keeps: it must be
+                // reported lost, not wrong (the paper plate's mode 1 reaches ζ 0.52 at 233 m/s)
+                if e["damping_ratio"].as_f64().unwrap() > 0.5 {
+                    assert!(m.is_null(), "{case} mode {k}: {m} kept at ζ {}", e["damping_ratio"]);
+                    continue;
+                }
                 let rel = |key: &str| (m[key].as_f64().unwrap() / e[key].as_f64().unwrap() - 1.0).abs();
                 println!("{case} {:.1} m/s mode {k}: {m} vs {e}", p["velocity_m_s"]);
                 assert!(rel("frequency_hz") < 0.005, "{case} mode {k}: frequency {m} vs {e}");
@@ -64,13 +70,10 @@ fn identified_coupling_pair_matches_the_loop_eigenvalues_experimental_plate() {
     coupling_pair_matches_the_eigenvalues("experimental-plate");
 }
 
-/// Fails today, so ignored: against the roots of the loop as it runs (sampled, discrete H∞ controller)
-/// the partner mode that failed against the continuous loop (14.619 Hz identified, 14.530 continuous)
-/// is now 0.28 % off (sampled 14.578 Hz), but the pair is now (2, 1) (the pair whose margin reaches zero
-/// first) and mode 1, a hump mode whose damping ratio rises to 0.39 at 218 m/s, is identified 0.41 % and
-/// 0.62 % high in frequency at 203 and 218 m/s (ERA of order 24 on a mode that decays within 0.3 s).
+/// The paper plate's pair is (2, 1); mode 1, a hump mode whose damping ratio rises to 0.39 at 218 m/s, was
+/// 0.41 % and 0.62 % high in frequency at 203 and 218 m/s while ERA was truncated to order 24 on the
+/// ~100-state loop; a noise-free record now gets the order its singular values carry (up to 60).
 #[test]
-#[ignore]
 fn identified_coupling_pair_matches_the_loop_eigenvalues_paper_plate() {
     coupling_pair_matches_the_eigenvalues("paper-plate");
 }
