@@ -19,8 +19,9 @@ pub struct Surface {
     pub tip_chord_m: f64,
     /// Length from root to tip along the span direction (0, cos Γ, sin Γ) (m).
     pub span_m: f64,
-    /// Leading-edge sweep angle (deg); give this or `tip_le_offset_m`, not both (default 0).
-    #[serde(default)]
+    /// Leading-edge sweep angle (deg); give this or `tip_le_offset_m`, not both (default 0). The FE
+    /// plate's spelling `le_sweep_deg` is accepted too, so one planform's numbers can be copied across.
+    #[serde(default, alias = "le_sweep_deg")]
     pub sweep_le_deg: Option<f64>,
     /// Streamwise offset of the tip leading edge behind the root leading edge (m).
     #[serde(default)]
@@ -178,5 +179,22 @@ impl Surface {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod spelling_tests {
+    use super::Surface;
+
+    /// `le_sweep_deg` (the FE plate's key) and `sweep_le_deg` give the same surface; both at once is an
+    /// error, not one silently winning.
+    #[test]
+    fn both_sweep_spellings_read_the_same() {
+        let base = "root_chord_m = 0.6\ntip_chord_m = 0.35\nspan_m = 1.0\nn_chord = 8\nn_span = 16\n";
+        let a: Surface = toml::from_str(&format!("{base}sweep_le_deg = 20.0\n")).unwrap();
+        let b: Surface = toml::from_str(&format!("{base}le_sweep_deg = 20.0\n")).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.sweep_le_deg, Some(20.0));
+        assert!(toml::from_str::<Surface>(&format!("{base}sweep_le_deg = 20.0\nle_sweep_deg = 20.0\n")).is_err());
     }
 }

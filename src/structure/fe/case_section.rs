@@ -133,8 +133,9 @@ pub struct TrapezoidPlateEntry {
     pub root_chord_m: f64,
     pub tip_chord_m: f64,
     pub span_m: f64,
-    /// Leading-edge sweep (tip leading edge at x = span · tan Λ); or give `tip_le_offset_m`.
-    #[serde(default)]
+    /// Leading-edge sweep (tip leading edge at x = span · tan Λ); or give `tip_le_offset_m`. The aero
+    /// surface's spelling `sweep_le_deg` is accepted too.
+    #[serde(default, alias = "sweep_le_deg")]
     pub le_sweep_deg: Option<f64>,
     #[serde(default)]
     pub tip_le_offset_m: Option<f64>,
@@ -965,5 +966,21 @@ fn rename(e: FeError, pairs: &[(&str, &str)]) -> FeError {
             }
         }
         other => other,
+    }
+}
+
+#[cfg(test)]
+mod spelling_tests {
+    use super::TrapezoidPlateEntry;
+
+    /// `sweep_le_deg` (the aero surface's key) and `le_sweep_deg` give the same plate.
+    #[test]
+    fn both_sweep_spellings_read_the_same() {
+        let base =
+            "root_chord_m = 0.6\ntip_chord_m = 0.35\nspan_m = 1.0\nelements_chordwise = 8\nelements_spanwise = 12\n";
+        let a: TrapezoidPlateEntry = toml::from_str(&format!("{base}le_sweep_deg = 20.0\n")).unwrap();
+        let b: TrapezoidPlateEntry = toml::from_str(&format!("{base}sweep_le_deg = 20.0\n")).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.le_sweep_deg, Some(20.0));
     }
 }
