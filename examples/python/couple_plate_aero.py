@@ -169,14 +169,25 @@ def zero_of(rate, guess: float, rel_tol: float = 2e-3) -> tuple[float, list[tupl
             r_hi = r(hi)
     if not r_lo < 0 < r_hi:
         raise RuntimeError(f"no growth-rate sign change near {guess} m/s: tried {tried}")
+    # settled when the bracket is narrower than rel_tol or two estimates agree to rel_tol / 20
+    def settled(v, v_new, lo, hi):
+        return hi - lo <= rel_tol * hi or (v is not None and abs(v_new - v) <= rel_tol / 20 * v_new)
+
+    return illinois(r, lo, r_lo, hi, r_hi, settled, 40), tried
+
+
+def illinois(r, lo: float, r_lo: float, hi: float, r_hi: float, settled, runs: int) -> float:
+    """The zero of r in the bracket r(lo) = r_lo < 0 < r_hi = r(hi) by the Illinois variant of regula
+    falsi: an end kept twice running has its rate halved, so the bracket closes from both sides.
+    settled(v_last, v_new, lo, hi) ends it (v_last is None before the first evaluation); at most `runs`
+    evaluations of r, after which the bracket's estimate is returned."""
     v, side = None, 0
-    for _ in range(40):
+    for _ in range(runs):
         v_new = (lo * r_hi - hi * r_lo) / (r_hi - r_lo)
-        if hi - lo <= rel_tol * hi or (v is not None and abs(v_new - v) <= rel_tol / 20 * v_new):
-            return v_new, tried
+        if settled(v, v_new, lo, hi):
+            return v_new
         v = v_new
         rv = r(v)
-        # Illinois: an end kept twice running has its rate halved, so the bracket closes from both sides
         if rv < 0:
             lo, r_lo = v, rv
             r_hi = r_hi / 2 if side == -1 else r_hi
@@ -185,7 +196,7 @@ def zero_of(rate, guess: float, rel_tol: float = 2e-3) -> tuple[float, list[tupl
             hi, r_hi = v, rv
             r_lo = r_lo / 2 if side == 1 else r_lo
             side = 1
-    return (lo * r_hi - hi * r_lo) / (r_hi - r_lo), tried
+    return (lo * r_hi - hi * r_lo) / (r_hi - r_lo)
 
 
 def flutter_speed(family_dir: Path, run_s: float = 2.0, skip_s: float = 0.3, rel_tol: float = 2e-3,

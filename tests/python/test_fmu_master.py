@@ -30,6 +30,7 @@ from conftest import report
 from fmu_family import FAMILY_CASES, family_dir, family_info
 
 sys.path.insert(0, str(ref.REPO_ROOT / "examples" / "python"))
+import couple_plate_aero as couple  # noqa: E402  (its Illinois regula falsi)
 import dwt_master  # noqa: E402
 from dwt_master import Master, rel_rms_error  # noqa: E402
 
@@ -174,21 +175,10 @@ def zero_of(rate, v0: float, rel: float = 0.03, tol: float = 1e-4, max_runs: int
         lo, r_lo, hi = hi, r_hi, hi * (1 + rel)
         r_hi = r(hi)
     assert r_lo < 0 < r_hi, f"no sign change of the growth rate around {v0:.2f} m/s: {tried}"
-    v, side = None, 0
-    while len(tried) < max_runs:
-        v_new = (lo * r_hi - hi * r_lo) / (r_hi - r_lo)
-        if v is not None and abs(v_new - v) < tol * v_new:
-            return v_new, tried
-        v = v_new
-        rv = r(v)
-        if rv < 0:
-            lo, r_lo = v, rv
-            r_hi = r_hi / 2 if side == -1 else r_hi
-            side = -1
-        else:
-            hi, r_hi = v, rv
-            r_lo = r_lo / 2 if side == 1 else r_lo
-            side = 1
+    def settled(v, v_new, lo, hi):
+        return v is not None and abs(v_new - v) < tol * v_new
+
+    v = couple.illinois(r, lo, r_lo, hi, r_hi, settled, max_runs - len(tried))
     return v, tried
 
 
