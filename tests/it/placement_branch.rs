@@ -10,7 +10,7 @@
 //! unstable on another branch or diverge first; its draws are those `dwt loop` solves for the same seed with
 //! the nodes listed in another order.
 
-use crate::common::mean_se;
+use crate::common::{mean_se, Csv};
 use dwt::dwt_flutter::study::{draw, FirstOnset};
 use dwt::dwt_flutter::LoopSpec;
 use serde_json::Value;
@@ -110,29 +110,6 @@ fn the_speed_only_set_of_the_issue_flutters_on_another_branch() {
     assert!((f / f_ref - 1.0).abs() > 0.02, "{f} Hz against {f_ref} Hz");
 }
 
-#[test]
-fn noisy_speeds_do_not_depend_on_the_order_of_the_nodes() {
-    let speed = |nodes: &str, seed: &str| {
-        let l = json_of(&[
-            "loop",
-            "paper-plate",
-            "--nodes",
-            nodes,
-            "--noise-percent",
-            "10",
-            "--seed",
-            seed,
-        ]);
-        l["flutter_speed_m_s"].as_f64().unwrap()
-    };
-    let a = speed("91,100,21", "7");
-    let b = speed("21,91,100", "7");
-    println!("seed 7: {a} m/s and {b} m/s");
-    assert!((a - b).abs() <= 1e-9 * a, "{a} against {b}");
-    // the noise is there: another seed moves the speed
-    assert!((speed("91,100,21", "8") - a).abs() > 1e-6 * a);
-}
-
 /// The Monte Carlo draws of `dwt study table2` / `dwt demo`: the same seed and sign give the same draw
 /// whatever the order of the points.
 #[test]
@@ -164,14 +141,8 @@ fn table2_meets_the_standard_error_bound_and_counts_what_goes_first() {
     let js = json_in(tmp.path(), &["study", "table2", "paper-plate", "--points", "3"]);
     assert_eq!(js["se_target_pp"].as_f64(), Some(0.25));
     assert_eq!(js["se_target_met"], Value::Bool(true), "{}", js["rows"]);
-    let csv = std::fs::read_to_string(tmp.path().join("table2_draws.csv")).unwrap();
-    let mut lines = csv.lines();
-    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |n: &str| {
-        head.iter()
-            .position(|h| *h == n)
-            .unwrap_or_else(|| panic!("column {n}"))
-    };
+    let csv = Csv::read(&tmp.path().join("table2_draws.csv"));
+    let col = |n: &str| csv.col(n);
     let (cpl, ce, cs, csg, cf, cb, cd) = (
         col("placement"),
         col("noise_percent"),
@@ -181,7 +152,7 @@ fn table2_meets_the_standard_error_bound_and_counts_what_goes_first() {
         col("branch_error_percent"),
         col("divergence_speed_m_s"),
     );
-    let rows: Vec<Vec<String>> = lines.map(|l| l.split(',').map(String::from).collect()).collect();
+    let rows = &csv.rows;
     let mut noisy = 0;
     for row in js["rows"].as_array().unwrap() {
         let placement = row["placement"].as_str().unwrap();

@@ -3,7 +3,7 @@
 //! one unit), and the stop rule is checked on the draws in the order they were made: a cell stops at the
 //! first batch of 16 (after at least 32 draws) whose SE meets the target, or at the cap.
 
-use crate::common::mean_se;
+use crate::common::{mean_se, Csv};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::process::Command;
@@ -40,14 +40,8 @@ fn table2_cells_report_their_standard_error_and_stop_by_the_rule() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let js: Value = serde_json::from_slice(&out.stdout).unwrap();
-    let csv = std::fs::read_to_string(tmp.path().join("table2_draws.csv")).unwrap();
-    let mut lines = csv.lines();
-    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |n: &str| {
-        head.iter()
-            .position(|h| *h == n)
-            .unwrap_or_else(|| panic!("column {n}"))
-    };
+    let csv = Csv::read(&tmp.path().join("table2_draws.csv"));
+    let col = |n: &str| csv.col(n);
     let (cp, cpl, ce, cs, cf, cb) = (
         col("points"),
         col("placement"),
@@ -58,12 +52,11 @@ fn table2_cells_report_their_standard_error_and_stop_by_the_rule() {
     );
     // every draw of each cell, in order: (seed, first onset, branch error)
     let mut cells: Cells = BTreeMap::new();
-    for l in lines {
-        let f: Vec<&str> = l.split(',').collect();
+    for f in &csv.rows {
         cells
-            .entry((f[cp].into(), f[cpl].into(), f[ce].into()))
+            .entry((f[cp].clone(), f[cpl].clone(), f[ce].clone()))
             .or_default()
-            .push((f[cs].parse().unwrap(), f[cf].into(), f[cb].parse().ok()));
+            .push((f[cs].parse().unwrap(), f[cf].clone(), f[cb].parse().ok()));
     }
     let mut checked = 0;
     for row in js["rows"].as_array().unwrap() {

@@ -254,3 +254,30 @@ pub fn warnings(v: &serde_json::Value) -> Vec<String> {
         .map(|w| w.as_str().unwrap().to_string())
         .collect()
 }
+
+/// A CSV the commands write (plain fields, no quoting): its header and its rows as text.
+pub struct Csv {
+    pub head: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+}
+
+impl Csv {
+    pub fn read(path: &std::path::Path) -> Csv {
+        let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let mut lines = text.lines();
+        let split = |l: &str| l.split(',').map(String::from).collect::<Vec<_>>();
+        let head = split(lines.next().unwrap_or_else(|| panic!("{}: empty", path.display())));
+        Csv {
+            head,
+            rows: lines.map(split).collect(),
+        }
+    }
+
+    /// The index of column `name`; panics naming it when there is none.
+    pub fn col(&self, name: &str) -> usize {
+        self.head
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.head))
+    }
+}
