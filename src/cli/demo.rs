@@ -99,7 +99,7 @@ impl Stages {
     }
 }
 
-fn f2(v: Option<f64>) -> String {
+pub(super) fn f2(v: Option<f64>) -> String {
     v.filter(|v| v.is_finite()).map_or("none".into(), |v| format!("{v:.2}"))
 }
 

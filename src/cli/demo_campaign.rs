@@ -2,14 +2,11 @@
 //! controlled loop, pluck excitation, 5 % sensor noise, the Zimmerman-Weissenburger margin), its test
 //! points against the loop's eigenvalues, the prediction with its interval and the next safe speed.
 
+use super::demo::f2;
 use super::report::Report;
 use super::test_campaign::CampaignRun;
 use dwt::identify::campaign::Campaign;
 use dwt::identify::predict::next_safe_speed;
-
-fn f2(v: Option<f64>) -> String {
-    v.filter(|v| v.is_finite()).map_or("none".into(), |v| format!("{v:.2}"))
-}
 
 /// The campaign's prediction, its interval, the eigenvalue answer and the error, for the headline.
 pub fn headline(r: &CampaignRun) -> String {
