@@ -1,10 +1,12 @@
 //! The eigenvalue of a real matrix nearest a complex shift, by inverse iteration.
 //!
 //! The p-k iterations of the coupled loop (`closed_loop::coupled_pk`) need, at each step, only the root
-//! nearest the last one. A full real Schur form of an 80-state matrix costs about ten times one complex
-//! LU of A − sI here (2.6 ms against 0.22 ms), and inverse iteration from a shift that close converges in a few solves (the error shrinks
-//! by |λ₁ − s| / |λ₂ − s| per solve). Where it does not settle (two roots about as near, a shift on a
-//! root) the caller falls back to the full decomposition, so the answer is the same root either way.
+//! nearest the last one. A full real Schur form of its 80-state matrix costs several times one complex
+//! LU of A − sI (`dwt loop paper-plate --actuation controlled --method frequency` went from 5.0 s to
+//! 3.2 s when the p-k steps moved to this), and inverse iteration from a shift that close converges in a
+//! few solves (the error shrinks by |λ₁ − s| / |λ₂ − s| per solve). Where it does not settle (two roots
+//! about as near, a shift on a root) the caller falls back to the full decomposition, so the answer is
+//! the same root either way.
 
 use nalgebra::{Complex, DMatrix, DVector};
 
