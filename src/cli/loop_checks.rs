@@ -3,6 +3,7 @@
 //! answers, and what the eigenvalues saw when the loop is unstable already at the start of the range.
 
 use super::dwt_loop::LoopSetup;
+use dwt::case::num;
 use dwt::closed_loop::{self, LinearLoop, LoopAero};
 use dwt::dwt_flutter::LoopSpec;
 use serde_json::{json, Value};
@@ -122,6 +123,24 @@ pub fn spillover_remedy(band_limit_hz: Option<f64>) -> String {
         "a root this fast is a structural mode the estimator sees but the aero model does not carry (spillover): the added-mass and damping forces the loop feeds back onto it, lagged by the hold, act as negative damping. More points (--points) let the estimator tell it apart; a faster loop shortens the lag; a band limit adds lag there and makes it worse{}",
         band_limit_hz.map_or(String::new(), |b| format!(" (now {b:.0} Hz)"))
     )
+}
+
+/// What to change when the loop as sampled is unstable already at `v_lo` (m/s): the faster rate found
+/// stable there (`LoopSetup::stable_loop_step_s`), or that none down to the fastest tried is, then why.
+pub fn sampling_remedy(faster: Result<f64, f64>, v_lo: f64, band_limit_hz: Option<f64>) -> String {
+    let rate = match faster {
+        Ok(h) => format!(
+            "at control.sample_time_s = {} ({:.0} kHz) the loop as sampled is stable at {v_lo} m/s: try --set control.sample_time_s={}",
+            num(h),
+            1e-3 / h,
+            num(h)
+        ),
+        Err(h) => format!(
+            "no faster loop down to control.sample_time_s = {} makes it stable at {v_lo} m/s",
+            num(h)
+        ),
+    };
+    format!("{rate}; {}", spillover_remedy(band_limit_hz))
 }
 
 /// The warning when the loop as sampled at `step_s` turns unstable more than SPEED_SPREAD away from the

@@ -3,7 +3,7 @@
 //! velocity, and the time-domain detection (bisection on the measured growth rate, and a velocity ramp).
 
 use super::dwt_loop::LoopSetup;
-use super::loop_checks::{cross_check, sampling_warning, spillover_remedy, unstable_at_start, MethodAnswer};
+use super::loop_checks::{cross_check, sampling_remedy, sampling_warning, unstable_at_start, MethodAnswer};
 use anyhow::{anyhow, Result};
 use dwt::closed_loop::detect::{self, DetectSettings, NoOnset};
 use dwt::closed_loop::linear::Scan;
@@ -16,8 +16,6 @@ use serde_json::{json, Value};
 
 /// Velocities the eigenvalue scan visits before bisecting.
 const SCAN_POINTS: usize = 80;
-/// Loop rate of the time-domain method (s): the controller's sample time when controlled.
-const LOOP_STEP_S: f64 = 1e-4;
 /// Relative bracket of the sampled loop's onset.
 const SAMPLED_REL_TOL: f64 = 1e-6;
 
@@ -280,8 +278,9 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
     }
     // the loop as the real-time computer runs it: the sampled loop's own eigenvalues (exact for the time
     // loop), beside the continuous ones
-    let mut tl =
-        TimeLoop::new(&lin, ctl.as_ref().map(|(_, d)| &d.discrete), LOOP_STEP_S).map_err(|e| anyhow!("{e}"))?;
+    // the loop's rate: the case's control.sample_time_s (the controller runs in the same frame)
+    let step_s = s.loop_step_s();
+    let mut tl = TimeLoop::new(&lin, ctl.as_ref().map(|(_, d)| &d.discrete), step_s).map_err(|e| anyhow!("{e}"))?;
     let mut sampled_refusal = None;
     let mut sampled_guess = None;
     if !matches!(scan, Scan::UnstableAtStart(_)) {
@@ -292,23 +291,27 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
             Ok(Scan::UnstableAtStart(a)) => {
                 let why = format!(
                     "the loop as sampled every {} ms is unstable already at {v_lo} m/s (root at {:.2} Hz growing at {:.3e} 1/s, from the sampled loop's transition matrix)",
-                    LOOP_STEP_S * 1e3,
+                    step_s * 1e3,
                     a.frequency_hz,
                     a.growth_rate_1_s
                 );
-                sampled_refusal = Some(format!("{why}: {}", spillover_remedy(o.path.band_limit_hz)));
+                let faster = s.stable_loop_step_s(spec, &aero, o.path, o.controlled, v_lo);
+                sampled_refusal = Some(format!(
+                    "{why}: {}",
+                    sampling_remedy(faster, v_lo, o.path.band_limit_hz)
+                ));
                 (None, Some(why))
             }
             Err(e) => (None, Some(format!("failed: {e}"))),
         };
         ans.details["sampled"] = json!({
-            "step_s": LOOP_STEP_S,
+            "step_s": step_s,
             "speed_m_s": sampled_onset.map(|o| o.velocity_m_s),
             "frequency_hz": sampled_onset.map(|o| o.frequency_hz),
             "error": sampled_error,
         });
         warnings.extend(sampling_warning(
-            LOOP_STEP_S,
+            step_s,
             onset.as_ref(),
             sampled_onset.as_ref(),
             o.path.band_limit_hz,
@@ -344,7 +347,7 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
         return Err(anyhow!("time: {why}{}", others(&answers)));
     }
     let ts = TimeSettings {
-        step_s: LOOP_STEP_S,
+        step_s,
         sensor_noise: o.sensor_noise,
         seed: o.seed,
         ..TimeSettings::default()
@@ -362,7 +365,7 @@ pub fn compute(s: &LoopSetup, spec: &LoopSpec, o: &LoopOptions) -> Result<LoopAn
         Err(n) => n.tried().to_vec(),
     };
     ans.details["time"] = json!({
-        "step_s": LOOP_STEP_S, "run_s": ds.run_s, "window_s": ds.window_s, "skip_s": ds.skip_s,
+        "step_s": step_s, "run_s": ds.run_s, "window_s": ds.window_s, "skip_s": ds.skip_s,
         "runs": tried.len(), "growth_rates": tried,
         "outcome": match &det {
             Ok(_) => "onset",

@@ -61,7 +61,7 @@ pub fn run(a: &NoiseStudyArgs) -> Result<()> {
         };
         let lin = closed_loop::ideal(&s.truth, &s.candidates, &spec, &aero, SignalPath::delay(0.0))
             .map_err(|e| anyhow!("{e}"))?;
-        let mut tl = TimeLoop::new(&lin, None, 1e-4).map_err(|e| anyhow!("{e}"))?;
+        let mut tl = TimeLoop::new(&lin, None, s.loop_step_s()).map_err(|e| anyhow!("{e}"))?;
         let ts = TimeSettings {
             sensor_noise: sensor,
             seed,

@@ -139,7 +139,7 @@ pub fn run_campaign(
     let continuous = lin
         .onset(v[0], v[v.len() - 1], 80)
         .map_err(|e| anyhow!("the loop's eigenvalues: {e}"))?;
-    let step_s = discrete.map_or(1e-4, |d| d.step_s);
+    let step_s = s.loop_step_s();
     let mut time = TimeLoop::new(&lin, discrete, step_s).map_err(|e| anyhow!("{e}"))?;
     // the answer the campaign is graded against: the eigenvalues of the loop it runs (sampled at step_s,
     // discrete controller), 0.1-0.5 % from the continuous loop's
@@ -149,13 +149,15 @@ pub fn run_campaign(
         closed_loop::linear::Scan::Onset(o) => Some(o),
         closed_loop::linear::Scan::Stable => None,
         closed_loop::linear::Scan::UnstableAtStart(a) => {
+            let faster = s.stable_loop_step_s(spec, aero, path, controlled.is_some(), v[0]);
             return Err(anyhow!(
-                "the loop as sampled every {} ms is unstable already at {:.1} m/s, the start of the velocity range (root at {:.2} Hz growing at {:.3e} 1/s): a campaign needs stable test points; see `dwt loop --method eigen` for the loop's roots",
+                "the loop as sampled every {} ms is unstable already at {:.1} m/s, the start of the velocity range (root at {:.2} Hz growing at {:.3e} 1/s): a campaign needs stable test points. {}",
                 step_s * 1e3,
                 v[0],
                 a.frequency_hz,
-                a.growth_rate_1_s
-            ))
+                a.growth_rate_1_s,
+                super::loop_checks::sampling_remedy(faster, v[0], None)
+            ));
         }
     };
     let mut rig = Rig { time, linear: &lin };

@@ -240,18 +240,28 @@ impl LoopSetup {
         spec: &crate::dwt_flutter::LoopSpec,
         latency_samples: usize,
     ) -> Result<(crate::rig::RigDesign, crate::control::ControllerDesign), LoopError> {
+        let control = crate::control::ControlSpec {
+            latency_samples,
+            ..self.control.clone()
+        };
+        self.design_controller(spec, &control, self.rig_step_s)
+    }
+
+    /// The rig of `spec` (its internal step `rig_step_s`) and the force controller `control` designs on it.
+    pub(super) fn design_controller(
+        &self,
+        spec: &crate::dwt_flutter::LoopSpec,
+        control: &crate::control::ControlSpec,
+        rig_step_s: f64,
+    ) -> Result<(crate::rig::RigDesign, crate::control::ControllerDesign), LoopError> {
         let rig = crate::closed_loop::loop_rig(
             &self.truth,
             &self.candidates,
             spec,
             std::slice::from_ref(&self.exciter),
-            self.rig_step_s,
+            rig_step_s,
         )?;
-        let control = crate::control::ControlSpec {
-            latency_samples,
-            ..self.control.clone()
-        };
-        let design = crate::control::design::design(&rig, &control).map_err(|e| LoopError::Control(e.to_string()))?;
+        let design = crate::control::design::design(&rig, control).map_err(|e| LoopError::Control(e.to_string()))?;
         Ok((rig, design))
     }
 }

@@ -216,7 +216,7 @@ pub fn family_from(
                 Ok(None)
             }
             Scan::UnstableAtStart(a) => Err(LoopError::Numerical(format!(
-                "the loop as sampled every {} ms is unstable already at {v_lo:.1} m/s, the start of the velocity range (root at {:.2} Hz growing at {:.3e} 1/s): check the aero model's fit at that speed and the controller",
+                "the loop as sampled every {} ms is unstable already at {v_lo:.1} m/s, the start of the velocity range (root at {:.2} Hz growing at {:.3e} 1/s): check the aero model's fit at that speed and the controller; control.sample_time_s sets the loop's rate, and `dwt loop CASE --method time` tries faster ones",
                 step_s * 1e3,
                 a.frequency_hz,
                 a.growth_rate_1_s

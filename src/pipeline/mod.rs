@@ -8,6 +8,7 @@ mod candidates;
 pub mod dwt_loop;
 mod flutter;
 pub mod fmu_family;
+mod loop_rate;
 mod rig;
 pub use candidates::{candidate_choice, candidates};
 pub use flutter::{flutter, flutter_settings, FlutterRun};

@@ -138,17 +138,50 @@ fn heavy_exciters_on_corpus_plates_agree_and_are_said() {
 fn the_swept_plate_under_5_kg_exciters_flutters_on_the_exciters_root_in_both_continuous_methods() {
     // the case: the bare structure's branches gave 70.58 m/s at 10.14 Hz, the eigenvalues
     // 51.86 m/s at 2.50 Hz (a root the force loop's poles start). The loop as sampled every 0.1 ms is
-    // unstable from 40 m/s there (a 60 Hz root), so the time domain has no onset to hold against.
+    // unstable from 40 m/s there (a 60 Hz root): the time method refuses and names a rate it checked
+    // (40 kHz), at which the time domain meets the sampled loop's own eigenvalues.
     let file = format!("{CORPUS}/swept-plate.toml");
-    let (v, err) = controlled(&[
-        &file,
+    let case = [
+        file.as_str(),
         "--points",
         "3",
         "--set",
         "flutter.velocity_range_m_s=[40.0,200.0]",
         "--set",
         "exciter_defaults.mass_kg=5.0",
-    ]);
+    ];
+    let out = Command::new(env!("CARGO_BIN_EXE_dwt"))
+        .arg("loop")
+        .args(case)
+        .args(["--actuation", "controlled", "--method", "time", "-o"])
+        .arg(tempfile::tempdir().unwrap().path())
+        .output()
+        .unwrap();
+    let refusal = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{refusal}");
+    let line = refusal
+        .lines()
+        .find(|l| l.starts_with("dwt: error:"))
+        .unwrap_or_default();
+    assert!(
+        line.contains("as sampled every 0.1 ms is unstable already at 40 m/s")
+            && line.contains("try --set control.sample_time_s=2.5e-5"),
+        "{refusal}"
+    );
+    let faster = [
+        &case[..],
+        &["--set", "control.sample_time_s=2.5e-5", "--method", "time"],
+    ]
+    .concat();
+    let (t, err_t) = controlled(&faster);
+    let (vt, _) = method(&t, "time");
+    let (vs, _) = method(&t, "sampled");
+    assert!((vt / vs - 1.0).abs() < 0.01, "time {vt} against sampled {vs} m/s");
+    let (e, _) = method(&t, "eigen");
+    if (vs / e - 1.0).abs() > 0.01 {
+        assert!(says(&t, &err_t, "sampling:"), "{err_t}");
+    }
+    let (v, err) = controlled(&case);
     let (f, ff) = method(&v, "frequency");
     let (e, fe) = method(&v, "eigen");
     let (ff, fe) = (ff.unwrap(), fe.unwrap());
