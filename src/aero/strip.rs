@@ -7,8 +7,9 @@
 //! through its normal displacements at the boxes' load and collocation points,
 //! d(x) ≈ h + (x − x_s) ∂d/∂x, so h̄ = h/b_s and α = −∂d/∂x about the midchord (a = 0). Then
 //!   Q_ij = Σ_strips Δs [h̄_i, α_i] Q_2D(k b_s/b_ref; a = 0, b_s) [h̄_j, α_j]ᵀ.
-//! Theodorsen's theory is incompressible: the Mach list is carried into the GafSet unchanged
-//! and no compressibility correction is made. No tip loss, no symmetry image (2-D).
+//! Theodorsen's theory is incompressible: a Mach number other than 0 is refused (`check_mach`), since
+//! forces computed without compressibility would be labelled as if they had it. No tip loss, no
+//! symmetry image (2-D).
 
 use super::error::AeroError;
 use super::gaf::{check_lists, ComplexMatrix, GafSet, GAF_FORMAT};
@@ -116,6 +117,19 @@ impl StripSolver {
     }
 }
 
+/// Strip theory has no Mach number: anything but M = 0 would be incompressible forces under a
+/// compressible label, so it is an error naming `mach` and what to use instead.
+pub fn check_mach(machs: &[f64]) -> Result<(), AeroError> {
+    match machs.iter().find(|&&m| m != 0.0) {
+        Some(&m) => Err(super::error::invalid(
+            "mach",
+            m,
+            "strip theory (aero.method = \"strip\") is Theodorsen's incompressible aerodynamics and has no Mach number: use mach = [0.0], or aero.method = \"dlm\" for compressible forces",
+        )),
+        None => Ok(()),
+    }
+}
+
 /// The strip-theory GAF set of a modal model on the given surfaces.
 #[allow(clippy::too_many_arguments)]
 pub fn gaf_set_for(
@@ -129,6 +143,7 @@ pub fn gaf_set_for(
     mode_frequencies_hz: &[f64],
 ) -> Result<GafSet, AeroError> {
     check_lists(machs, ks)?;
+    check_mach(machs)?;
     let mesh = AeroMesh::new(surfaces, symmetry)?;
     let spline = super::model::spline_for(&mesh, modal)?;
     let phi = super::model::nodal_dofs(modal, n_modes)?;
@@ -149,4 +164,19 @@ pub fn gaf_set_for(
         n_boxes: mesh.n_boxes(),
         q: machs.iter().map(|_| row.clone()).collect(),
     })
+}
+
+#[cfg(test)]
+mod mach_tests {
+    use super::check_mach;
+
+    #[test]
+    fn only_mach_zero_is_taken() {
+        assert!(check_mach(&[0.0]).is_ok());
+        let e = check_mach(&[0.0, 0.5]).unwrap_err().to_string();
+        assert!(
+            e.contains("mach") && e.contains("0.5") && e.contains("incompressible"),
+            "{e}"
+        );
+    }
 }

@@ -63,6 +63,9 @@ impl AeroSection {
             ));
         }
         crate::aero::gaf::check_lists(&self.mach, &self.reduced_frequencies)?;
+        if self.method == AeroMethod::Strip {
+            crate::aero::strip::check_mach(&self.mach)?;
+        }
         if let Some(n) = self.n_modes {
             if n == 0 {
                 return Err(invalid("n_modes", n, "must be >= 1"));

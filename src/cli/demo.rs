@@ -20,6 +20,7 @@ use super::report::Report;
 use super::CaseArgs;
 use anyhow::{anyhow, Context, Result};
 use clap::Args;
+use dwt::case::aero_section::AeroMethod;
 use dwt::case::loop_section::PlacementChoice;
 use dwt::closed_loop::time_domain::{TimeSettings, Velocity};
 use dwt::closed_loop::SignalPath;
@@ -496,29 +497,46 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         // 7. Fig. 7: the reference's and the loop's flutter speed over Mach
         let j7 = efi_sets.last().map_or(j_loop, |(j, _)| *j);
         let machs = mach_list(a, paper, s.truth.mach);
-        let mach = st.run("Fig. 7: flutter speed over Mach (`dwt study mach`)", || {
-            let rows = mach_rows(&lc, &machs, j7, &super::loop_study::PLACEMENTS[..1], &|| {});
-            if rows.iter().all(|r| r.get("error").is_some()) {
-                return Err(anyhow!(
-                    "no Mach number could be done: {}",
-                    rows.iter()
-                        .filter_map(|r| r["error"].as_str())
-                        .collect::<Vec<_>>()
-                        .join("; ")
-                ));
-            }
-            for r in &rows {
-                for k in ["reference_speed_m_s", "efi_speed_m_s"] {
-                    sane_opt(k, r[k].as_f64(), 0.0, MAX_SPEED_M_S)?;
-                }
-            }
-            mach_figure(&dir, &name, &rows, j7)?;
-            Ok(rows)
-        });
+        // strip theory has no Mach number: a flat line over Mach would be no finding, so the section is
+        // left out unless Mach numbers were asked for (then the stage says why they cannot be done)
+        let strip = lc.case.aero.as_ref().is_some_and(|c| c.method == AeroMethod::Strip);
+        let mach_applies = !(strip && a.mach.is_empty());
+        let mach = mach_applies
+            .then(|| {
+                st.run("Fig. 7: flutter speed over Mach (`dwt study mach`)", || {
+                    if strip {
+                        dwt::aero::strip::check_mach(&machs).map_err(|e| anyhow!("--mach: aero.{e}"))?;
+                    }
+                    let rows = mach_rows(&lc, &machs, j7, &super::loop_study::PLACEMENTS[..1], &|| {});
+                    if rows.iter().all(|r| r.get("error").is_some()) {
+                        return Err(anyhow!(
+                            "no Mach number could be done: {}",
+                            rows.iter()
+                                .filter_map(|r| r["error"].as_str())
+                                .collect::<Vec<_>>()
+                                .join("; ")
+                        ));
+                    }
+                    for r in &rows {
+                        for k in ["reference_speed_m_s", "efi_speed_m_s"] {
+                            sane_opt(k, r[k].as_f64(), 0.0, MAX_SPEED_M_S)?;
+                        }
+                    }
+                    mach_figure(&dir, &name, &rows, j7)?;
+                    Ok(rows)
+                })
+            })
+            .flatten();
         body.h(2, "Flutter speed over Mach (Fig. 7)");
         if let Some(rows) = &mach {
             mach_section(&mut body, rows, j7);
             summary.insert("mach_study".into(), json!(rows));
+        } else if !mach_applies {
+            body.p("**Not applicable**: the case's aerodynamics are strip theory (`aero.method = \"strip\"`, Theodorsen, incompressible), which has no Mach number. A study over Mach needs `aero.method = \"dlm\"`.".to_string());
+            summary.insert(
+                "mach_study".into(),
+                json!("not applicable: strip theory has no Mach number"),
+            );
         } else {
             body.p("**Not done**: see the stages that failed.".to_string());
         }

@@ -1,15 +1,18 @@
 //! Issue 19 item 7: `dwt demo` on cases it was not written for (the built-in Goland wing and the corpus's
 //! swept plate, tests/data/corpus/swept-plate.toml) writes a report with none of the paper plate's text or
 //! columns, no non-finite number, and a "Stages that failed" section naming each stage that failed (exit
-//! status 3), or none (status 0). Few draws per cell and one Mach number keep it short.
+//! status 3), or none (status 0). Few draws per cell and one Mach number keep it short (none on the Goland wing, whose strip theory has
+//! no Mach number: the report says so).
 
 use serde_json::Value;
 use std::process::Command;
 
-fn demo(case: &str, mach: &str) -> Value {
+fn demo(case: &str, mach: Option<&str>) -> Value {
     let tmp = tempfile::tempdir().unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_dwt"))
-        .args(["demo", case, "--seeds", "2", "--mach", mach, "--json", "-o"])
+        .args(["demo", case, "--seeds", "2", "--json"])
+        .args(mach.map(|m| ["--mach", m]).iter().flatten())
+        .arg("-o")
         .arg(tmp.path())
         .output()
         .unwrap();
@@ -72,15 +75,20 @@ fn demo(case: &str, mach: &str) -> Value {
 
 #[test]
 fn demo_on_the_goland_wing_writes_an_honest_report() {
-    let js = demo("goland-wing", "0.0");
+    let js = demo("goland-wing", None);
     // the Goland wing's H∞ loop cannot meet its spec (γ about 10): the check above is not vacuous here
     assert_eq!(js["controller"]["spec_met"], false, "{}", js["controller"]);
+    // strip theory has no Mach number: with no --mach the section says so instead of a flat line
+    let mach = js["mach_study"]
+        .as_str()
+        .unwrap_or_else(|| panic!("{}", js["mach_study"]));
+    assert!(mach.contains("strip theory"), "{mach}");
 }
 
 #[test]
 fn demo_on_the_swept_plate_writes_an_honest_report() {
     let _ = demo(
         &format!("{}/tests/data/corpus/swept-plate.toml", env!("CARGO_MANIFEST_DIR")),
-        "0.3",
+        Some("0.3"),
     );
 }

@@ -150,6 +150,9 @@ fn bad_flutter_input_names_key_and_value() {
         let out = dwt(&["flutter", "paper-plate", "-o", o, "--set", set]);
         common::assert_one_line_error(&out, &needles);
     }
+    // strip theory (the Goland wing) has no Mach number: M 0.5 used to give M 0's answer under M 0.5's label
+    let out = dwt(&["flutter", "goland-wing", "-o", o, "--set", "aero.mach=[0.5]"]);
+    common::assert_one_line_error(&out, &["aero.mach", "0.5", "strip theory", "aero.method = \"dlm\""]);
     // a case with no [flutter] section
     let bare = common::case_without("experimental-plate", "flutter");
     let bare = bare.path().to_str().unwrap();
