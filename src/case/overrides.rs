@@ -5,6 +5,8 @@ use super::error::CaseError;
 use super::locate::{parse_path, Seg};
 use toml_edit::{DocumentMut, Item, Table, Value};
 
+const FROM_ONE: &str = "array entries are numbered from 1: the first is [1] or .1";
+
 /// Parse one `--set` argument into its canonical path and value.
 pub fn parse_arg(arg: &str) -> Result<(Vec<Seg>, Value), CaseError> {
     let err = |message: String| CaseError::Override {
@@ -18,6 +20,15 @@ pub fn parse_arg(arg: &str) -> Result<(Vec<Seg>, Value), CaseError> {
     if path.is_empty() {
         return Err(err("the key is empty".into()));
     }
+    // brackets are 1-based like dotted indices: [0] or [x] would otherwise read as entry 1 or vanish
+    for inner in path.split('[').skip(1) {
+        let k = inner.split(']').next().unwrap_or_default();
+        match k.parse::<usize>() {
+            Ok(0) => return Err(err(format!("{FROM_ONE} ('[0]' in '{path}')"))),
+            Ok(_) => {}
+            Err(_) => return Err(err(format!("bad index '[{k}]': {FROM_ONE}"))),
+        }
+    }
     // "exciters.2.node" → "exciters[2].node"
     let mut segs = Vec::new();
     for s in parse_path(path) {
@@ -25,7 +36,7 @@ pub fn parse_arg(arg: &str) -> Result<(Vec<Seg>, Value), CaseError> {
             Seg::Key(k) if !k.is_empty() && k.chars().all(|c| c.is_ascii_digit()) => {
                 let i: usize = k.parse().map_err(|_| err(format!("bad index '{k}'")))?;
                 if i == 0 {
-                    return Err(err("array entries are numbered from 1".into()));
+                    return Err(err(format!("{FROM_ONE} ('.0' in '{path}')")));
                 }
                 segs.push(Seg::Index(i - 1));
             }
@@ -229,5 +240,25 @@ mod tests {
         let e = apply(&mut doc, "exciters[3].node=4").unwrap_err().to_string();
         assert!(e.contains("exciters[3].node=4") && e.contains("1 entries"), "{e}");
         assert!(apply(&mut doc, "novalue").is_err());
+    }
+
+    #[test]
+    fn indices_are_one_based_in_both_spellings() {
+        let mut doc: DocumentMut = "[[exciters]]\nnode = 1\n[[exciters]]\nnode = 2\n".parse().unwrap();
+        apply(&mut doc, "exciters[2].node=7").unwrap();
+        apply(&mut doc, "exciters.1.node=5").unwrap();
+        let t = doc.to_string();
+        assert!(t.contains("node = 5") && t.contains("node = 7"), "{t}");
+        // [0] used to read as entry 1, silently; a non-number vanished from the path
+        for bad in [
+            "exciters[0].node=3",
+            "exciters.0.node=3",
+            "exciters[x].node=3",
+            "exciters[].node=3",
+        ] {
+            let e = apply(&mut doc, bad).unwrap_err().to_string();
+            assert!(e.contains(bad) && e.contains("numbered from 1"), "{e}");
+        }
+        assert_eq!(doc.to_string(), t, "a refused --set changes nothing");
     }
 }
