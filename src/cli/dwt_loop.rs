@@ -6,7 +6,7 @@ use super::{output, CaseArgs};
 use anyhow::{anyhow, Result};
 use clap::{Args, ValueEnum};
 use dwt::dwt_flutter::LoopSpec;
-use dwt::placement::Placement;
+use dwt::placement::{Placement, BRANCH_FREQUENCY_TOLERANCE};
 use serde_json::json;
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -126,6 +126,21 @@ pub fn points_remark(j: usize, n_modes: usize) -> Option<String> {
     })
 }
 
+/// The loop's flutter frequency against the reference's. Beyond the tolerance the spillover-aware placement
+/// admits, the rig shows a moved or another mechanism, and its speed error is not a shift of the same flutter.
+pub fn branch_remark(reference_hz: f64, loop_hz: Option<f64>, spillover: bool) -> Option<String> {
+    let f = loop_hz.filter(|f| *f > 0.0)?;
+    let shift = f / reference_hz - 1.0;
+    (shift.abs() > BRANCH_FREQUENCY_TOLERANCE).then(|| {
+        format!(
+            "branch: the loop flutters at {f:.3} Hz, {:+.2} % from the reference's {reference_hz:.3} Hz (more than the {} % the spillover-aware placement admits): the rig would show a moved or another mechanism than the structure's{}",
+            100.0 * shift,
+            100.0 * BRANCH_FREQUENCY_TOLERANCE,
+            if spillover { "" } else { "; `--placement spillover` searches for points that keep the branch" }
+        )
+    })
+}
+
 /// The points of a loop command: by hand, EfI, or the spillover-aware search seeded from EfI.
 pub fn choose_points(
     s: &LoopSetup,
@@ -232,6 +247,13 @@ pub fn run(args: &LoopArgs) -> Result<()> {
     };
     let mut ans = compute(&s, &spec, &opts)?;
     ans.warnings.extend(points_remark(spec.points.len(), s.truth.n_modes()));
+    // the time method measures a growth rate, not a frequency: its branch is the eigenvalues'
+    let loop_hz = ans.frequency_hz.or(ans.details["eigen_frequency_hz"].as_f64());
+    if ans.first == "flutter" {
+        let spillover = nodes.is_none() && kind == PlacementKind::Spillover;
+        ans.warnings
+            .extend(branch_remark(s.truth.start.frequency_hz(), loop_hz, spillover));
+    }
     let v_ref = s.truth.start.velocity_m_s;
     let speed = ans.speed_m_s;
     let method_name = ["frequency", "eigen", "time"][args.method as usize];

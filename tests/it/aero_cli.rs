@@ -109,7 +109,14 @@ fn aero_json_reports_k_list_q_size_and_fit_errors() {
 
 #[test]
 fn strip_theory_runs_behind_the_same_command() {
+    // at M 0.5 strip theory (incompressible) is refused, naming the key
     let (dir, path) = case_dir(false, |s| s.replace("[aero]\n", "[aero]\nmethod = \"strip\"\n"));
+    let out = dwt(&["aero", &path, "-o", dir.path().to_str().unwrap()]);
+    common::assert_one_line_error(&out, &["aero.mach", "0.5", "incompressible"]);
+    let (dir, path) = case_dir(false, |s| {
+        s.replace("[aero]\n", "[aero]\nmethod = \"strip\"\n")
+            .replace("mach = [0.5]", "mach = [0.0]")
+    });
     let out = dwt(&["aero", &path, "--json", "-o", dir.path().to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

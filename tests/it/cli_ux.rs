@@ -213,7 +213,7 @@ fn a_kilometre_span_is_warned_by_name_and_its_singular_stiffness_not_blamed_on_t
     let case = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/corpus/rect-plate.toml");
     let out = dwt_in(
         d.path(),
-        &["check", case, "--set", "fe.trapezoid_plates[0].span_m=1000"],
+        &["check", case, "--set", "fe.trapezoid_plates[1].span_m=1000"],
     );
     let err = text(&out.stderr);
     assert!(!out.status.success(), "{err}");

@@ -105,6 +105,38 @@ fn methods_that_disagree_are_said_on_stderr_and_in_the_json() {
 }
 
 #[test]
+fn a_loop_that_flutters_off_the_references_frequency_is_said() {
+    // paper plate, EfI: 3 points flutter at 8.19 Hz against the reference's 8.75 Hz (-6.4 %), 4 points at
+    // 8.77 Hz (+0.2 %); the warning's numbers are the JSON's and the limit is the placement's admission
+    for (j, warns) in [("3", true), ("4", false)] {
+        let (v, err) = run_json(&["loop", "paper-plate", "--points", j]);
+        let (f, r) = (
+            v["flutter_frequency_hz"].as_f64().unwrap(),
+            v["reference_frequency_hz"].as_f64().unwrap(),
+        );
+        assert_eq!(
+            (f / r - 1.0).abs() > dwt::placement::BRANCH_FREQUENCY_TOLERANCE,
+            warns,
+            "{j}: {f} Hz against {r} Hz"
+        );
+        let w: Vec<String> = warnings(&v).into_iter().filter(|w| w.starts_with("branch:")).collect();
+        assert_eq!(w.len(), usize::from(warns), "{j}: {w:?}");
+        if warns {
+            let want = format!(
+                "{f:.3} Hz, {:+.2} % from the reference's {r:.3} Hz",
+                100.0 * (f / r - 1.0)
+            );
+            assert!(
+                w[0].contains(&want) && w[0].contains("--placement spillover"),
+                "{}",
+                w[0]
+            );
+            assert!(err.contains(&w[0]), "{err}");
+        }
+    }
+}
+
+#[test]
 fn a_method_that_fails_where_another_answers_is_said_with_what_it_saw() {
     // swept plate, 3 points: the frequency domain answers, the eigenvalues see a root growing at 10 m/s
     let (v, err) = run_json(&["loop", SWEPT, "--points", "3"]);
@@ -117,7 +149,8 @@ fn a_method_that_fails_where_another_answers_is_said_with_what_it_saw() {
         assert!(warnings(&v).iter().any(|w| w.starts_with("eigen:") && w.contains(why)));
         assert!(err.contains(why), "{err}");
     }
-    assert_eq!(should_warn(cc), !warnings(&v).is_empty(), "{cc}");
+    let method_warnings = warnings(&v).iter().filter(|w| !w.starts_with("branch:")).count();
+    assert_eq!(should_warn(cc), method_warnings > 0, "{cc}");
     // asked alone, the eigen method's refusal says what it saw and what to change, not "lower the range"
     let out = dwt(&[
         "loop",
