@@ -6,24 +6,52 @@ use dwt::identify::campaign::{Campaign, CampaignSettings};
 use dwt::identify::predict::{fitted, Abscissa, Extrapolation, Prediction};
 use std::path::Path;
 
+/// Test points the predictors fit (the last ones below the onset).
+const FITTED_POINTS: usize = 5;
+
+/// The fit over the speeds it was fitted on and on to `v_hi`: not back below them, where a quadratic in
+/// speed bends away from points it never saw.
 fn curve(p: &Prediction, c: &Campaign, s: &CampaignSettings, density: f64, v_hi: f64) -> Vec<(f64, f64)> {
     let e = Extrapolation {
         abscissa: p.abscissa,
         degree: p.degree,
-        last: 5,
+        last: FITTED_POINTS,
         reach: 2.0,
         bootstrap: 0,
         seed: s.seed,
         density_kg_m3: density,
     };
     let v_last = c.points.iter().map(|t| t.velocity_m_s).fold(0.0, f64::max);
-    let v_lo = c.points.first().map_or(0.0, |t| t.velocity_m_s);
+    let v_lo = c
+        .points
+        .get(c.points.len().saturating_sub(FITTED_POINTS))
+        .map_or(0.0, |t| t.velocity_m_s);
     (0..=60)
         .map(|i| {
             let v = v_lo + (v_hi - v_lo) * i as f64 / 60.0;
             (v, fitted(p, &e, v_last, v))
         })
         .collect()
+}
+
+/// `points` up to where they first leave `(lo, hi)`, ended on that edge: the plot would otherwise draw the
+/// rest along it.
+fn clipped(points: &[(f64, f64)], (lo, hi): (f64, f64)) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for &(x, y) in points {
+        if (lo..=hi).contains(&y) {
+            out.push((x, y));
+            continue;
+        }
+        if let Some(&(x0, y0)) = out.last() {
+            let edge = if y < lo { lo } else { hi };
+            out.push((x0 + (x - x0) * (edge - y0) / (y - y0), edge));
+        }
+        if !out.is_empty() {
+            break;
+        }
+    }
+    out
 }
 
 pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &CampaignSettings) -> Result<(), String> {
@@ -137,12 +165,26 @@ pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &C
         100.0 * s.sensor_noise,
         format!("{:?}", s.method).to_lowercase()
     );
+    // the axis spans the measured and eigenvalue damping (and ζ = 0): a fit extrapolated past the onset
+    // would otherwise squash the points into a line
+    let (lo, hi) = damping
+        .iter()
+        .filter(|d| !d.name.starts_with("damping fit"))
+        .flat_map(|d| d.points.iter().map(|p| p.1))
+        .filter(|z| z.is_finite())
+        .fold((0.0f64, 0.0f64), |(lo, hi), z| (lo.min(z), hi.max(z)));
+    let pad = 0.15 * (hi - lo).max(1e-3);
+    let range = (lo - pad, hi + pad);
+    for d in damping.iter_mut().filter(|d| d.name.starts_with("damping fit")) {
+        d.points = clipped(&d.points, range);
+    }
     let mut p1 = Panel::new(&title, "flow velocity (m/s)", "damping ratio ζ", &damping);
     p1.h_lines = vec![RefLine {
         value: 0.0,
         label: String::new(),
     }];
     p1.v_lines = v_lines.clone();
+    p1.y_range = Some(range);
     p1.x_range = Some((0.0f64.max(c.points[0].velocity_m_s * 0.9), v_hi));
     let mut p2 = Panel::new("", "flow velocity (m/s)", "ZW margin / max", &margin);
     p2.h_lines = p1.h_lines.clone();
@@ -166,4 +208,16 @@ pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &C
     }
     p2.x_range = p1.x_range;
     panels(path, 1100, &[520, 300], &[p1, p2])
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_fit_leaving_the_axis_ends_on_its_edge() {
+        let pts = [(0.0, -5.0), (1.0, 0.0), (2.0, 1.0), (3.0, 3.0), (4.0, 9.0)];
+        assert_eq!(
+            super::clipped(&pts, (-1.0, 2.0)),
+            vec![(1.0, 0.0), (2.0, 1.0), (2.5, 2.0)]
+        );
+    }
 }
