@@ -222,3 +222,113 @@ fn the_tracking_study_says_an_unmet_spec() {
     assert_eq!(b["spec_met"], false);
     assert!(says(&b, &err, "does not meet its spec"), "{err}");
 }
+
+/// Every corpus case and the Goland wing with the case's own exciters, 3 points, the time method asked
+/// for: the continuous methods (frequency, eigen) agree within 1 % in speed, and the sampled ones (the
+/// sampled loop's eigenvalues, time) too, or `dwt loop` says they disagree; a sampling that moves the onset
+/// more than 1 % from the eigenvalues is said; a loop unstable as sampled at the start of the range is
+/// refused in one line naming a faster `control.sample_time_s`, and at that rate the time method answers
+/// and meets the sampled loop's eigenvalues (or says it does not).
+fn controlled_corpus_case(case: &str) {
+    let file = format!("{CORPUS}/{case}.toml");
+    let spec = if std::path::Path::new(&file).exists() {
+        file
+    } else {
+        case.to_string()
+    };
+    let run = |extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_dwt"))
+            .args([
+                "loop",
+                &spec,
+                "--points",
+                "3",
+                "--actuation",
+                "controlled",
+                "--method",
+                "time",
+                "--json",
+            ])
+            .args(extra)
+            .arg("-o")
+            .arg(tempfile::tempdir().unwrap().path())
+            .output()
+            .unwrap()
+    };
+    let mut out = run(&[]);
+    if !out.status.success() {
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        let line = err.lines().find(|l| l.starts_with("dwt: error:")).unwrap_or_default();
+        assert!(
+            line.contains("as sampled every 0.1 ms is unstable already"),
+            "{case}: {err}"
+        );
+        let rate = line
+            .split("try --set control.sample_time_s=")
+            .nth(1)
+            .and_then(|r| r.split(';').next())
+            .unwrap_or_else(|| panic!("{case}: no rate to try in {line}"));
+        out = run(&["--set", &format!("control.sample_time_s={rate}")]);
+        assert!(
+            out.status.success(),
+            "{case} at {rate} s: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    let speed = |name: &str| method(&v, name).0;
+    let disagree_said = says(&v, &err, "methods disagree");
+    for (a, b) in [("frequency", "eigen"), ("sampled", "time")] {
+        let (x, y) = (speed(a), speed(b));
+        assert!(
+            (x / y - 1.0).abs() <= 0.01 || disagree_said,
+            "{case}: {a} {x} and {b} {y} m/s, no warning: {err}"
+        );
+    }
+    let (e, s) = (speed("eigen"), speed("sampled"));
+    assert!(
+        (s / e - 1.0).abs() <= 0.01 || says(&v, &err, "sampling:"),
+        "{case}: sampled {s} against eigen {e} m/s, no sampling warning: {err}"
+    );
+}
+
+#[test]
+fn controlled_rect_plate() {
+    controlled_corpus_case("rect-plate");
+}
+
+#[test]
+fn controlled_swept_plate() {
+    controlled_corpus_case("swept-plate");
+}
+
+#[test]
+fn controlled_tapered_thick_plate() {
+    controlled_corpus_case("tapered-thick-plate");
+}
+
+#[test]
+fn controlled_delta_plate() {
+    controlled_corpus_case("delta-plate");
+}
+
+#[test]
+fn controlled_thin_plate() {
+    controlled_corpus_case("thin-plate");
+}
+
+#[test]
+fn controlled_orthotropic_swept_plate() {
+    controlled_corpus_case("orthotropic-swept-plate");
+}
+
+#[test]
+fn controlled_point_supported_plate() {
+    controlled_corpus_case("point-supported-plate");
+}
+
+#[test]
+fn controlled_goland_wing() {
+    controlled_corpus_case("goland-wing");
+}

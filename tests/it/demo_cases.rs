@@ -78,7 +78,11 @@ fn demo_on_the_goland_wing_writes_an_honest_report() {
     let js = demo("goland-wing", None);
     // a built-in case: every stage is done (the FMU family built and its DwtLoop checked included)
     assert_eq!(js["stages_failed"], serde_json::json!([]), "{}", js["stages_failed"]);
-    assert!(js["fmu_checks"].as_array().is_some_and(|c| !c.is_empty()), "{}", js["fmu_checks"]);
+    assert!(
+        js["fmu_checks"].as_array().is_some_and(|c| !c.is_empty()),
+        "{}",
+        js["fmu_checks"]
+    );
     // the Goland wing's H∞ loop cannot meet its spec (γ about 10): the check above is not vacuous here
     assert_eq!(js["controller"]["spec_met"], false, "{}", js["controller"]);
     // strip theory has no Mach number: with no --mach the section says so instead of a flat line
