@@ -454,6 +454,14 @@ pub fn run(a: &DemoArgs) -> Result<()> {
                 format!("{} m/s ({})", f2(hl.speed_m_s), pct(err.unwrap_or(f64::NAN))),
             ]);
             warnings.extend(hl.warnings.iter().cloned());
+            if hl.first == "flutter" {
+                let spillover = sec.nodes.is_none() && sec.placement == PlacementChoice::Spillover;
+                warnings.extend(super::dwt_loop::branch_remark(
+                    s.truth.start.frequency_hz(),
+                    hl.frequency_hz,
+                    spillover,
+                ));
+            }
         }
 
         // 6. Table 2: the same cells, seeds and stop rule as `dwt study table2`
