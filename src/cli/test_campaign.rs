@@ -162,7 +162,11 @@ pub fn run_campaign(
     };
     let mut rig = Rig { time, linear: &lin };
     let pre_test = s.truth.start.velocity_m_s;
-    let c = campaign::run(&mut rig, pre_test, st).map_err(|e| anyhow!("{e}"))?;
+    let st = CampaignSettings {
+        pre_test_frequency_hz: Some(s.truth.start.frequency_hz()),
+        ..*st
+    };
+    let c = campaign::run(&mut rig, pre_test, &st).map_err(|e| anyhow!("{e}"))?;
     Ok(CampaignRun {
         campaign: c,
         eigen_m_s: eigen.map(|o| o.velocity_m_s),

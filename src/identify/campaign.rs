@@ -6,7 +6,7 @@
 
 use super::arma;
 use super::margin::{discrete, zimmerman_weissenburger};
-use super::modes::{nearest, track, Mode};
+use super::modes::{nearest, track_all, Mode};
 use super::predict::{predict, Abscissa, Extrapolation, Prediction, Sample};
 use super::record::{identify, Excitation, IdentifySettings, PointRecord};
 use super::{invalid, IdentifyError};
@@ -51,7 +51,14 @@ pub struct CampaignSettings {
     pub forcing_band_hz: f64,
     pub identify: IdentifySettings,
     pub bootstrap: usize,
+    /// The pre-test (analysis) flutter frequency (Hz), when known: the coupling pair is sought among the
+    /// pairs whose frequencies bracket it (within PAIR_BRACKET) at the first point both are seen.
+    #[serde(default)]
+    pub pre_test_frequency_hz: Option<f64>,
 }
+
+/// How far outside its pair's frequencies the pre-test flutter frequency may lie (relative).
+const PAIR_BRACKET: f64 = 0.1;
 
 impl Default for CampaignSettings {
     fn default() -> Self {
@@ -68,6 +75,7 @@ impl Default for CampaignSettings {
             forcing_band_hz: 60.0,
             identify: IdentifySettings::default(),
             bootstrap: 400,
+            pre_test_frequency_hz: None,
         }
     }
 }
@@ -173,12 +181,18 @@ pub struct Rig<'a> {
 fn records(rig: &mut Rig, v: f64, s: &CampaignSettings, point: usize) -> Vec<PointRecord> {
     let dt = rig.time.step_s();
     let j = rig.time.n_points();
-    let n_total = match s.excitation {
-        Excitation::Pluck => (s.record_s / dt).round() as usize,
-        Excitation::Random => (s.record_s / dt).round() as usize,
+    // random forcing is held over the identification's sample (a whole number of loop steps), and the
+    // points are read at the start of each hold: the forces to the points are then an exact discrete
+    // system at that rate, whose Markov parameters the ARX fit recovers
+    let hold = match s.excitation {
+        Excitation::Pluck => 1,
+        Excitation::Random => ((1.0 / s.identify.sample_rate_hz) / dt).round().max(1.0) as usize,
     };
+    let n_total = (s.record_s / dt).round() as usize / hold;
     let seed = s.seed.wrapping_mul(1_000_003).wrapping_add(point as u64 * 101);
-    let run = |tl: &mut TimeLoop, noise: Option<&[f64]>, rseed: u64, random: bool| -> (Vec<f64>, Vec<f64>) {
+    let random = s.excitation == Excitation::Random;
+    // (point motions, the forcing, each sensor's noise-free RMS)
+    let run = |tl: &mut TimeLoop, noise: Option<&[f64]>, rseed: u64| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let ts = TimeSettings {
             step_s: dt,
             sensor_noise: 0.0,
@@ -186,50 +200,56 @@ fn records(rig: &mut Rig, v: f64, s: &CampaignSettings, point: usize) -> Vec<Poi
             disturbance_m: if random { 0.0 } else { 1e-3 },
         };
         tl.start(&ts);
-        let mut force = ForceNoise::new(s.forcing_band_hz, dt, j, rseed ^ 0x5eed);
+        let mut force = ForceNoise::new(s.forcing_band_hz, dt * hold as f64, j, rseed ^ 0x5eed);
         let mut out = Vec::with_capacity(n_total * j);
+        let mut input = Vec::with_capacity(if random { n_total * j } else { 0 });
         let mut sq = vec![0.0; 3 * j];
         let mut f = vec![0.0; j];
         for _ in 0..n_total {
             if random {
                 force.next(&mut f);
                 tl.set_excitation(&f);
+                input.extend_from_slice(&f);
             }
-            tl.step(v, noise);
-            let l = tl.last();
-            out.extend_from_slice(l.displacement_m);
-            for (q, y) in sq.iter_mut().zip(l.sensors_clean) {
-                *q += y * y;
+            for step in 0..hold {
+                tl.step(v, noise);
+                let l = tl.last();
+                if step == 0 {
+                    out.extend_from_slice(l.displacement_m);
+                }
+                for (q, y) in sq.iter_mut().zip(l.sensors_clean) {
+                    *q += y * y;
+                }
             }
         }
         tl.set_excitation(&vec![0.0; j]);
-        (out, sq.iter().map(|q| (q / n_total.max(1) as f64).sqrt()).collect())
+        let n_steps = (n_total * hold).max(1) as f64;
+        (out, input, sq.iter().map(|q| (q / n_steps).sqrt()).collect())
     };
-    let random = s.excitation == Excitation::Random;
-    let noisy = |tl: &mut TimeLoop, rseed: u64| -> Vec<f64> {
-        if s.sensor_noise > 0.0 {
+    let record = |tl: &mut TimeLoop, rseed: u64| -> PointRecord {
+        let (data, input) = if s.sensor_noise > 0.0 {
             // the loop's noise model: ε × each sensor's noise-free RMS over the run (a clean run first)
-            let (_, rms) = run(tl, None, rseed, random);
+            let (_, _, rms) = run(tl, None, rseed);
             let sd: Vec<f64> = rms.iter().map(|r| s.sensor_noise * r).collect();
-            run(tl, Some(&sd), rseed, random).0
+            let (d, u, _) = run(tl, Some(&sd), rseed);
+            (d, u)
         } else {
-            run(tl, None, rseed, random).0
+            let (d, u, _) = run(tl, None, rseed);
+            (d, u)
+        };
+        PointRecord {
+            step_s: dt * hold as f64,
+            n_points: j,
+            data,
+            input: random.then_some(input),
         }
     };
     match s.excitation {
         Excitation::Pluck => (0..s.replicates)
-            .map(|r| PointRecord {
-                step_s: dt,
-                n_points: j,
-                data: noisy(&mut rig.time, seed + r as u64),
-            })
+            .map(|r| record(&mut rig.time, seed + r as u64))
             .collect(),
         Excitation::Random => {
-            let whole = PointRecord {
-                step_s: dt,
-                n_points: j,
-                data: noisy(&mut rig.time, seed),
-            };
+            let whole = record(&mut rig.time, seed);
             let seg = whole.n_samples() / s.replicates;
             (0..s.replicates).map(|r| whole.slice(r * seg, (r + 1) * seg)).collect()
         }
@@ -272,10 +292,7 @@ fn identified(
     let modes = identify(rec, s.excitation, &s.identify)?;
     Ok(match previous {
         None => modes.into_iter().map(Some).collect(),
-        Some(prev) => prev
-            .iter()
-            .map(|p| p.as_ref().and_then(|p| track(p, &modes, 0.15).cloned()))
-            .collect(),
+        Some(prev) => track_all(prev, &modes, 0.15),
     })
 }
 
@@ -428,7 +445,7 @@ pub fn predictions(points: &mut [TestPoint], s: &CampaignSettings, density: f64,
     // the coupling pair: of the pairs of modes adjacent in frequency at the last point, the one whose
     // margin reaches zero first. Choosing the critical mode by its damping trend alone picked a noisy
     // 60 Hz mode on the experimental plate in 10 of 50 seeded campaigns (predictions 240-350 m/s).
-    let (critical, partner) = match coupling_pair(points, &q1) {
+    let (critical, partner) = match coupling_pair(points, &q1, s.pre_test_frequency_hz) {
         Some((a, b)) => (a, Some(b)),
         None => (damping_critical, nearest_partner(points, damping_critical, n_modes)),
     };
@@ -510,26 +527,46 @@ fn nearest_partner(points: &[TestPoint], critical: usize, n_modes: usize) -> Opt
         .map(|x| x.0)
 }
 
-/// The coupling pair (critical mode first: the less damped at the last point): among the pairs seen at
-/// the last point that has two, with no other seen mode between them in frequency, the one whose ZW margin (of the
-/// mean poles, fitted as the margin method fits it) predicts the lowest onset. None when no pair has a
-/// margin at enough points to fit or none predicts an onset.
-fn coupling_pair(points: &[TestPoint], e: &Extrapolation) -> Option<(usize, usize)> {
-    // the last point where two modes were identified (a hump mode near ζ 0.5 is lost at the last point
-    // in 8 of 50 paper-plate campaigns at 5 % noise; the pair's margin then comes from the points before)
-    let last = points
-        .iter()
-        .rev()
-        .find(|p| p.modes.iter().filter(|m| m.is_some()).count() >= 2)?;
-    let n = last.modes.len();
-    let seen: Vec<(usize, f64)> = (0..n)
-        .filter_map(|k| last.modes[k].as_ref().map(|m| (k, m.frequency_hz)))
-        .collect();
-    let mut by_freq = seen.clone();
-    by_freq.sort_by(|a, b| a.1.total_cmp(&b.1));
+/// The coupling pair (critical mode first: the less damped at the last point both are seen): among the
+/// pairs adjacent in frequency (no other seen mode between them) at some test point, the one whose ZW
+/// margin (of the mean poles, fitted as the margin method fits it) predicts the lowest onset. None when no
+/// pair has a margin at enough points to fit or none predicts an onset. Adjacency at any point, not only
+/// the last: a hump mode damped beyond the selection's ζ 0.5 is lost at the last point (8 of 50
+/// paper-plate campaigns at 5 % noise, and random forcing), and its pair must still be a candidate. With
+/// the pre-test flutter frequency known, only the pairs that bracket it: a forced record identifies every
+/// mode in band, and a pair of noisy 110-120 Hz modes predicted the paper plate's onset 34 % low.
+fn coupling_pair(points: &[TestPoint], e: &Extrapolation, pre_test_hz: Option<f64>) -> Option<(usize, usize)> {
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
+    for p in points {
+        let mut seen: Vec<(usize, f64)> = p
+            .modes
+            .iter()
+            .enumerate()
+            .filter_map(|(k, m)| m.as_ref().map(|m| (k, m.frequency_hz)))
+            .collect();
+        seen.sort_by(|a, b| a.1.total_cmp(&b.1));
+        for w in seen.windows(2) {
+            let pair = (w[0].0.min(w[1].0), w[0].0.max(w[1].0));
+            if !pairs.contains(&pair) {
+                pairs.push(pair);
+            }
+        }
+    }
     let mut best: Option<(f64, usize, usize)> = None;
-    for w in by_freq.windows(2) {
-        let (a, b) = (w[0].0, w[1].0);
+    for &(a, b) in &pairs {
+        if let Some(f) = pre_test_hz {
+            // frequencies where the pair is first seen together
+            let first = points.iter().find_map(|p| match (&p.modes[a], &p.modes[b]) {
+                (Some(x), Some(y)) => Some((x.frequency_hz, y.frequency_hz)),
+                _ => None,
+            });
+            let brackets = first.is_some_and(|(fa, fb)| {
+                fa.min(fb) <= f * (1.0 + PAIR_BRACKET) && fa.max(fb) >= f * (1.0 - PAIR_BRACKET)
+            });
+            if !brackets {
+                continue;
+            }
+        }
         let samples: Vec<Sample> = points
             .iter()
             .filter_map(|p| match (&p.modes[a], &p.modes[b]) {
@@ -563,6 +600,10 @@ fn coupling_pair(points: &[TestPoint], e: &Extrapolation) -> Option<(usize, usiz
         }
     }
     let (_, a, b) = best?;
+    let last = points
+        .iter()
+        .rev()
+        .find(|p| p.modes[a].is_some() && p.modes[b].is_some())?;
     let zeta = |k: usize| last.modes[k].as_ref().map_or(f64::INFINITY, |m| m.damping_ratio);
     Some(if zeta(a) <= zeta(b) { (a, b) } else { (b, a) })
 }

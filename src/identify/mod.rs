@@ -3,7 +3,8 @@
 //!
 //! `era` realises a discrete state space from a free decay or from output correlations (the Eigensystem
 //! Realization Algorithm; on correlations it is covariance-driven stochastic subspace identification),
-//! `record` prepares the records (decimation, correlations, seeded noise), `modes` turns poles into modes
+//! `okid` gives the Markov parameters of a forced record whose forces are known (input-output), `record`
+//! prepares the records (decimation, correlations, seeded noise), `modes` turns poles into modes
 //! and tracks them between test points, `predict` extrapolates damping and flutter margins to the onset.
 
 pub mod arma;
@@ -11,6 +12,7 @@ pub mod campaign;
 pub mod era;
 pub mod margin;
 pub mod modes;
+pub mod okid;
 pub mod predict;
 pub mod record;
 

@@ -94,23 +94,54 @@ pub fn physical(r: &Realisation, dt_s: f64, sel: &Selection) -> Vec<Mode> {
     out
 }
 
-/// The mode of `candidates` that continues `previous` (its frequency moved least relative to it, weighted by
-/// the shape's MAC), None when none is within `max_shift` relative frequency.
+/// How far `c` is from continuing `previous`: the pole's relative distance |s_c − s_p| / |s_p| (not the
+/// frequency's alone: on the Goland wing a 47.4 Hz mode damped ζ 0.37 was continued by a 44.0 Hz one damped
+/// 0.08, 7 % in frequency and 30 % in the pole, another root), plus half the shape's 1 − MAC. None beyond
+/// `max_shift`.
+fn continuation(previous: &Mode, c: &Mode, max_shift: f64) -> Option<f64> {
+    let sp = previous.pole();
+    let shift = (c.pole() - sp).norm() / sp.norm();
+    let m = if previous.shape.is_empty() || c.shape.is_empty() {
+        1.0
+    } else {
+        mac(&previous.shape, &c.shape)
+    };
+    (shift <= max_shift).then_some(shift + 0.5 * (1.0 - m))
+}
+
+/// The mode of `candidates` that continues `previous` best, None when none is within `max_shift`.
 pub fn track<'a>(previous: &Mode, candidates: &'a [Mode], max_shift: f64) -> Option<&'a Mode> {
     candidates
         .iter()
-        .map(|c| {
-            let shift = (c.frequency_hz / previous.frequency_hz - 1.0).abs();
-            let m = if previous.shape.is_empty() || c.shape.is_empty() {
-                1.0
-            } else {
-                mac(&previous.shape, &c.shape)
-            };
-            (c, shift, shift + 0.5 * (1.0 - m))
+        .filter_map(|c| continuation(previous, c, max_shift).map(|d| (c, d)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(c, _)| c)
+}
+
+/// Every tracked mode's continuation among `candidates`, one candidate for one mode at most: the closest
+/// pairs first. Two modes continued by one identified mode would make a pair out of one root.
+pub fn track_all(previous: &[Option<Mode>], candidates: &[Mode], max_shift: f64) -> Vec<Option<Mode>> {
+    let mut pairs: Vec<(usize, usize, f64)> = previous
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| p.as_ref().map(|p| (i, p)))
+        .flat_map(|(i, p)| {
+            candidates
+                .iter()
+                .enumerate()
+                .filter_map(move |(k, c)| continuation(p, c, max_shift).map(|d| (i, k, d)))
         })
-        .filter(|(_, shift, _)| *shift <= max_shift)
-        .min_by(|a, b| a.2.total_cmp(&b.2))
-        .map(|(c, _, _)| c)
+        .collect();
+    pairs.sort_by(|a, b| a.2.total_cmp(&b.2));
+    let mut out: Vec<Option<Mode>> = vec![None; previous.len()];
+    let mut used = vec![false; candidates.len()];
+    for (i, k, _) in pairs {
+        if out[i].is_none() && !used[k] {
+            out[i] = Some(candidates[k].clone());
+            used[k] = true;
+        }
+    }
+    out
 }
 
 /// The mode nearest in the s plane to `s` (relative distance |s_i − s| / |s|): the check of an identified
@@ -148,5 +179,32 @@ mod tests {
         assert_eq!(track(&prev, &cands, 0.2).unwrap(), &b);
         assert!(track(&prev, &cands, 0.001).is_none());
         assert!((mac(&[c(1.0), c(1.0)], &[c(2.0), c(2.0)]) - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn one_identified_mode_continues_one_tracked_mode() {
+        let at = |f: f64| Mode::from_pole(Complex::new(-1.0, 2.0 * PI * f), vec![], 1.0);
+        let hz = |m: &Option<Mode>| m.as_ref().map(|m| (m.frequency_hz * 100.0).round() / 100.0);
+        let prev = [Some(at(10.0)), Some(at(10.5)), None];
+        // one candidate near both: the nearer one takes it, the other is lost
+        let got = track_all(&prev, &[at(10.45)], 0.15);
+        assert_eq!(hz(&got[1]), Some(10.45));
+        assert!(got[0].is_none() && got[2].is_none());
+        // two candidates: each gets its own
+        let got = track_all(&prev, &[at(10.45), at(10.02)], 0.15);
+        assert_eq!((hz(&got[0]), hz(&got[1])), (Some(10.02), Some(10.45)));
+    }
+
+    #[test]
+    fn a_root_damped_five_times_less_is_not_the_same_mode() {
+        // the Goland wing's case: 47.4 Hz at ζ 0.375, then 44.0 Hz at ζ 0.079 (7 % in frequency)
+        let at = |f: f64, z: f64| {
+            let w = 2.0 * PI * f / (1.0 - z * z).sqrt();
+            Mode::from_pole(Complex::new(-z * w, 2.0 * PI * f), vec![], 1.0)
+        };
+        let prev = at(47.44, 0.375);
+        assert!(track(&prev, &[at(44.04, 0.079)], 0.15).is_none());
+        // the same damping 7 % lower in frequency is
+        assert!(track(&prev, &[at(44.04, 0.375)], 0.15).is_some());
     }
 }

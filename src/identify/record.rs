@@ -1,5 +1,6 @@
 //! Point records and what the identification makes of them: decimation to the band of interest, the
-//! blocks ERA reads (the decay itself, or the output correlations), seeded sensor noise, and the whole
+//! blocks ERA reads (the decay itself, the Markov parameters of a forced record whose forces are known,
+//! or the output correlations of one whose forces are not), seeded sensor noise, and the whole
 //! identification of one test point.
 
 use super::era::era_up_to;
@@ -17,6 +18,9 @@ pub struct PointRecord {
     pub step_s: f64,
     pub n_points: usize,
     pub data: Vec<f64>,
+    /// The known forcing at the same samples (n_samples × n_points, N), when the record is a forced one
+    /// whose forces were recorded: then its identification is input-output (`okid`).
+    pub input: Option<Vec<f64>>,
 }
 
 /// How the response was excited, which sets what ERA reads.
@@ -38,9 +42,16 @@ pub struct IdentifySettings {
     pub order: usize,
     /// Hankel block rows.
     pub rows: usize,
-    /// Correlation lags (random excitation), in decimated samples.
+    /// Correlation lags or Markov parameters (random excitation), in decimated samples.
     pub lags: usize,
+    /// Order of the ARX model of a forced record with its forces (random excitation, `okid`).
+    #[serde(default = "default_arx_order")]
+    pub arx_order: usize,
     pub selection: Selection,
+}
+
+fn default_arx_order() -> usize {
+    20
 }
 
 impl Default for IdentifySettings {
@@ -50,6 +61,7 @@ impl Default for IdentifySettings {
             order: 24,
             rows: 40,
             lags: 160,
+            arx_order: default_arx_order(),
             selection: Selection {
                 band_hz: (1.0, 150.0),
                 max_damping: 0.5,
@@ -78,7 +90,12 @@ impl PointRecord {
                 "every sample must be finite",
             ));
         }
-        Ok(PointRecord { step_s, n_points, data })
+        Ok(PointRecord {
+            step_s,
+            n_points,
+            data,
+            input: None,
+        })
     }
 
     pub fn n_samples(&self) -> usize {
@@ -88,9 +105,12 @@ impl PointRecord {
     /// The samples from `start` (inclusive) to `end` (exclusive).
     pub fn slice(&self, start: usize, end: usize) -> PointRecord {
         let j = self.n_points;
+        let end = end.min(self.n_samples());
         PointRecord {
-            data: self.data[start * j..end.min(self.n_samples()) * j].to_vec(),
-            ..self.clone()
+            step_s: self.step_s,
+            n_points: j,
+            data: self.data[start * j..end * j].to_vec(),
+            input: self.input.as_ref().map(|u| u[start * j..end * j].to_vec()),
         }
     }
 
@@ -121,19 +141,23 @@ impl PointRecord {
         let j = self.n_points;
         let f = factor.max(1);
         let n = self.n_samples() / f;
-        let mut data = vec![0.0; n * j];
-        for k in 0..n {
-            for s in 0..f {
-                let row = &self.data[(k * f + s) * j..(k * f + s + 1) * j];
-                for (d, x) in data[k * j..(k + 1) * j].iter_mut().zip(row) {
-                    *d += x / f as f64;
+        let means = |x: &[f64]| {
+            let mut out = vec![0.0; n * j];
+            for k in 0..n {
+                for s in 0..f {
+                    let row = &x[(k * f + s) * j..(k * f + s + 1) * j];
+                    for (d, v) in out[k * j..(k + 1) * j].iter_mut().zip(row) {
+                        *d += v / f as f64;
+                    }
                 }
             }
-        }
+            out
+        };
         PointRecord {
             step_s: self.step_s * f as f64,
             n_points: j,
-            data,
+            data: means(&self.data),
+            input: self.input.as_deref().map(means),
         }
     }
 
@@ -183,13 +207,42 @@ pub fn identify(rec: &PointRecord, excitation: Excitation, s: &IdentifySettings)
     }
     let factor = ((1.0 / s.sample_rate_hz) / rec.step_s).round().max(1.0) as usize;
     let d = rec.decimate(factor);
-    let blocks = match excitation {
-        Excitation::Pluck => d.decay_blocks(),
-        Excitation::Random => d.correlation_blocks(s.lags),
+    let blocks = match (excitation, &d.input) {
+        (Excitation::Pluck, _) => d.decay_blocks(),
+        (Excitation::Random, Some(u)) => {
+            super::okid::markov_parameters(&d.data, u, d.n_points, d.n_points, s.arx_order, s.lags)?
+        }
+        (Excitation::Random, None) => d.correlation_blocks(s.lags),
     };
     let rows = s.rows.min(blocks.len() / 2);
     let r = era_up_to(&blocks, rows, s.order, CLEAN_ORDER_CAP)?;
-    Ok(physical(&r, d.step_s, &s.selection))
+    let modes = physical(&r, d.step_s, &s.selection);
+    if excitation == Excitation::Pluck {
+        return Ok(modes);
+    }
+    // forced records excite every mode in band and the noise's own poles: keep the modes a realisation of
+    // higher order finds again (one column of a stabilisation diagram)
+    let higher = era_up_to(
+        &blocks,
+        rows,
+        s.order + STABILITY_ORDER_STEP,
+        CLEAN_ORDER_CAP + STABILITY_ORDER_STEP,
+    )?;
+    let again = physical(&higher, d.step_s, &s.selection);
+    Ok(modes
+        .into_iter()
+        .filter(|m| again.iter().any(|a| stable(m, a)))
+        .collect())
+}
+
+/// Order added for the stability check of a forced record's modes.
+const STABILITY_ORDER_STEP: usize = 8;
+
+/// Two realisations' modes are one when frequency agrees within 1 % and damping ratio within 10 % (or
+/// 0.005 absolute, for lightly damped modes), the usual criteria of a stabilisation diagram.
+fn stable(a: &Mode, b: &Mode) -> bool {
+    (a.frequency_hz / b.frequency_hz - 1.0).abs() <= 0.01
+        && (a.damping_ratio - b.damping_ratio).abs() <= (0.1 * a.damping_ratio.abs()).max(0.005)
 }
 
 #[cfg(test)]
