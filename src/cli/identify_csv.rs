@@ -11,6 +11,10 @@ use dwt::identify::record::{Excitation, PointRecord};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
+/// What output-only random records get (`dwt test` identifies its random forcing input-output, from the
+/// forces it applied).
+const RANDOM_OUTPUT_ONLY: &str = "random excitation from records without the forces: the modes come from the output correlations (covariance-driven ERA), which is not validated and found spurious and duplicated modes on the paper plate; `dwt test --excitation random` identifies from the applied forces instead (docs/identify.md)";
+
 #[derive(Args)]
 pub struct IdentifyArgs {
     /// CSV files, one per test point, in any order.
@@ -175,6 +179,10 @@ pub fn run(a: &IdentifyArgs) -> Result<()> {
         seed: a.seed,
         ..CampaignSettings::default()
     };
+    if a.excitation == ExcitationArg::Random {
+        // these records carry no forces: only the output-only path is open to them
+        eprintln!("dwt: warning: {RANDOM_OUTPUT_ONLY}");
+    }
     let mut recs = Vec::new();
     for (i, f) in a.files.iter().enumerate() {
         let (rec, col_speed) = record_of(&read_table(f)?, f, &a.columns)?;

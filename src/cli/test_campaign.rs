@@ -50,9 +50,10 @@ pub struct TestArgs {
     pub up_to: f64,
     #[arg(long, value_enum, default_value_t = ExcitationArg::Pluck)]
     pub excitation: ExcitationArg,
-    /// Record length per pluck, or of the whole random record, s.
-    #[arg(long, default_value_t = 2.0)]
-    pub record_s: f64,
+    /// Record length per pluck (default 2 s), or of the whole random record (default 8 s, cut into the
+    /// replicates), s.
+    #[arg(long)]
+    pub record_s: Option<f64>,
     /// Sensor noise, percent of each sensor's noise-free RMS.
     #[arg(long, default_value_t = 5.0)]
     pub noise_percent: f64,
@@ -74,6 +75,12 @@ pub struct TestArgs {
     pub write_records: bool,
 }
 
+/// Default record of each pluck (s).
+const PLUCK_RECORD_S: f64 = 2.0;
+/// Default random record of a test point (s): 4 segments of 2 s, 800 samples each at the identification's
+/// 400 Hz, for an ARX model with 160 parameters per point.
+const RANDOM_RECORD_S: f64 = 8.0;
+
 /// The campaign `dwt test CASE` runs with no flags (the demo's): the clap defaults above.
 pub fn default_settings() -> CampaignSettings {
     CampaignSettings {
@@ -88,7 +95,10 @@ pub fn settings(a: &TestArgs) -> CampaignSettings {
             ExcitationArg::Pluck => Excitation::Pluck,
             ExcitationArg::Random => Excitation::Random,
         },
-        record_s: a.record_s,
+        record_s: a.record_s.unwrap_or(match a.excitation {
+            ExcitationArg::Pluck => PLUCK_RECORD_S,
+            ExcitationArg::Random => RANDOM_RECORD_S,
+        }),
         sensor_noise: a.noise_percent / 100.0,
         seed: a.seed,
         up_to: a.up_to,
@@ -199,10 +209,7 @@ pub fn run(a: &TestArgs) -> Result<()> {
         ActuationArg::Controlled => Some(s.loop_controller(&spec).map_err(|e| anyhow!("{e}"))?),
         ActuationArg::Ideal => None,
     };
-    let mut warnings = Vec::new();
-    if st.excitation == Excitation::Random {
-        warnings.push("random excitation is not validated: its correlation ERA identifies spurious and duplicated modes (paper plate, 5 % noise, 32 s record: predicted 30.7 % below the loop's eigenvalues); use --excitation pluck for a prediction to rely on (docs/identify.md)".to_string());
-    }
+    let warnings: Vec<String> = Vec::new();
     for w in &warnings {
         eprintln!("dwt: warning: {w}");
     }

@@ -100,32 +100,30 @@ fn margin_prediction_at_five_percent_noise_is_within_two_percent() {
     }
 }
 
-/// Random excitation is not validated yet: said on stderr and in the JSON; a mode lost at a test point
-/// is printed as lost, never as NaN.
+/// Random forcing is identified input-output (the applied forces and the point motions, `okid`): on the
+/// paper plate at 5 % noise the margin predicts within 2 % of the sampled loop's eigenvalues, with its
+/// interval covering them; the hump mode damped beyond ζ 0.5 at the last point is printed as lost, with
+/// the loop's root beside it, never as NaN.
 #[test]
-fn random_excitation_is_said_unvalidated_and_lost_modes_are_not_nan() {
+fn random_excitation_predicts_the_onset_and_lost_modes_are_not_nan() {
     let dir = tempfile::tempdir().unwrap();
-    let d = dir.path().to_str().unwrap();
-    // a 32 s record loses the 2.9 Hz mode from the third test point on (printed NaN before)
-    let args = [
-        "test",
-        "paper-plate",
-        "--excitation",
-        "random",
-        "--record-s",
-        "32",
-        "--seed",
-        "1",
-        "-o",
-        d,
-    ];
-    let (ok, out, err) = dwt(&args);
+    let args = ["--excitation", "random", "--noise-percent", "5", "--seed", "1"];
+    let c = campaign("paper-plate", &args, dir.path());
+    assert_eq!(c["record_s"], 8.0, "the random record's default");
+    let (pv, ev) = (
+        c["predicted_flutter_speed_m_s"].as_f64().unwrap(),
+        c["eigen_flutter_speed_m_s"].as_f64().unwrap(),
+    );
+    assert!((pv / ev - 1.0).abs() < 0.02, "predicted {pv} vs eigen {ev}");
+    assert_eq!(c["interval_covers_eigen"], true, "{}", c["interval_95_m_s"]);
+    assert!(c["warnings"].as_array().unwrap().is_empty(), "{}", c["warnings"]);
+    let (ok, out, err) = dwt(&[
+        &["test", "paper-plate", "-o", dir.path().to_str().unwrap()][..],
+        &args[..],
+    ]
+    .concat());
     assert!(ok, "{err}");
-    assert!(err.contains("random excitation is not validated"), "{err}");
-    assert!(out.contains("lost") && !out.contains("NaN"), "{out}");
-    let v: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("test_campaign.json")).unwrap()).unwrap();
-    assert!(v["warnings"][0].as_str().unwrap().contains("not validated"));
+    assert!(out.contains("lost (eig") && !out.contains("NaN"), "{out}");
 }
 
 /// A 2-DOF section M q̈ + C q̇ + (K + q_d A) q = 0 with a non-symmetric aero stiffness: the dynamic pressure
@@ -212,6 +210,13 @@ fn identify_on_written_records_predicts_the_campaigns_onset() {
     );
     assert!((a / b - 1.0).abs() < 0.01, "identify {a} vs test {b}");
     assert!((a / c["eigen_flutter_speed_m_s"].as_f64().unwrap() - 1.0).abs() < 0.02);
+    // records without their forces can only be identified output-only, which is said to be unvalidated
+    args.extend(["--excitation", "random"]);
+    let (_, _, stderr) = dwt(&args);
+    assert!(
+        stderr.contains("without the forces") && stderr.contains("not validated"),
+        "{stderr}"
+    );
 }
 
 #[test]
