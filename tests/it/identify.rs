@@ -107,8 +107,24 @@ fn margin_prediction_at_five_percent_noise_is_within_two_percent() {
 #[test]
 fn random_excitation_predicts_the_onset_and_lost_modes_are_not_nan() {
     let dir = tempfile::tempdir().unwrap();
-    let args = ["--excitation", "random", "--noise-percent", "5", "--seed", "1"];
-    let c = campaign("paper-plate", &args, dir.path());
+    let d = dir.path().to_str().unwrap();
+    let args = [
+        "test",
+        "paper-plate",
+        "--excitation",
+        "random",
+        "--noise-percent",
+        "5",
+        "--seed",
+        "1",
+        "-o",
+        d,
+    ];
+    let (ok, out, err) = dwt(&args);
+    assert!(ok, "{err}");
+    assert!(out.contains("lost (eig") && !out.contains("NaN"), "{out}");
+    let c: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("test_campaign.json")).unwrap()).unwrap();
     assert_eq!(c["record_s"], 8.0, "the random record's default");
     let (pv, ev) = (
         c["predicted_flutter_speed_m_s"].as_f64().unwrap(),
@@ -117,13 +133,6 @@ fn random_excitation_predicts_the_onset_and_lost_modes_are_not_nan() {
     assert!((pv / ev - 1.0).abs() < 0.02, "predicted {pv} vs eigen {ev}");
     assert_eq!(c["interval_covers_eigen"], true, "{}", c["interval_95_m_s"]);
     assert!(c["warnings"].as_array().unwrap().is_empty(), "{}", c["warnings"]);
-    let (ok, out, err) = dwt(&[
-        &["test", "paper-plate", "-o", dir.path().to_str().unwrap()][..],
-        &args[..],
-    ]
-    .concat());
-    assert!(ok, "{err}");
-    assert!(out.contains("lost (eig") && !out.contains("NaN"), "{out}");
 }
 
 /// A 2-DOF section M q̈ + C q̇ + (K + q_d A) q = 0 with a non-symmetric aero stiffness: the dynamic pressure
