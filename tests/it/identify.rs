@@ -261,3 +261,46 @@ fn bad_input_is_named() {
     let (ok, _, err) = dwt(&["identify", good.to_str().unwrap()]);
     assert!(!ok && err.contains("no speed") && err.contains("--speeds"), "{err}");
 }
+
+/// Seeded campaigns on the experimental plate at 5 % noise (the measure's statistics, in small: the
+/// 50-campaign tables are in docs/identify.md): the margin within 2 % of the sampled loop's eigenvalues in
+/// every campaign, its interval covering them in at least `covers` of `seeds`.
+fn seeded_campaigns(excitation: &str, seeds: u64, covers: usize) {
+    let results: Vec<(f64, bool)> = std::thread::scope(|sc| {
+        let runs: Vec<_> = (1..=seeds)
+            .map(|seed| {
+                sc.spawn(move || {
+                    let dir = tempfile::tempdir().unwrap();
+                    let seed = seed.to_string();
+                    let c = campaign(
+                        "experimental-plate",
+                        &["--excitation", excitation, "--noise-percent", "5", "--seed", &seed],
+                        dir.path(),
+                    );
+                    (
+                        c["error_percent"].as_f64().unwrap(),
+                        c["interval_covers_eigen"].as_bool().unwrap(),
+                    )
+                })
+            })
+            .collect();
+        runs.into_iter().map(|r| r.join().unwrap()).collect()
+    });
+    assert!(results.iter().all(|(e, _)| e.abs() < 2.0), "{excitation}: {results:?}");
+    let n = results.iter().filter(|(_, c)| *c).count();
+    assert!(
+        n >= covers,
+        "{excitation}: the interval covers {n} of {seeds}: {results:?}"
+    );
+}
+
+#[test]
+fn seeded_pluck_campaigns_predict_within_two_percent_and_their_intervals_cover() {
+    seeded_campaigns("pluck", 8, 7);
+}
+
+#[test]
+fn seeded_random_campaigns_predict_within_two_percent() {
+    // the random margin's interval misses its +1.1 % bias in 11 of 50 (docs/identify.md): 4 of 6 asked
+    seeded_campaigns("random", 6, 4);
+}
