@@ -34,6 +34,18 @@ pub fn era(blocks: &[DMatrix<f64>], rows: usize, order: usize) -> Result<Realisa
 /// floor beyond a few values and the order stays `order`; a noise-free record's floor is round-off and
 /// its order rises to the signal's.
 pub fn era_up_to(blocks: &[DMatrix<f64>], rows: usize, order: usize, cap: usize) -> Result<Realisation, IdentifyError> {
+    Ok(era_checked(blocks, rows, order, cap, None)?.0)
+}
+
+/// `era_up_to`, and with `check_step` also the realisation `check_step` orders higher from the same SVD
+/// (the stability check of a forced record's modes).
+pub fn era_checked(
+    blocks: &[DMatrix<f64>],
+    rows: usize,
+    order: usize,
+    cap: usize,
+    check_step: Option<usize>,
+) -> Result<(Realisation, Option<Realisation>), IdentifyError> {
     let (p, q) = blocks
         .first()
         .map(|b| b.shape())
@@ -78,6 +90,76 @@ pub fn era_up_to(blocks: &[DMatrix<f64>], rows: usize, order: usize, cap: usize)
     let n = signal
         .clamp(order, cap)
         .min(sv.iter().filter(|s| **s > sv[0] * 1e-13).count());
+    let f = Factored {
+        p,
+        q,
+        u,
+        vt,
+        idx,
+        sv,
+        h1,
+    };
+    let first = realise(&f, n)?;
+    let higher = match check_step {
+        Some(step) => Some(realise(
+            &f,
+            (n + step).min(f.sv.iter().filter(|s| **s > f.sv[0] * 1e-13).count()),
+        )?),
+        None => None,
+    };
+    Ok((first, higher))
+}
+
+/// The eigenvector of `a` for its eigenvalue `z` by inverse iteration: three solves with one LU of
+/// A − (z + δ)I, δ a 1e-10 relative nudge off the root. A tenth of the SVD's cost per root, which took half
+/// of a random-forcing campaign's time; None when the solve breaks down (then `null_vector`).
+fn inverse_iteration(a: &DMatrix<Complex<f64>>, z: Complex<f64>) -> Option<nalgebra::DVector<Complex<f64>>> {
+    let n = a.nrows();
+    let delta = Complex::new(1e-10 * z.norm().max(1.0), 0.0);
+    let lu = (a - DMatrix::<Complex<f64>>::identity(n, n) * (z + delta)).lu();
+    let mut x = nalgebra::DVector::from_fn(n, |i, _| Complex::new(1.0 + 0.1 * i as f64, 0.0));
+    for _ in 0..3 {
+        x = lu.solve(&x)?;
+        let norm = x.norm();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        x /= Complex::new(norm, 0.0);
+    }
+    // a converged eigenvector leaves a residual at round-off of A's size
+    let residual = (a * &x - &x * z).norm();
+    (residual <= 1e-6 * a.norm().max(1.0)).then_some(x)
+}
+
+/// The eigenvector of `a` for `z` as the null vector of A − zI: the right singular vector of its smallest
+/// singular value.
+fn null_vector(a: &DMatrix<Complex<f64>>, z: Complex<f64>) -> Result<nalgebra::DVector<Complex<f64>>, IdentifyError> {
+    let n = a.nrows();
+    let s = (a - DMatrix::<Complex<f64>>::identity(n, n) * z).svd(false, true);
+    let vt = s
+        .v_t
+        .ok_or_else(|| IdentifyError::Numerical("eigenvector SVD failed".into()))?;
+    let last = (0..s.singular_values.len())
+        .min_by(|&x, &y| s.singular_values[x].total_cmp(&s.singular_values[y]))
+        .unwrap_or(0);
+    Ok(vt.row(last).adjoint())
+}
+
+/// The Hankel matrix's SVD (sorted by `idx`) and its shifted copy: every order is realised from them.
+struct Factored {
+    p: usize,
+    q: usize,
+    u: DMatrix<f64>,
+    vt: DMatrix<f64>,
+    idx: Vec<usize>,
+    sv: Vec<f64>,
+    h1: DMatrix<f64>,
+}
+
+/// The realisation of order `n` from the factored Hankel matrices.
+fn realise(f: &Factored, n: usize) -> Result<Realisation, IdentifyError> {
+    let (p, q, u, vt, idx, sv, h1) = (f.p, f.q, &f.u, &f.vt, &f.idx, f.sv.clone(), &f.h1);
+    let (rp, cq) = (u.nrows(), vt.ncols());
     if n == 0 {
         return Err(invalid(
             "record",
@@ -85,11 +167,11 @@ pub fn era_up_to(blocks: &[DMatrix<f64>], rows: usize, order: usize, cap: usize)
             "the response is zero: nothing to identify",
         ));
     }
-    let un = DMatrix::from_fn(rows * p, n, |r, c| u[(r, idx[c])]);
-    let vn = DMatrix::from_fn(cols * q, n, |r, c| vt[(idx[c], r)]);
+    let un = DMatrix::from_fn(rp, n, |r, c| u[(r, idx[c])]);
+    let vn = DMatrix::from_fn(cq, n, |r, c| vt[(idx[c], r)]);
     let s_half_inv = DMatrix::from_fn(n, n, |r, c| if r == c { 1.0 / sv[r].sqrt() } else { 0.0 });
     let s_half = DMatrix::from_fn(n, n, |r, c| if r == c { sv[r].sqrt() } else { 0.0 });
-    let a = &s_half_inv * un.transpose() * &h1 * &vn * &s_half_inv;
+    let a = &s_half_inv * un.transpose() * h1 * &vn * &s_half_inv;
     let c = (&un * &s_half).rows(0, p).into_owned();
     let g = (&s_half * vn.transpose()).columns(0, q).into_owned();
     // bounded and NaN-checked (crate::linalg): nalgebra's own iteration spins forever on a NaN
@@ -103,15 +185,10 @@ pub fn era_up_to(blocks: &[DMatrix<f64>], rows: usize, order: usize, cap: usize)
     let mut participation = Vec::with_capacity(n);
     let mut vecs = DMatrix::<Complex<f64>>::zeros(n, n);
     for (k, z) in eig.iter().enumerate() {
-        let m = &ac - DMatrix::<Complex<f64>>::identity(n, n) * *z;
-        let s = m.svd(false, true);
-        let vt = s
-            .v_t
-            .ok_or_else(|| IdentifyError::Numerical("eigenvector SVD failed".into()))?;
-        let last = (0..s.singular_values.len())
-            .min_by(|&x, &y| s.singular_values[x].total_cmp(&s.singular_values[y]))
-            .unwrap_or(0);
-        let psi = vt.row(last).adjoint();
+        let psi = match inverse_iteration(&ac, *z) {
+            Some(v) => v,
+            None => null_vector(&ac, *z)?,
+        };
         vecs.set_column(k, &psi);
     }
     let left = vecs.clone().try_inverse();

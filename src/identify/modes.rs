@@ -109,15 +109,6 @@ fn continuation(previous: &Mode, c: &Mode, max_shift: f64) -> Option<f64> {
     (shift <= max_shift).then_some(shift + 0.5 * (1.0 - m))
 }
 
-/// The mode of `candidates` that continues `previous` best, None when none is within `max_shift`.
-pub fn track<'a>(previous: &Mode, candidates: &'a [Mode], max_shift: f64) -> Option<&'a Mode> {
-    candidates
-        .iter()
-        .filter_map(|c| continuation(previous, c, max_shift).map(|d| (c, d)))
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(c, _)| c)
-}
-
 /// Every tracked mode's continuation among `candidates`, one candidate for one mode at most: the closest
 /// pairs first. Two modes continued by one identified mode would make a pair out of one root.
 pub fn track_all(previous: &[Option<Mode>], candidates: &[Mode], max_shift: f64) -> Vec<Option<Mode>> {
@@ -176,8 +167,9 @@ mod tests {
         let a = Mode::from_pole(Complex::new(-1.0, 61.0), vec![c(0.0), c(1.0)], 1.0);
         let b = Mode::from_pole(Complex::new(-1.0, 62.0), vec![c(1.0), c(0.1)], 1.0);
         let cands = [a, b.clone()];
-        assert_eq!(track(&prev, &cands, 0.2).unwrap(), &b);
-        assert!(track(&prev, &cands, 0.001).is_none());
+        let prev = [Some(prev)];
+        assert_eq!(track_all(&prev, &cands, 0.2)[0].as_ref(), Some(&b));
+        assert!(track_all(&prev, &cands, 0.001)[0].is_none());
         assert!((mac(&[c(1.0), c(1.0)], &[c(2.0), c(2.0)]) - 1.0).abs() < 1e-14);
     }
 
@@ -202,9 +194,9 @@ mod tests {
             let w = 2.0 * PI * f / (1.0 - z * z).sqrt();
             Mode::from_pole(Complex::new(-z * w, 2.0 * PI * f), vec![], 1.0)
         };
-        let prev = at(47.44, 0.375);
-        assert!(track(&prev, &[at(44.04, 0.079)], 0.15).is_none());
+        let prev = [Some(at(47.44, 0.375))];
+        assert!(track_all(&prev, &[at(44.04, 0.079)], 0.15)[0].is_none());
         // the same damping 7 % lower in frequency is
-        assert!(track(&prev, &[at(44.04, 0.375)], 0.15).is_some());
+        assert!(track_all(&prev, &[at(44.04, 0.375)], 0.15)[0].is_some());
     }
 }

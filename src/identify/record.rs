@@ -3,7 +3,7 @@
 //! or the output correlations of one whose forces are not), seeded sensor noise, and the whole
 //! identification of one test point.
 
-use super::era::era_up_to;
+use super::era::era_checked;
 use super::modes::{physical, Mode, Selection};
 use super::{invalid, IdentifyError};
 use nalgebra::DMatrix;
@@ -215,19 +215,14 @@ pub fn identify(rec: &PointRecord, excitation: Excitation, s: &IdentifySettings)
         (Excitation::Random, None) => d.correlation_blocks(s.lags),
     };
     let rows = s.rows.min(blocks.len() / 2);
-    let r = era_up_to(&blocks, rows, s.order, CLEAN_ORDER_CAP)?;
-    let modes = physical(&r, d.step_s, &s.selection);
-    if excitation == Excitation::Pluck {
-        return Ok(modes);
-    }
     // forced records excite every mode in band and the noise's own poles: keep the modes a realisation of
-    // higher order finds again (one column of a stabilisation diagram)
-    let higher = era_up_to(
-        &blocks,
-        rows,
-        s.order + STABILITY_ORDER_STEP,
-        CLEAN_ORDER_CAP + STABILITY_ORDER_STEP,
-    )?;
+    // higher order (from the same SVD) finds again, one column of a stabilisation diagram
+    let check = (excitation == Excitation::Random).then_some(STABILITY_ORDER_STEP);
+    let (r, higher) = era_checked(&blocks, rows, s.order, CLEAN_ORDER_CAP, check)?;
+    let modes = physical(&r, d.step_s, &s.selection);
+    let Some(higher) = higher else {
+        return Ok(modes);
+    };
     let again = physical(&higher, d.step_s, &s.selection);
     Ok(modes
         .into_iter()
