@@ -49,6 +49,9 @@ pub enum Actuation {
 pub struct LoopArgs {
     #[command(flatten)]
     pub case: CaseArgs,
+    /// Skip the time method's free-decay and ramp plots (and the runs that make them).
+    #[arg(long)]
+    pub no_plots: bool,
     /// Number of points j (sensors = exciters) [default: loop.points, 4].
     #[arg(long)]
     pub points: Option<usize>,
@@ -293,7 +296,7 @@ pub fn run(args: &LoopArgs) -> Result<()> {
     }
     let dir = output::out_dir(&args.case.out, &s.name, "loop")?;
     let mut files = vec!["loop.json".to_string()];
-    if let (Some(mut tl), Some(v)) = (ans.time_loop, speed) {
+    if let (Some(mut tl), Some(v), false) = (ans.time_loop, speed, args.no_plots) {
         let decays = args.decays.clone().or_else(|| sec.decay_speeds_m_s.map(|d| d.to_vec()));
         let decays = decays.map(|d| [d[0], d[1]]);
         files.extend(super::loop_plots::free_decays(&dir, &mut tl, v, decays, &opts)?);

@@ -19,7 +19,7 @@ impl LoopSetup {
 
     /// The time loop of `spec` at sample time `step_s` (controlled: the controller redesigned and
     /// discretised at that rate).
-    pub fn time_loop_at(
+    fn time_loop_at(
         &self,
         spec: &LoopSpec,
         aero: &LoopAero,

@@ -25,6 +25,7 @@ fn controlled(args: &[&str]) -> (Value, String) {
             "--actuation",
             "controlled",
             "--json",
+            "--no-plots",
             "-o",
             dir.path().to_str().unwrap(),
         ])
@@ -153,7 +154,7 @@ fn the_swept_plate_under_5_kg_exciters_flutters_on_the_exciters_root_in_both_con
     let out = Command::new(env!("CARGO_BIN_EXE_dwt"))
         .arg("loop")
         .args(case)
-        .args(["--actuation", "controlled", "--method", "time", "-o"])
+        .args(["--actuation", "controlled", "--method", "time", "--no-plots", "-o"])
         .arg(tempfile::tempdir().unwrap().path())
         .output()
         .unwrap();
@@ -248,6 +249,7 @@ fn controlled_corpus_case(case: &str) {
                 "--method",
                 "time",
                 "--json",
+                "--no-plots",
             ])
             .args(extra)
             .arg("-o")

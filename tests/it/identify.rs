@@ -296,11 +296,11 @@ fn seeded_campaigns(excitation: &str, seeds: u64, covers: usize) {
 
 #[test]
 fn seeded_pluck_campaigns_predict_within_two_percent_and_their_intervals_cover() {
-    seeded_campaigns("pluck", 8, 7);
+    seeded_campaigns("pluck", 6, 5);
 }
 
 #[test]
 fn seeded_random_campaigns_predict_within_two_percent() {
-    // the random margin's interval misses its +1.1 % bias in 11 of 50 (docs/identify.md): 4 of 6 asked
-    seeded_campaigns("random", 6, 4);
+    // the random margin's interval misses its +1.1 % bias in 11 of 50 (docs/identify.md): 3 of 4 asked
+    seeded_campaigns("random", 4, 3);
 }

@@ -131,6 +131,7 @@ fn cli(case: &str, j: usize) -> Result<Vec<String>, String> {
             "--method",
             "time",
             "--json",
+            "--no-plots",
             "-o",
         ])
         .arg(out_dir.path())

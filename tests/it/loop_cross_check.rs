@@ -25,6 +25,10 @@ fn run_json(args: &[&str]) -> (Value, String) {
     let d = dir.path().to_str().unwrap().to_string();
     let mut a: Vec<&str> = args.to_vec();
     a.extend(["--json", "-o", &d]);
+    // no test here looks at the plots
+    if args.first() == Some(&"loop") {
+        a.push("--no-plots");
+    }
     let out = dwt(&a);
     let err = String::from_utf8_lossy(&out.stderr).to_string();
     assert!(out.status.success(), "{args:?}: {err}");
