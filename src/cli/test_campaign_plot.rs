@@ -6,32 +6,41 @@ use dwt::identify::campaign::{Campaign, CampaignSettings};
 use dwt::identify::predict::{fitted, Abscissa, Extrapolation, Prediction};
 use std::path::Path;
 
-/// Test points the predictors fit (the last ones below the onset).
-const FITTED_POINTS: usize = 5;
-
-/// The fit over the speeds it was fitted on and on to `v_hi`: not back below them, where a quadratic in
-/// speed bends away from points it never saw.
-fn curve(p: &Prediction, c: &Campaign, s: &CampaignSettings, density: f64, v_hi: f64) -> Vec<(f64, f64)> {
+/// The fit at the speeds it was fitted on and on to `v_hi`: from the first of the last `last` speeds that
+/// have data (`speeds`) to `v_hi`, not back below them, where a quadratic in speed bends away from points
+/// it never saw. The fit's abscissa is normalised by its own last speed, which is not the campaign's last
+/// when the pair or the mode was lost there.
+fn curve(
+    p: &Prediction,
+    speeds: &[f64],
+    last: usize,
+    s: &CampaignSettings,
+    density: f64,
+    v_hi: f64,
+) -> Vec<(f64, f64)> {
     let e = Extrapolation {
         abscissa: p.abscissa,
         degree: p.degree,
-        last: FITTED_POINTS,
+        last,
         reach: 2.0,
         bootstrap: 0,
         seed: s.seed,
         density_kg_m3: density,
     };
-    let v_last = c.points.iter().map(|t| t.velocity_m_s).fold(0.0, f64::max);
-    let v_lo = c
-        .points
-        .get(c.points.len().saturating_sub(FITTED_POINTS))
-        .map_or(0.0, |t| t.velocity_m_s);
+    let (Some(&v_last), Some(&v_lo)) = (speeds.last(), speeds.get(speeds.len().saturating_sub(last))) else {
+        return Vec::new();
+    };
     (0..=60)
         .map(|i| {
             let v = v_lo + (v_hi - v_lo) * i as f64 / 60.0;
             (v, fitted(p, &e, v_last, v))
         })
         .collect()
+}
+
+/// The speeds of the test points that have what `has` asks.
+fn seen(c: &Campaign, has: impl Fn(&dwt::identify::campaign::TestPoint) -> bool) -> Vec<f64> {
+    c.points.iter().filter(|t| has(t)).map(|t| t.velocity_m_s).collect()
 }
 
 /// `points` up to where they first leave `(lo, hi)`, ended on that edge: the plot would otherwise draw the
@@ -99,7 +108,8 @@ pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &C
             damping.push(Series {
                 // the damping method's own mode (the margin's pair can be another), in that mode's colour
                 name: format!("damping fit, mode {}", c.damping_mode + 1),
-                points: curve(p, c, s, density, v_hi),
+                // the damping fit: the mode's ζ through its last 5 points
+                points: curve(p, &seen(c, |t| t.modes[c.damping_mode].is_some()), 5, s, density, v_hi),
                 markers: false,
                 colour: Some(c.damping_mode),
             });
@@ -132,7 +142,8 @@ pub fn plot(path: &Path, name: &str, c: &Campaign, eigen_m_s: Option<f64>, s: &C
     if let Some(p) = c.margin.as_ref().filter(|p| !p.coefficients.is_empty()) {
         margin.push(Series {
             name: "ZW margin fit (linear in q)".into(),
-            points: curve(p, c, s, density, v_hi),
+            // the margin: linear in q through its last 3 points
+            points: curve(p, &seen(c, |t| !t.zw_margin.is_empty()), 3, s, density, v_hi),
             markers: false,
             colour: Some(6),
         });
