@@ -110,24 +110,19 @@ pub fn era_checked(
     Ok((first, higher))
 }
 
-/// The eigenvector of `a` for its eigenvalue `z` by inverse iteration: three solves with one LU of
-/// A − (z + δ)I, δ a 1e-10 relative nudge off the root. A tenth of the SVD's cost per root, which took half
-/// of a random-forcing campaign's time; None when the solve breaks down (then `null_vector`).
-fn inverse_iteration(a: &DMatrix<Complex<f64>>, z: Complex<f64>) -> Option<nalgebra::DVector<Complex<f64>>> {
-    let n = a.nrows();
-    let delta = Complex::new(1e-10 * z.norm().max(1.0), 0.0);
-    let lu = (a - DMatrix::<Complex<f64>>::identity(n, n) * (z + delta)).lu();
-    let mut x = nalgebra::DVector::from_fn(n, |i, _| Complex::new(1.0 + 0.1 * i as f64, 0.0));
-    for _ in 0..3 {
-        x = lu.solve(&x)?;
-        let norm = x.norm();
-        if !(norm.is_finite() && norm > 0.0) {
-            return None;
-        }
-        x /= Complex::new(norm, 0.0);
-    }
-    // a converged eigenvector leaves a residual at round-off of A's size
-    let residual = (a * &x - &x * z).norm();
+/// The eigenvector of `a` for its eigenvalue `z` by the project's inverse iteration
+/// (`lti::modal::eigenvector`: one LU per root, a tenth of the SVD's cost, which took half of a
+/// random-forcing campaign), accepted when its residual is at round-off; None otherwise (then
+/// `null_vector`).
+/// `ac` is `a` as complex, for the residual.
+fn inverse_iteration(
+    a: &DMatrix<f64>,
+    ac: &DMatrix<Complex<f64>>,
+    z: Complex<f64>,
+    index: usize,
+) -> Option<nalgebra::DVector<Complex<f64>>> {
+    let x = crate::lti::modal::eigenvector(a, z, index)?;
+    let residual = (ac * &x - &x * z).norm();
     (residual <= 1e-6 * a.norm().max(1.0)).then_some(x)
 }
 
@@ -185,7 +180,7 @@ fn realise(f: &Factored, n: usize) -> Result<Realisation, IdentifyError> {
     let mut participation = Vec::with_capacity(n);
     let mut vecs = DMatrix::<Complex<f64>>::zeros(n, n);
     for (k, z) in eig.iter().enumerate() {
-        let psi = match inverse_iteration(&ac, *z) {
+        let psi = match inverse_iteration(&a, &ac, *z, k) {
             Some(v) => v,
             None => null_vector(&ac, *z)?,
         };

@@ -25,8 +25,8 @@ pub struct ModalForm {
 
 /// An eigenvector of A for λ by three steps of inverse iteration at a shift next to λ, from a start vector
 /// that differs per `index`: repeated eigenvalues (identical channels of a controller) then get independent
-/// vectors of their eigenspace instead of the same one.
-fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>, index: usize) -> Option<DVector<Complex<f64>>> {
+/// vectors of their eigenspace instead of the same one. Also ERA's mode shapes (`identify::era`).
+pub(crate) fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>, index: usize) -> Option<DVector<Complex<f64>>> {
     let n = a.nrows();
     let scale = a.norm().max(1e-300);
     let shift = lambda + Complex::new(1e-10 * scale, 1e-10 * scale);
