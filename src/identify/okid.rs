@@ -34,7 +34,9 @@ pub fn markov_parameters(
         return Err(invalid(
             "record",
             format!("{n} samples"),
-            format!("too short for an ARX model of order {order} ({width} parameters per point)"),
+            format!(
+                "too short for an ARX model of order {order} ({width} parameters per point): a longer record (dwt test --record-s) or fewer replicates"
+            ),
         ));
     }
     // normal equations of the regression, accumulated row by row (the regressor matrix is never built)
